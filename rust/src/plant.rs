@@ -1,0 +1,137 @@
+//! The rigid-body plant in its two forms: Euler's equations with state `(q, ω)`
+//! (eq:KinQ, eq:DynB) and the Lagrangian model with state `(q, q̇)` (eq:EL-model).
+//! The torque `τ` is an input held constant over a step (zero-order hold).
+
+use nalgebra::{convert, RealField, SVector, Vector3, Vector4};
+
+use crate::inertia::Inertia;
+use crate::lagrange::{body_rate, tau_bar, Lagrangian};
+use crate::rk4::{Rk4, System};
+use crate::s3::{jmap, normalize};
+
+/// eq:KinQ — `q̇ = ½ J(q) ω`.
+#[must_use]
+pub fn kinematics<T: RealField + Copy>(q: &Vector4<T>, omega: &Vector3<T>) -> Vector4<T> {
+    jmap(q) * omega * convert::<f64, T>(0.5)
+}
+
+/// eq:DynB — `ω̇ = M⁻¹ ((M ω)^ ω + τ)`.
+#[must_use]
+pub fn euler_dynamics<T: RealField + Copy>(
+    inertia: &Inertia<T>,
+    omega: &Vector3<T>,
+    tau: &Vector3<T>,
+) -> Vector3<T> {
+    let h = inertia.matrix() * omega;
+    inertia.inverse() * (h.cross(omega) + tau)
+}
+
+/// Packs `(a, b)` into one state vector.
+#[must_use]
+pub fn pack<T: RealField + Copy, const A: usize, const B: usize, const N: usize>(
+    a: &SVector<T, A>,
+    b: &SVector<T, B>,
+) -> SVector<T, N> {
+    let mut x = SVector::<T, N>::zeros();
+    x.fixed_rows_mut::<A>(0).copy_from(a);
+    x.fixed_rows_mut::<B>(A).copy_from(b);
+    x
+}
+
+/// Projects the attitude onto S³; a zero or non-finite `q` is left as it is so that the
+/// failure stays visible to the caller (the closed loop reports it).
+fn renormalize_q<T: RealField + Copy, const N: usize>(x: &mut SVector<T, N>) {
+    let q: Vector4<T> = x.fixed_rows::<4>(0).into_owned();
+    if let Some(u) = normalize(&q) {
+        x.fixed_rows_mut::<4>(0).copy_from(&u);
+    }
+}
+
+/// Euler's equations (eq:KinQ, eq:DynB) with the state `x = [q, ω] ∈ ℝ⁷` and a held torque.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EulerPlant<T: RealField + Copy> {
+    /// The body's inertia `M`.
+    pub inertia: Inertia<T>,
+    /// The body torque `τ`, held over the step.
+    pub tau: Vector3<T>,
+}
+
+impl<T: RealField + Copy> System<T, 7> for EulerPlant<T> {
+    fn rhs(&self, _t: T, x: &SVector<T, 7>) -> SVector<T, 7> {
+        let q: Vector4<T> = x.fixed_rows::<4>(0).into_owned();
+        let w: Vector3<T> = x.fixed_rows::<3>(4).into_owned();
+        pack(&kinematics(&q, &w), &euler_dynamics(&self.inertia, &w, &self.tau))
+    }
+
+    /// Renormalizes `q`; ω is a free vector in ℝ³.
+    fn renormalize(&self, x: &mut SVector<T, 7>) {
+        renormalize_q(x);
+    }
+}
+
+/// The Lagrangian plant (eq:EL-model) with the state `x = [q, q̇] ∈ ℝ⁸` and a held body
+/// torque `τ`, applied as `τ̄ = ½ J(q) τ` (eq:bTau).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LagrangePlant<T: RealField + Copy> {
+    /// The model `D`, `C` of the body.
+    pub model: Lagrangian<T>,
+    /// The body torque `τ`, held over the step.
+    pub tau: Vector3<T>,
+}
+
+impl<T: RealField + Copy> System<T, 8> for LagrangePlant<T> {
+    fn rhs(&self, _t: T, x: &SVector<T, 8>) -> SVector<T, 8> {
+        let q: Vector4<T> = x.fixed_rows::<4>(0).into_owned();
+        let qd: Vector4<T> = x.fixed_rows::<4>(4).into_owned();
+        let h = self.model.inertia.matrix() * body_rate(&q, &qd);
+        pack(&qd, &self.model.qddot(&q, &qd, &h, &tau_bar(&q, &self.tau)))
+    }
+
+    /// Renormalizes `q` and removes the normal part of `q̇` (`q̇ ← q̇ − (qᵀq̇) q`), so the
+    /// state is back on TS³.
+    fn renormalize(&self, x: &mut SVector<T, 8>) {
+        renormalize_q(x);
+        let q: Vector4<T> = x.fixed_rows::<4>(0).into_owned();
+        let qd: Vector4<T> = x.fixed_rows::<4>(4).into_owned();
+        let qd = qd - q * q.dot(&qd);
+        x.fixed_rows_mut::<4>(4).copy_from(&qd);
+    }
+}
+
+/// A rigid body with inertia `M`, stepped with RK4 under a held torque.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RigidBody<T: RealField + Copy> {
+    /// The body's inertia `M`.
+    pub inertia: Inertia<T>,
+    /// The integrator (renormalizes `q` after each step by default).
+    pub rk4: Rk4,
+}
+
+impl<T: RealField + Copy> RigidBody<T> {
+    /// A body with inertia `M`, renormalizing `q` after each step.
+    #[must_use]
+    pub fn new(inertia: Inertia<T>) -> Self {
+        Self {
+            inertia,
+            rk4: Rk4::default(),
+        }
+    }
+
+    /// eq:KinQ, eq:DynB — one RK4 step of length `dt` of Euler's equations with `τ` held
+    /// over the step, then `q` renormalized: `(q, ω) ↦ (q⁺, ω⁺)`.
+    #[must_use]
+    pub fn step(
+        &self,
+        q: &Vector4<T>,
+        omega: &Vector3<T>,
+        tau: &Vector3<T>,
+        dt: T,
+    ) -> (Vector4<T>, Vector3<T>) {
+        let plant = EulerPlant {
+            inertia: self.inertia,
+            tau: *tau,
+        };
+        let x = self.rk4.step(&plant, T::zero(), &pack(q, omega), dt);
+        (x.fixed_rows::<4>(0).into_owned(), x.fixed_rows::<3>(4).into_owned())
+    }
+}

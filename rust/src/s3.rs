@@ -1,0 +1,187 @@
+//! The unit-quaternion group S³ (§2 and App. A of the paper).
+//!
+//! Quaternions are Hamilton, scalar first: `x = [x0, x⃗]`. The group law is
+//! `q ⊗ p = Q(q) p = W(p) q`, the identity is `1̄ = [1, 0, 0, 0]` and the inverse of a unit
+//! quaternion is its conjugate. Every function here is total: it returns a value for any
+//! finite or non-finite input and never panics.
+
+use nalgebra::{convert, Matrix3, Matrix4, Matrix4x3, RealField, Vector3, Vector4};
+
+/// The identity `1̄ = [1, 0, 0, 0]` of S³.
+#[must_use]
+pub fn identity<T: RealField + Copy>() -> Vector4<T> {
+    Vector4::new(T::one(), T::zero(), T::zero(), T::zero())
+}
+
+/// The vector part `x⃗ = [x1, x2, x3]` of a quaternion.
+#[must_use]
+pub fn vec_part<T: RealField + Copy>(x: &Vector4<T>) -> Vector3<T> {
+    Vector3::new(x[1], x[2], x[3])
+}
+
+/// The pure quaternion `[0, w]` of a 3-vector.
+#[must_use]
+pub fn pure<T: RealField + Copy>(w: &Vector3<T>) -> Vector4<T> {
+    Vector4::new(T::zero(), w[0], w[1], w[2])
+}
+
+/// The cross-product matrix `u^` with `u^ v = u × v` (the paper's `·^` map, §1.1).
+#[must_use]
+pub fn hat<T: RealField + Copy>(u: &Vector3<T>) -> Matrix3<T> {
+    let z = T::zero();
+    Matrix3::new(z, -u[2], u[1], u[2], z, -u[0], -u[1], u[0], z)
+}
+
+/// eq:J — `J(x) = [-x⃗ᵀ; x0 I3 + x⃗^]` (4×3), so that `J(q) ω = q ⊗ [0, ω]`.
+#[must_use]
+pub fn jmap<T: RealField + Copy>(x: &Vector4<T>) -> Matrix4x3<T> {
+    let (x0, x1, x2, x3) = (x[0], x[1], x[2], x[3]);
+    Matrix4x3::new(-x1, -x2, -x3, x0, -x3, x2, x3, x0, -x1, -x2, x1, x0)
+}
+
+/// eq:L — `L(x) = [-x⃗ᵀ; x0 I3 - x⃗^]` (4×3), so that `L(q) ω = [0, ω] ⊗ q`.
+#[must_use]
+pub fn lmap<T: RealField + Copy>(x: &Vector4<T>) -> Matrix4x3<T> {
+    let (x0, x1, x2, x3) = (x[0], x[1], x[2], x[3]);
+    Matrix4x3::new(-x1, -x2, -x3, x0, x3, -x2, -x3, x0, x1, x2, -x1, x0)
+}
+
+/// eq:Q — `Q(x) = [x  J(x)]` (4×4), the matrix of left multiplication: `Q(x) y = x ⊗ y`.
+#[must_use]
+pub fn qmat<T: RealField + Copy>(x: &Vector4<T>) -> Matrix4<T> {
+    let (x0, x1, x2, x3) = (x[0], x[1], x[2], x[3]);
+    Matrix4::new(
+        x0, -x1, -x2, -x3, //
+        x1, x0, -x3, x2, //
+        x2, x3, x0, -x1, //
+        x3, -x2, x1, x0,
+    )
+}
+
+/// eq:Q — `W(x) = [x  L(x)]` (4×4), the matrix of right multiplication: `W(x) y = y ⊗ x`.
+#[must_use]
+pub fn wmat<T: RealField + Copy>(x: &Vector4<T>) -> Matrix4<T> {
+    let (x0, x1, x2, x3) = (x[0], x[1], x[2], x[3]);
+    Matrix4::new(
+        x0, -x1, -x2, -x3, //
+        x1, x0, x3, -x2, //
+        x2, -x3, x0, x1, //
+        x3, x2, -x1, x0,
+    )
+}
+
+/// The Hamilton product `a ⊗ b = Q(a) b` (eq:Q, Lemma PtyQ property 7: `= W(b) a`).
+#[must_use]
+pub fn qmul<T: RealField + Copy>(a: &Vector4<T>, b: &Vector4<T>) -> Vector4<T> {
+    let (a0, a1, a2, a3) = (a[0], a[1], a[2], a[3]);
+    let (b0, b1, b2, b3) = (b[0], b[1], b[2], b[3]);
+    Vector4::new(
+        a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3,
+        a0 * b1 + a1 * b0 + a2 * b3 - a3 * b2,
+        a0 * b2 - a1 * b3 + a2 * b0 + a3 * b1,
+        a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0,
+    )
+}
+
+/// The conjugate `x* = [x0, -x⃗]`: the inverse `q⁻¹` of a unit quaternion (lem3).
+#[must_use]
+pub fn conj<T: RealField + Copy>(x: &Vector4<T>) -> Vector4<T> {
+    Vector4::new(x[0], -x[1], -x[2], -x[3])
+}
+
+/// The rotation matrix of a unit quaternion by Rodrigues' formula (§2):
+/// `R(q) = I3 + 2 q0 q⃗^ + 2 (q⃗^)²`, mapping body to inertial coordinates.
+#[must_use]
+pub fn rotation<T: RealField + Copy>(q: &Vector4<T>) -> Matrix3<T> {
+    let two: T = convert(2.0);
+    let v = hat(&vec_part(q));
+    Matrix3::identity() + v * (two * q[0]) + v * v * two
+}
+
+/// The unit quaternion of a finite, nonzero `x`, computed without overflow or underflow
+/// (the entries are scaled by the largest magnitude first). `None` for a zero or
+/// non-finite `x`.
+#[must_use]
+pub fn normalize<T: RealField + Copy>(x: &Vector4<T>) -> Option<Vector4<T>> {
+    let mut big = T::zero();
+    for v in x.iter() {
+        if !v.is_finite() {
+            return None;
+        }
+        big = big.max(v.abs());
+    }
+    if big <= T::zero() {
+        return None;
+    }
+    let y = x / big;
+    let n = y.norm();
+    Some(y / n)
+}
+
+/// The exponential map from a body rotation vector `θ` (rad) to S³:
+/// `exp(θ) = [cos(‖θ‖/2), sin(‖θ‖/2) θ/‖θ‖]`, the unit quaternion of a rotation by the
+/// angle `‖θ‖` about `θ/‖θ‖`, so that `R(exp θ) = exp(θ^)`.
+///
+/// Convention: this is the map `θ ↦ exp([0, θ/2])` of the quaternion algebra. nalgebra's
+/// `UnitQuaternion::exp`/`ln` use the half-angle vector instead, which is why it is not used.
+#[must_use]
+pub fn exp<T: RealField + Copy>(theta: &Vector3<T>) -> Vector4<T> {
+    let half: T = convert(0.5);
+    let angle = theta.norm();
+    let h = angle * half;
+    // sin(h)/angle, by its Taylor series where the quotient loses accuracy.
+    let k = if angle < convert(1e-4) {
+        let a2 = angle * angle;
+        half * (T::one() - a2 / convert(24.0))
+    } else {
+        h.sin() / angle
+    };
+    Vector4::new(h.cos(), theta[0] * k, theta[1] * k, theta[2] * k)
+}
+
+/// The logarithm, inverse of [`exp`]: `log(q) = 2 atan2(‖q⃗‖, q0) q⃗/‖q⃗‖`.
+///
+/// `exp(log q) = q` for every unit `q`, and `log(exp θ) = θ` for `‖θ‖ < 2π`; in particular
+/// on the hemisphere `q0 ≥ 0` it returns the rotation vector of angle `≤ π`. For `q0 < 0`
+/// the angle is in `(π, 2π]`: the long way round, which is what the paper's controller
+/// travels when it unwinds. Use `log(±q)` with the sign of `q0` for the short way.
+/// At `q = -1̄` the axis is undefined and `[2π, 0, 0]` is returned.
+#[must_use]
+pub fn log<T: RealField + Copy>(q: &Vector4<T>) -> Vector3<T> {
+    let two: T = convert(2.0);
+    let v = vec_part(q);
+    let n = v.norm();
+    let q0 = q[0];
+    if n < convert(1e-8) {
+        if q0 > T::zero() {
+            // 2 atan2(n, q0)/n = (2/q0)(1 - n²/(3 q0²) + …)
+            let k = two / q0 * (T::one() - n * n / (convert::<f64, T>(3.0) * q0 * q0));
+            return v * k;
+        }
+        if n == T::zero() {
+            return Vector3::new(two * T::pi(), T::zero(), T::zero());
+        }
+    }
+    v * (two * n.atan2(q0) / n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn q_is_left_and_w_right_multiplication() {
+        let a = Vector4::new(0.3, -0.1, 0.7, 0.2);
+        let b = Vector4::new(-0.5, 0.4, 0.1, 0.9);
+        assert!((qmat(&a) * b - qmul(&a, &b)).norm() < 1e-15);
+        assert!((wmat(&b) * a - qmul(&a, &b)).norm() < 1e-15);
+    }
+
+    #[test]
+    fn exp_small_angle_branch_is_continuous() {
+        let t = Vector3::new(1e-4, -2e-4, 0.5e-4);
+        let t2 = t * (1.0 + 1e-9);
+        let (a, b) = (exp(&t), exp(&t2));
+        assert!((a - b).norm() < 1e-12);
+    }
+}

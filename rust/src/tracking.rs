@@ -1,0 +1,81 @@
+//! The intrinsic tracking error on TS³ and its Lagrangian model (eq:gErr … eq:Tff).
+//!
+//! With the desired motion `(q_d, ω_d)` and `q̇_d = ½ J(q_d) ω_d`:
+//! `q_e = Qᵀ(q_d) q = q_d⁻¹ ⊗ q`, `ω_e = ω − Rᵀ(q_e) ω_d`, `q̇_e = ½ J(q_e) ω_e`, and the error
+//! obeys `D(q_e) q̈_e + C(q_e, q̇_e; w_r) q̇_e = ½ J(q_e) τ_c` (eq:ER-model).
+
+use nalgebra::{Matrix3, RealField, Vector3, Vector4};
+
+use crate::inertia::Inertia;
+use crate::plant::kinematics;
+use crate::s3::{qmat, rotation};
+use crate::ts3::{Tangent, Ts3};
+
+/// The tracking error of a state `(q, ω)` against a desired `(q_d, ω_d)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrackingError<T: RealField + Copy> {
+    /// eq:qErr — `q_e = Qᵀ(q_d) q`.
+    pub q_e: Vector4<T>,
+    /// `ω_e = ω − Rᵀ(q_e) ω_d` (below eq:qErrp).
+    pub omega_e: Vector3<T>,
+    /// eq:qErrp — `q̇_e = ½ J(q_e) ω_e`.
+    pub qdot_e: Vector4<T>,
+    /// `v = Rᵀ(q_e) ω_d`, the desired rate seen in the body frame.
+    pub v: Vector3<T>,
+    /// `Rᵀ(q_e)`.
+    pub rt: Matrix3<T>,
+}
+
+impl<T: RealField + Copy> TrackingError<T> {
+    /// eq:qErr, eq:qErrp — the error of `(q, ω)` against `(q_d, ω_d)`.
+    #[must_use]
+    pub fn new(q: &Vector4<T>, omega: &Vector3<T>, q_d: &Vector4<T>, omega_d: &Vector3<T>) -> Self {
+        let q_e = qmat(q_d).transpose() * q;
+        let rt = rotation(&q_e).transpose();
+        let v = rt * omega_d;
+        let omega_e = omega - v;
+        Self {
+            q_e,
+            omega_e,
+            qdot_e: kinematics(&q_e, &omega_e),
+            v,
+            rt,
+        }
+    }
+
+    /// eq:w — `w_r = M ω_e − (tr(M) I3 − 2M) Rᵀ(q_e) ω_d`, the `h` of the error model's
+    /// `C(q_e, q̇_e)` (eq:Cveps).
+    #[must_use]
+    pub fn w_r(&self, inertia: &Inertia<T>) -> Vector3<T> {
+        let m = inertia.matrix();
+        let two = T::one() + T::one();
+        m * self.omega_e - (Matrix3::identity() * m.trace() - m * two) * self.v
+    }
+
+    /// eq:Tff — `τ_c = (M v)^ v − M Rᵀ(q_e) ω̇_d + τ`, the torque that drives the error model.
+    #[must_use]
+    pub fn tau_c(&self, inertia: &Inertia<T>, tau: &Vector3<T>, omega_d_dot: &Vector3<T>) -> Vector3<T> {
+        let m = inertia.matrix();
+        (m * self.v).cross(&self.v) - m * (self.rt * omega_d_dot) + tau
+    }
+
+    /// eq:Tff solved for the applied torque: `τ = τ_c − (M v)^ v + M Rᵀ(q_e) ω̇_d`.
+    #[must_use]
+    pub fn applied_torque(
+        &self,
+        inertia: &Inertia<T>,
+        tau_c: &Vector3<T>,
+        omega_d_dot: &Vector3<T>,
+    ) -> Vector3<T> {
+        let m = inertia.matrix();
+        tau_c - (m * self.v).cross(&self.v) + m * (self.rt * omega_d_dot)
+    }
+}
+
+/// eq:gErr — the intrinsic error `g_e = g_d⁻¹ · g = (q_e, p_e)` on TS³ of `g = (q, q̇)` and
+/// `g_d = (q_d, q̇_d)`, with the group law eq:GPct of parameter `λ`. Its first component is
+/// `q_e`; `p_e` differs from `q̇_e` by the λ-terms of eq:gErr.
+#[must_use]
+pub fn group_error<T: RealField + Copy>(ts3: &Ts3<T>, g: &Tangent<T>, g_d: &Tangent<T>) -> Tangent<T> {
+    ts3.mul(&ts3.inv(g_d), g)
+}
