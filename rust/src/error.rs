@@ -21,6 +21,8 @@ pub enum ParamError {
     M0OutOfRange,
     /// A scalar that must be positive (λ, dt, δ, …) is not.
     NotPositive,
+    /// A scalar that must lie in the open interval (0, 1) (the hysteresis width δ) does not.
+    NotInUnitInterval,
     /// A scalar that must be non-negative (noise amplitude, torque limit, …) is negative.
     Negative,
 }
@@ -34,6 +36,7 @@ impl fmt::Display for ParamError {
             Self::NotPositiveDefinite => "must be positive definite",
             Self::M0OutOfRange => "must lie in [lambda_min(M), lambda_max(M)] (lem2)",
             Self::NotPositive => "must be positive",
+            Self::NotInUnitInterval => "must lie in (0, 1)",
             Self::Negative => "must be non-negative",
         })
     }

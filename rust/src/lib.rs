@@ -13,6 +13,12 @@
 //! | [`plant`] | the rigid body: Euler form (eq:KinQ, eq:DynB) and Lagrangian form |
 //! | [`tracking`] | the intrinsic tracking error (eq:gErr … eq:Tff) |
 //! | [`rk4`] | the fixed-step RK4 integrator over a small `System` trait |
+//! | [`controller`] | the controller interface |
+//! | [`gsmc`] | the geometric sliding-mode controller (eq:s1, eq:CtrlS1) |
+//! | [`euclidean_smc`] | the Euclidean baseline (eq:s0), a reconstruction |
+//! | [`reference`] | desired trajectories `q_d(t)`, `ω_d(t)` |
+//! | [`noise`] | the paper's measurement noise, seeded |
+//! | [`closed_loop`] | the sampled-data closed loop |
 //!
 //! Conventions: Hamilton quaternions, scalar first; ω in the body frame; `R(q)` maps body to
 //! inertial coordinates. The core is `no_std` without the default `std` feature, never
@@ -21,10 +27,16 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod closed_loop;
+pub mod controller;
 pub mod error;
+pub mod euclidean_smc;
+pub mod gsmc;
 pub mod inertia;
 pub mod lagrange;
+pub mod noise;
 pub mod plant;
+pub mod reference;
 pub mod rk4;
 pub mod s3;
 pub mod tracking;
@@ -33,10 +45,16 @@ pub mod ts3;
 #[cfg(feature = "python")]
 mod python;
 
+pub use closed_loop::{Options, Recorder, Sample, SimulationError};
+pub use controller::{Command, Controller, Desired};
 pub use error::ParamError;
+pub use euclidean_smc::EuclideanSmc;
+pub use gsmc::{Gsmc, SignMode};
 pub use inertia::Inertia;
 pub use lagrange::Lagrangian;
-pub use plant::RigidBody;
+pub use noise::{Noise, NoiseLevel};
+pub use plant::{LagrangeBody, Plant, RigidBody};
+pub use reference::{Profile, Reference};
 pub use rk4::{Rk4, System};
 pub use tracking::TrackingError;
 pub use ts3::{Tangent, Ts3};

@@ -135,3 +135,68 @@ impl<T: RealField + Copy> RigidBody<T> {
         (x.fixed_rows::<4>(0).into_owned(), x.fixed_rows::<3>(4).into_owned())
     }
 }
+
+/// A plant the closed loop can advance by one sample with a held torque.
+pub trait Plant<T: RealField + Copy> {
+    /// One step of length `dt` from `(q, ω)` under the held body torque `τ`.
+    fn advance(
+        &self,
+        q: &Vector4<T>,
+        omega: &Vector3<T>,
+        tau: &Vector3<T>,
+        dt: T,
+    ) -> (Vector4<T>, Vector3<T>);
+}
+
+impl<T: RealField + Copy> Plant<T> for RigidBody<T> {
+    fn advance(
+        &self,
+        q: &Vector4<T>,
+        omega: &Vector3<T>,
+        tau: &Vector3<T>,
+        dt: T,
+    ) -> (Vector4<T>, Vector3<T>) {
+        self.step(q, omega, tau, dt)
+    }
+}
+
+/// The same rigid body integrated in its Lagrangian form (eq:EL-model) with state `(q, q̇)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LagrangeBody<T: RealField + Copy> {
+    /// The body's model `D`, `C` (its true inertia and a valid `m0`).
+    pub model: Lagrangian<T>,
+    /// The integrator (renormalizes `q` and projects `q̇` after each step by default).
+    pub rk4: Rk4,
+}
+
+impl<T: RealField + Copy> LagrangeBody<T> {
+    /// The body of `model`, renormalizing after each step.
+    #[must_use]
+    pub fn new(model: Lagrangian<T>) -> Self {
+        Self {
+            model,
+            rk4: Rk4::default(),
+        }
+    }
+}
+
+impl<T: RealField + Copy> Plant<T> for LagrangeBody<T> {
+    /// eq:EL-model — one RK4 step of `D q̈ + C q̇ = ½ J(q) τ` from `q̇ = ½ J(q) ω`, returning
+    /// `ω = 2 Jᵀ(q) q̇` (eq:KinQ).
+    fn advance(
+        &self,
+        q: &Vector4<T>,
+        omega: &Vector3<T>,
+        tau: &Vector3<T>,
+        dt: T,
+    ) -> (Vector4<T>, Vector3<T>) {
+        let plant = LagrangePlant {
+            model: self.model,
+            tau: *tau,
+        };
+        let x = self.rk4.step(&plant, T::zero(), &pack(q, &kinematics(q, omega)), dt);
+        let q1: Vector4<T> = x.fixed_rows::<4>(0).into_owned();
+        let qd1: Vector4<T> = x.fixed_rows::<4>(4).into_owned();
+        (q1, body_rate(&q1, &qd1))
+    }
+}

@@ -1,0 +1,61 @@
+"""The ``geosmc`` command line: ``geosmc demo``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+import numpy as np
+
+from geosmc import RigidBody, lie
+
+#: The inertia of the paper's simulations, eq:M (kg m²).
+PAPER_INERTIA = np.array(
+    [[3.6046, -0.0706, 0.1491], [-0.0706, 8.6868, 0.0449], [0.1491, 0.0449, 9.3484]]
+)
+
+
+def demo(t_final: float = 10.0, dt: float = 1e-3) -> int:
+    """Integrate the torque-free body of eq:M and print what the integrator conserved."""
+    body = RigidBody(PAPER_INERTIA)
+    u = np.array([1.0, 2.0, 3.0]) / np.sqrt(14.0)
+    q = np.concatenate([[0.0], u])
+    omega = np.array([0.3, -0.2, 0.5])
+    tau = np.zeros(3)
+
+    def invariants(q: np.ndarray, w: np.ndarray) -> tuple[float, np.ndarray]:
+        h = PAPER_INERTIA @ w
+        return 0.5 * float(w @ h), lie.rotation(q) @ h
+
+    e0, h0 = invariants(q, omega)
+    steps = round(t_final / dt)
+    for _ in range(steps):
+        q, omega = body.step(q, omega, tau, dt)
+    e1, h1 = invariants(q, omega)
+    de = abs(e1 - e0) / e0
+    dh = float(np.linalg.norm(h1 - h0) / np.linalg.norm(h0))
+    dn = abs(float(np.linalg.norm(q)) - 1.0)
+    print(f"torque-free rigid body, inertia eq:M, {steps} RK4 steps of {dt:g} s ({t_final:g} s)")
+    print(f"  kinetic energy          relative drift {de:.2e}  (want < 1e-10)")
+    print(f"  inertial ang. momentum  relative drift {dh:.2e}  (want < 1e-10)")
+    print(f"  | |q| - 1 |                            {dn:.2e}  (want < 1e-12)")
+    ok = de < 1e-10 and dh < 1e-10 and dn < 1e-12
+    print("all checks held" if ok else "A CHECK FAILED")
+    return 0 if ok else 1
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="geosmc", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    p_demo = sub.add_parser("demo", help="integrate the torque-free body and check invariants")
+    p_demo.add_argument("--t-final", type=float, default=10.0)
+    p_demo.add_argument("--dt", type=float, default=1e-3)
+    args = parser.parse_args(argv)
+    if args.command == "demo":
+        return demo(args.t_final, args.dt)
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,87 @@
+//! The measurement noise of §5: per control sample `n1, n2 ~ U(0, a)`, `ν ~ N(0, I4)`,
+//! `u ~ N(0, I3)`, `q_m = (q + n1 ν)/‖q + n1 ν‖`, `ω_m = ω + n2 u` (the paper: `a = 0.1`).
+//!
+//! The generator is ChaCha8 seeded from `(seed, stream)`, so a run's noise depends only on
+//! its seed and stream (run index), never on threads or chunking. Samples are drawn in `f64`
+//! and converted, so an `f32` loop sees the same noise as an `f64` one.
+
+use nalgebra::{convert, RealField, Vector3, Vector4};
+use rand_chacha::rand_core::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal, StandardUniform};
+
+use crate::error::ParamError;
+use crate::s3::normalize;
+
+/// The amplitudes of the noise: `n1 ~ U(0, quaternion)`, `n2 ~ U(0, rate)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NoiseLevel {
+    /// Upper bound of the uniform amplitude `n1` of the quaternion noise.
+    pub quaternion: f64,
+    /// Upper bound of the uniform amplitude `n2` of the rate noise (rad/s).
+    pub rate: f64,
+}
+
+impl NoiseLevel {
+    /// The paper's noise, `n1, n2 ~ U(0, 0.1)`.
+    pub const PAPER: Self = Self {
+        quaternion: 0.1,
+        rate: 0.1,
+    };
+
+    /// Checks that both amplitudes are finite and non-negative.
+    pub fn new(quaternion: f64, rate: f64) -> Result<Self, ParamError> {
+        for a in [quaternion, rate] {
+            if !a.is_finite() {
+                return Err(ParamError::NotFinite);
+            }
+            if a < 0.0 {
+                return Err(ParamError::Negative);
+            }
+        }
+        Ok(Self { quaternion, rate })
+    }
+}
+
+/// A seeded noise source for one run.
+#[derive(Clone, Debug)]
+pub struct Noise {
+    level: NoiseLevel,
+    rng: ChaCha8Rng,
+}
+
+impl Noise {
+    /// The noise of run `stream` of the seed `seed`.
+    #[must_use]
+    pub fn new(level: NoiseLevel, seed: u64, stream: u64) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(stream);
+        Self { level, rng }
+    }
+
+    fn normal(&mut self) -> f64 {
+        StandardNormal.sample(&mut self.rng)
+    }
+
+    fn uniform(&mut self, upper: f64) -> f64 {
+        let u: f64 = StandardUniform.sample(&mut self.rng);
+        u * upper
+    }
+
+    /// One noisy measurement `(q_m, ω_m)` of the true `(q, ω)`.
+    pub fn measure<T: RealField + Copy>(
+        &mut self,
+        q: &Vector4<T>,
+        omega: &Vector3<T>,
+    ) -> (Vector4<T>, Vector3<T>) {
+        let n1 = self.uniform(self.level.quaternion);
+        let n2 = self.uniform(self.level.rate);
+        let nu = Vector4::new(self.normal(), self.normal(), self.normal(), self.normal());
+        let u = Vector3::new(self.normal(), self.normal(), self.normal());
+        let qn = q + nu.map(|v| convert::<f64, T>(v * n1));
+        // q + n1 ν is zero with probability 0; keep q then rather than divide by zero.
+        let q_m = normalize(&qn).unwrap_or(*q);
+        let w_m = omega + u.map(|v| convert::<f64, T>(v * n2));
+        (q_m, w_m)
+    }
+}

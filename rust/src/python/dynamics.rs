@@ -1,0 +1,241 @@
+//! Bindings of the Lagrangian model, the plant and the tracking error
+//! (`geosmc.dynamics`, `geosmc.RigidBody`): conversion and validation only.
+
+use nalgebra::Vector3;
+use numpy::{PyArray1, PyArray2};
+use pyo3::prelude::*;
+
+use super::convert::{inertia, lagrangian, out_mat, out_vec, positive, quat, vec3, vec4};
+use crate::lagrange::{body_rate, tau_bar};
+use crate::plant::{euler_dynamics, kinematics};
+use crate::tracking::TrackingError as CoreError;
+use crate::ts3::{Tangent, Ts3};
+use crate::{lagrange, plant, tracking};
+
+type Arr1<'py> = Bound<'py, PyArray1<f64>>;
+type Arr2<'py> = Bound<'py, PyArray2<f64>>;
+
+/// eq:Dq: D(q) = J(q) M Jᵀ(q) + m0 q qᵀ (4×4). q is normalized; inertia must be symmetric
+/// positive definite and m0 in [λmin(M), λmax(M)] (lem2).
+#[pyfunction]
+fn inertia_matrix<'py>(q: &Bound<'py, PyAny>, inertia: &Bound<'py, PyAny>, m0: f64) -> PyResult<Arr2<'py>> {
+    let q = quat(q, "q")?;
+    let model = lagrangian(self::inertia(inertia, "inertia")?, m0)?;
+    Ok(out_mat(inertia.py(), &model.d(&q)))
+}
+
+/// eq:Cqqp: C(q, q̇; h) = −J(q) h^ Jᵀ(q) − D(q) Q(q̇) Qᵀ(q) (4×4). h defaults to M ω with
+/// ω = 2 Jᵀ(q) q̇ (the plant); pass h = w_r for the error model (eq:Cveps). q is normalized.
+#[pyfunction]
+#[pyo3(signature = (q, qdot, inertia, m0, h=None))]
+fn coriolis_matrix<'py>(
+    q: &Bound<'py, PyAny>,
+    qdot: &Bound<'py, PyAny>,
+    inertia: &Bound<'py, PyAny>,
+    m0: f64,
+    h: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Arr2<'py>> {
+    let q = quat(q, "q")?;
+    let qd = vec4(qdot, "qdot")?;
+    let model = lagrangian(self::inertia(inertia, "inertia")?, m0)?;
+    let h = match h {
+        Some(h) => vec3(h, "h")?,
+        None => model.inertia.matrix() * body_rate(&q, &qd),
+    };
+    Ok(out_mat(inertia.py(), &model.c(&q, &qd, &h)))
+}
+
+/// eq:KinQ, eq:DynB: the right-hand side (q̇, ω̇) of Euler's equations,
+/// q̇ = ½ J(q) ω, M ω̇ = (M ω)^ ω + τ. q is normalized.
+#[pyfunction]
+fn euler_rhs<'py>(
+    q: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+    tau: &Bound<'py, PyAny>,
+    inertia: &Bound<'py, PyAny>,
+) -> PyResult<(Arr1<'py>, Arr1<'py>)> {
+    let py = q.py();
+    let q = quat(q, "q")?;
+    let w = vec3(omega, "omega")?;
+    let tau = vec3(tau, "tau")?;
+    let m = self::inertia(inertia, "inertia")?;
+    Ok((out_vec(py, &kinematics(&q, &w)), out_vec(py, &euler_dynamics(&m, &w, &tau))))
+}
+
+/// eq:EL-model solved for q̈ = D(q)⁻¹ (τ̄ − C(q, q̇) q̇), τ̄ = ½ J(q) τ (eq:bTau), with the
+/// plant's h = M ω. q is normalized; q̇ is used as given.
+#[pyfunction]
+fn lagrange_qddot<'py>(
+    q: &Bound<'py, PyAny>,
+    qdot: &Bound<'py, PyAny>,
+    tau: &Bound<'py, PyAny>,
+    inertia: &Bound<'py, PyAny>,
+    m0: f64,
+) -> PyResult<Arr1<'py>> {
+    let q = quat(q, "q")?;
+    let qd = vec4(qdot, "qdot")?;
+    let tau = vec3(tau, "tau")?;
+    let model = lagrangian(self::inertia(inertia, "inertia")?, m0)?;
+    let h = model.inertia.matrix() * body_rate(&q, &qd);
+    Ok(out_vec(inertia.py(), &model.qddot(&q, &qd, &h, &tau_bar(&q, &tau))))
+}
+
+/// eq:bTau: τ̄ = ½ J(q) τ. q is normalized.
+#[pyfunction]
+fn generalized_torque<'py>(q: &Bound<'py, PyAny>, tau: &Bound<'py, PyAny>) -> PyResult<Arr1<'py>> {
+    let u = quat(q, "q")?;
+    Ok(out_vec(q.py(), &tau_bar(&u, &vec3(tau, "tau")?)))
+}
+
+/// eq:bTau inverted: τ = 2 Jᵀ(q) τ̄. q is normalized.
+#[pyfunction]
+fn body_torque<'py>(q: &Bound<'py, PyAny>, tau_bar: &Bound<'py, PyAny>) -> PyResult<Arr1<'py>> {
+    let u = quat(q, "q")?;
+    Ok(out_vec(q.py(), &lagrange::tau_from_bar(&u, &vec4(tau_bar, "tau_bar")?)))
+}
+
+/// The intrinsic tracking error of eq:gErr … eq:Tff at one instant.
+#[pyclass(frozen, module = "geosmc._core")]
+pub struct TrackingError {
+    err: CoreError<f64>,
+    p_e: nalgebra::Vector4<f64>,
+    w_r: Vector3<f64>,
+    tau_c: Vector3<f64>,
+}
+
+#[pymethods]
+impl TrackingError {
+    /// eq:qErr: q_e = Qᵀ(q_d) q = q_d⁻¹ ⊗ q.
+    #[getter]
+    fn q_e<'py>(&self, py: Python<'py>) -> Arr1<'py> {
+        out_vec(py, &self.err.q_e)
+    }
+    /// ω_e = ω − Rᵀ(q_e) ω_d.
+    #[getter]
+    fn omega_e<'py>(&self, py: Python<'py>) -> Arr1<'py> {
+        out_vec(py, &self.err.omega_e)
+    }
+    /// eq:qErrp: q̇_e = ½ J(q_e) ω_e.
+    #[getter]
+    fn qdot_e<'py>(&self, py: Python<'py>) -> Arr1<'py> {
+        out_vec(py, &self.err.qdot_e)
+    }
+    /// eq:gErr: p_e, the tangent part of g_e = g_d⁻¹ · g on TS³ (parameter lam).
+    #[getter]
+    fn p_e<'py>(&self, py: Python<'py>) -> Arr1<'py> {
+        out_vec(py, &self.p_e)
+    }
+    /// eq:w: w_r = M ω_e − (tr(M) I3 − 2M) Rᵀ(q_e) ω_d.
+    #[getter]
+    fn w_r<'py>(&self, py: Python<'py>) -> Arr1<'py> {
+        out_vec(py, &self.w_r)
+    }
+    /// eq:Tff: τ_c = (M v)^ v − M Rᵀ(q_e) ω̇_d + τ, v = Rᵀ(q_e) ω_d.
+    #[getter]
+    fn tau_c<'py>(&self, py: Python<'py>) -> Arr1<'py> {
+        out_vec(py, &self.tau_c)
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "TrackingError(q_e={:?}, omega_e={:?})",
+            self.err.q_e.as_slice(),
+            self.err.omega_e.as_slice()
+        )
+    }
+}
+
+/// eq:gErr … eq:Tff: the tracking error of (q, omega) against (q_d, omega_d). lam (> 0)
+/// is the TS³ parameter of p_e; tau and omega_d_dot (default 0) enter τ_c. Quaternions
+/// are normalized.
+#[pyfunction]
+#[pyo3(signature = (q, omega, q_d, omega_d, inertia, *, lam=0.1, tau=None, omega_d_dot=None))]
+#[allow(clippy::too_many_arguments)]
+fn tracking_error(
+    q: &Bound<'_, PyAny>,
+    omega: &Bound<'_, PyAny>,
+    q_d: &Bound<'_, PyAny>,
+    omega_d: &Bound<'_, PyAny>,
+    inertia: &Bound<'_, PyAny>,
+    lam: f64,
+    tau: Option<&Bound<'_, PyAny>>,
+    omega_d_dot: Option<&Bound<'_, PyAny>>,
+) -> PyResult<TrackingError> {
+    let q = quat(q, "q")?;
+    let w = vec3(omega, "omega")?;
+    let q_d = quat(q_d, "q_d")?;
+    let w_d = vec3(omega_d, "omega_d")?;
+    let m = self::inertia(inertia, "inertia")?;
+    let group = Ts3::new(positive(lam, "lam")?);
+    let tau = tau.map(|t| vec3(t, "tau")).transpose()?.unwrap_or_default();
+    let wd_dot = omega_d_dot
+        .map(|t| vec3(t, "omega_d_dot"))
+        .transpose()?
+        .unwrap_or_default();
+    let err = CoreError::new(&q, &w, &q_d, &w_d);
+    let g = Tangent::new(q, kinematics(&q, &w));
+    let g_d = Tangent::new(q_d, kinematics(&q_d, &w_d));
+    Ok(TrackingError {
+        err,
+        p_e: tracking::group_error(&group, &g, &g_d).p,
+        w_r: err.w_r(&m),
+        tau_c: err.tau_c(&m, &tau, &wd_dot),
+    })
+}
+
+/// A rigid body with inertia M (3×3, symmetric positive definite), integrated with RK4.
+#[pyclass(frozen, module = "geosmc._core")]
+pub struct RigidBody {
+    body: plant::RigidBody<f64>,
+}
+
+#[pymethods]
+impl RigidBody {
+    #[new]
+    fn new(inertia: &Bound<'_, PyAny>) -> PyResult<Self> {
+        Ok(Self {
+            body: plant::RigidBody::new(self::inertia(inertia, "inertia")?),
+        })
+    }
+
+    /// The inertia M (3×3).
+    #[getter]
+    fn inertia<'py>(&self, py: Python<'py>) -> Arr2<'py> {
+        out_mat(py, self.body.inertia.matrix())
+    }
+
+    /// eq:KinQ, eq:DynB: one RK4 step of length dt > 0 with the torque tau held over the
+    /// step, then q renormalized. Returns (q, omega). q is normalized on input.
+    fn step<'py>(
+        &self,
+        q: &Bound<'py, PyAny>,
+        omega: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        dt: f64,
+    ) -> PyResult<(Arr1<'py>, Arr1<'py>)> {
+        let py = q.py();
+        let q = quat(q, "q")?;
+        let w = vec3(omega, "omega")?;
+        let tau = vec3(tau, "tau")?;
+        let dt = positive(dt, "dt")?;
+        let (q1, w1) = self.body.step(&q, &w, &tau, dt);
+        Ok((out_vec(py, &q1), out_vec(py, &w1)))
+    }
+
+    fn __repr__(&self) -> String {
+        format!("RigidBody(inertia={:?})", self.body.inertia.matrix().transpose().as_slice())
+    }
+}
+
+/// Registers the functions and classes of `geosmc.dynamics`.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(inertia_matrix, m)?)?;
+    m.add_function(wrap_pyfunction!(coriolis_matrix, m)?)?;
+    m.add_function(wrap_pyfunction!(euler_rhs, m)?)?;
+    m.add_function(wrap_pyfunction!(lagrange_qddot, m)?)?;
+    m.add_function(wrap_pyfunction!(generalized_torque, m)?)?;
+    m.add_function(wrap_pyfunction!(body_torque, m)?)?;
+    m.add_function(wrap_pyfunction!(tracking_error, m)?)?;
+    m.add_class::<TrackingError>()?;
+    m.add_class::<RigidBody>()?;
+    Ok(())
+}

@@ -1,0 +1,157 @@
+//! The 4-DOF Lagrangian model (eq:EL-model, eq:Dq, eq:Cqqp, eq:bTau) and lem2.
+//!
+//! Inputs: q ∈ S³, q̇ ∈ T_qS³ with entries ≤ 2 before projection (|ω| ≲ 8 rad/s), τ ≤ 10,
+//! M either eq:M or random SPD with eigenvalues in [1, 10], m0 ∈ [λmin(M), λmax(M)].
+//!
+//! Tolerances are `c ε · scale`, where `scale` bounds the sum of absolute values of the
+//! terms being compared (so the rounding error of each side is ≲ (terms) ε · scale, Higham
+//! Thm 3.5), and c = 64–256 covers the term counts of the 4×4 products; an error in a formula
+//! gives a discrepancy of order `scale`.
+
+mod common;
+
+use common::{any_inertia_and_m0, max_abs, quat_and_tangent, unit_quat, vec3, vec4, EPS};
+use geosmc::lagrange::{body_rate, tau_bar, tau_from_bar};
+use geosmc::plant::{euler_dynamics, kinematics};
+use geosmc::s3::jmap;
+use geosmc::Lagrangian;
+use nalgebra::{Matrix4, SymmetricEigen, Vector4};
+use proptest::prelude::*;
+
+/// The spectral-norm bound ‖A‖ ≤ ‖A‖_F used to scale tolerances.
+fn fro(a: &Matrix4<f64>) -> f64 {
+    a.norm()
+}
+
+/// Ḋ along q̇, exactly: D is quadratic in q and J is linear, so
+/// `Ḋ = J(q̇) M Jᵀ(q) + J(q) M Jᵀ(q̇) + m0 (q̇ qᵀ + q q̇ᵀ)`.
+fn d_dot(model: &Lagrangian<f64>, q: &Vector4<f64>, qd: &Vector4<f64>) -> Matrix4<f64> {
+    let m = model.inertia.matrix();
+    jmap(qd) * m * jmap(q).transpose()
+        + jmap(q) * m * jmap(qd).transpose()
+        + (qd * q.transpose() + q * qd.transpose()) * model.m0
+}
+
+proptest! {
+    /// lem2 (1) — D(q) is symmetric and `λmin(M) I ≤ D(q) ≤ λmax(M) I`. In fact, for unit q
+    /// the columns of J(q) are orthonormal and orthogonal to q, so the spectrum of D is
+    /// exactly `spec(M) ∪ {m0}`; that is checked too. The symmetric eigensolver is backward
+    /// stable (error ≲ c ε ‖D‖ with ‖D‖ ≤ λmax ≤ 10), hence the `64 ε λmax` slack.
+    #[test]
+    fn lem2_d_symmetric_with_eigenvalue_bounds((m, m0) in any_inertia_and_m0(), q in unit_quat()) {
+        let model = Lagrangian::new(m, m0).expect("m0 in range");
+        let d = model.d(&q);
+        let tol = 64.0 * EPS * m.lambda_max();
+        prop_assert!(max_abs(&(d - d.transpose())) <= tol);
+        let mut eig: Vec<f64> = SymmetricEigen::new(d).eigenvalues.iter().copied().collect();
+        eig.sort_by(f64::total_cmp);
+        prop_assert!(eig[0] >= m.lambda_min() - tol, "{eig:?}, λmin = {}", m.lambda_min());
+        prop_assert!(eig[3] <= m.lambda_max() + tol, "{eig:?}, λmax = {}", m.lambda_max());
+        let mut expect: Vec<f64> = SymmetricEigen::new(*m.matrix()).eigenvalues.iter().copied().collect();
+        expect.push(m0);
+        expect.sort_by(f64::total_cmp);
+        for (a, b) in eig.iter().zip(&expect) {
+            prop_assert!((a - b).abs() <= tol, "{eig:?} vs {expect:?}");
+        }
+    }
+
+    /// Ḋ by the exact formula agrees with the central difference of D(q + t q̇) in t. Since
+    /// D is quadratic in q, the central difference is exact for any t (no truncation error),
+    /// so at t = 1/2 only rounding remains: ≲ 16 ε ‖D(q ± t q̇)‖ / t ≲ 32 ε λmax (1 + |q̇|)².
+    #[test]
+    fn d_dot_formula_matches_central_difference(
+        (m, m0) in any_inertia_and_m0(), (q, qd) in quat_and_tangent(2.0),
+    ) {
+        let model = Lagrangian::new(m, m0).expect("m0 in range");
+        let t = 0.5;
+        let fd = (model.d(&(q + qd * t)) - model.d(&(q - qd * t))) / (2.0 * t);
+        let tol = 256.0 * EPS * m.lambda_max() * (1.0 + qd.norm()).powi(2);
+        prop_assert!(max_abs(&(fd - d_dot(&model, &q, &qd))) <= tol);
+    }
+
+    /// lem2 (2) — `Ḋ − 2C` is skew: `xᵀ(Ḋ − 2C)x = 0` for every x, and
+    /// `(Ḋ − 2C) + (Ḋ − 2C)ᵀ = 0`, with the plant's `h = M ω`.
+    #[test]
+    fn lem2_d_dot_minus_two_c_is_skew(
+        (m, m0) in any_inertia_and_m0(), (q, qd) in quat_and_tangent(2.0), x in vec4(3.0),
+    ) {
+        let model = Lagrangian::new(m, m0).expect("m0 in range");
+        let n = d_dot(&model, &q, &qd) - model.c_plant(&q, &qd) * 2.0;
+        let scale = fro(&d_dot(&model, &q, &qd)) + 2.0 * fro(&model.c_plant(&q, &qd));
+        let sym = n + n.transpose();
+        prop_assert!(max_abs(&sym) <= 64.0 * EPS * scale, "sym part {sym:?}");
+        prop_assert!(x.dot(&(n * x)).abs() <= 64.0 * EPS * scale * x.norm_squared());
+    }
+
+    /// The same for any `h` (the error model uses `h = w_r`): `−J h^ Jᵀ` is skew for every h.
+    #[test]
+    fn lem2_skew_for_any_h(
+        (m, m0) in any_inertia_and_m0(), (q, qd) in quat_and_tangent(2.0), h in vec3(20.0),
+    ) {
+        let model = Lagrangian::new(m, m0).expect("m0 in range");
+        let c = model.c(&q, &qd, &h);
+        let n = d_dot(&model, &q, &qd) - c * 2.0;
+        let scale = fro(&d_dot(&model, &q, &qd)) + 2.0 * fro(&c);
+        prop_assert!(max_abs(&(n + n.transpose())) <= 64.0 * EPS * scale);
+    }
+
+    /// The Lagrangian model gives exactly the q̈ of Euler's equations on S³: with
+    /// `q̇ = ½ J(q) ω` and ω̇ from eq:DynB, `q̈ = ½ J(q̇) ω + ½ J(q) ω̇` must equal
+    /// `D⁻¹(τ̄ − C(q, q̇; Mω) q̇)` with `τ̄ = ½ J(q) τ`. The Cholesky solve of D (condition
+    /// number ≤ λmax/λmin ≤ 10) has relative error ≲ c · cond · ε, so the tolerance is
+    /// `256 ε · (‖τ̄‖ + ‖C‖ ‖q̇‖) / λmin` plus the rounding of the Euler side.
+    #[test]
+    fn lagrangian_qddot_equals_euler(
+        (m, m0) in any_inertia_and_m0(), q in unit_quat(), w in vec3(4.0), tau in vec3(10.0),
+    ) {
+        let model = Lagrangian::new(m, m0).expect("m0 in range");
+        let qd = kinematics(&q, &w);
+        let wd = euler_dynamics(&m, &w, &tau);
+        let euler = (jmap(&qd) * w + jmap(&q) * wd) * 0.5;
+        let h = m.matrix() * body_rate(&q, &qd);
+        let lag = model.qddot(&q, &qd, &h, &tau_bar(&q, &tau));
+        let c = model.c_plant(&q, &qd);
+        prop_assert!(max_abs(&(c - model.c(&q, &qd, &h))) == 0.0);
+        let scale = (tau_bar(&q, &tau).norm() + fro(&c) * qd.norm()) / m.lambda_min()
+            + qd.norm() * w.norm()
+            + wd.norm();
+        prop_assert!(
+            max_abs(&(lag - euler)) <= 256.0 * EPS * scale,
+            "lagrange {lag:?} vs euler {euler:?} (diff {:e}, scale {scale:e})",
+            max_abs(&(lag - euler))
+        );
+    }
+
+    /// eq:bTau — `τ = 2 Jᵀ(q) τ̄` inverts `τ̄ = ½ J(q) τ` on S³ (property 3 of J), and
+    /// `ω = 2 Jᵀ(q) q̇` inverts `q̇ = ½ J(q) ω`. The factors ½ and 2 are exact, so the error
+    /// is that of `Jᵀ(q) J(q) = I3` applied to τ: a few ε ‖τ‖.
+    #[test]
+    fn tau_from_bar_inverts_tau_bar(q in unit_quat(), tau in vec3(10.0), w in vec3(5.0)) {
+        prop_assert!(max_abs(&(tau_from_bar(&q, &tau_bar(&q, &tau)) - tau)) <= 16.0 * EPS * tau.norm());
+        prop_assert!(max_abs(&(body_rate(&q, &kinematics(&q, &w)) - w)) <= 16.0 * EPS * w.norm());
+        // τ̄ and q̇ are tangent.
+        prop_assert!(q.dot(&tau_bar(&q, &tau)).abs() <= 16.0 * EPS * tau.norm());
+    }
+
+    /// The plant's generalized force is tangent: `qᵀ(D q̈ + C q̇) = qᵀ τ̄ = 0`, so the
+    /// solution q̈ keeps ‖q‖ = 1 to second order: `qᵀ q̈ = −‖q̇‖²`.
+    #[test]
+    fn qddot_preserves_the_constraint(
+        (m, m0) in any_inertia_and_m0(), q in unit_quat(), w in vec3(4.0), tau in vec3(10.0),
+    ) {
+        let model = Lagrangian::new(m, m0).expect("m0 in range");
+        let qd = kinematics(&q, &w);
+        let qdd = model.qddot(&q, &qd, &(m.matrix() * w), &tau_bar(&q, &tau));
+        let scale = (tau.norm() + m.lambda_max() * w.norm_squared()) / m.lambda_min();
+        prop_assert!((q.dot(&qdd) + qd.norm_squared()).abs() <= 256.0 * EPS * scale);
+    }
+}
+
+#[test]
+fn lagrangian_rejects_m0_out_of_range() {
+    let m = common::paper_inertia();
+    assert!(Lagrangian::new(m, m.lambda_min() * 0.99).is_err());
+    assert!(Lagrangian::new(m, m.lambda_max() * 1.01).is_err());
+    assert!(Lagrangian::new(m, f64::NAN).is_err());
+    assert!(Lagrangian::new(m, 6.0).is_ok());
+}
