@@ -1,4 +1,4 @@
-"""The ``geosmc`` command line: ``geosmc demo``."""
+"""The ``geosmc`` command line: ``geosmc reproduce --out DIR`` and ``geosmc demo``."""
 
 from __future__ import annotations
 
@@ -9,11 +9,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from geosmc import RigidBody, lie
-
-#: The inertia of the paper's simulations, eq:M (kg m²).
-PAPER_INERTIA = np.array(
-    [[3.6046, -0.0706, 0.1491], [-0.0706, 8.6868, 0.0449], [0.1491, 0.0449, 9.3484]]
-)
+from geosmc.simulation import PAPER_INERTIA
 
 
 def demo(t_final: float = 10.0, dt: float = 1e-3) -> int:
@@ -48,10 +44,23 @@ def demo(t_final: float = 10.0, dt: float = 1e-3) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="geosmc", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
+    p_rep = sub.add_parser("reproduce", help="run §5 of the paper: figures and summary")
+    p_rep.add_argument("--out", default="results", help="output folder (default: results)")
+    p_rep.add_argument("--t-final", type=float, default=100.0)
+    p_rep.add_argument("--dt", type=float, default=1e-3)
+    p_rep.add_argument("--seed", type=int, default=0, help="seed of the measurement noise")
+    p_rep.add_argument("--no-plots", action="store_true", help="skip the figures")
     p_demo = sub.add_parser("demo", help="integrate the torque-free body and check invariants")
     p_demo.add_argument("--t-final", type=float, default=10.0)
     p_demo.add_argument("--dt", type=float, default=1e-3)
     args = parser.parse_args(argv)
+    if args.command == "reproduce":
+        from geosmc.reproduce import reproduce
+
+        reproduce(
+            args.out, t_final=args.t_final, dt=args.dt, seed=args.seed, plots=not args.no_plots
+        )
+        return 0
     if args.command == "demo":
         return demo(args.t_final, args.dt)
     return 2

@@ -1,10 +1,39 @@
 # Type stubs of the compiled module geosmc._core (checked with mypy.stubtest in the tests).
 from collections.abc import Sequence
+from typing import Any, final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __version__: str
+__all__ = [
+    "EuclideanSMC",
+    "GSMC",
+    "J",
+    "L",
+    "Q",
+    "RigidBody",
+    "SimulationError",
+    "TrackingError",
+    "W",
+    "__version__",
+    "body_torque",
+    "coriolis_matrix",
+    "euler_rhs",
+    "generalized_torque",
+    "inertia_matrix",
+    "lagrange_qddot",
+    "qexp",
+    "qinv",
+    "qlog",
+    "qmul",
+    "rotation",
+    "simulate",
+    "sliding_variable",
+    "tangent_inv",
+    "tangent_mul",
+    "tracking_error",
+]
 
 _F = NDArray[np.float64]
 _Pair = tuple[_F, _F]
@@ -47,6 +76,7 @@ def tracking_error(
     omega_d_dot: ArrayLike | None = None,
 ) -> TrackingError: ...
 
+@final
 class TrackingError:
     @property
     def q_e(self) -> _F: ...
@@ -61,8 +91,96 @@ class TrackingError:
     @property
     def tau_c(self) -> _F: ...
 
+@final
 class RigidBody:
     def __new__(cls, inertia: ArrayLike) -> RigidBody: ...
     @property
     def inertia(self) -> _F: ...
     def step(self, q: ArrayLike, omega: ArrayLike, tau: ArrayLike, dt: float) -> _Pair: ...
+
+# controllers
+@final
+class GSMC:
+    def __new__(
+        cls,
+        inertia: ArrayLike,
+        *,
+        m0: float = 6.0,
+        lam: float = 0.1,
+        k_r: ArrayLike | None = None,
+        sign_mode: str = "none",
+        hysteresis: float = 0.1,
+    ) -> GSMC: ...
+    def torque(
+        self,
+        q: ArrayLike,
+        omega: ArrayLike,
+        q_d: ArrayLike,
+        omega_d: ArrayLike,
+        omega_d_dot: ArrayLike | None = None,
+    ) -> _F: ...
+    def sliding_variable(
+        self, q: ArrayLike, omega: ArrayLike, q_d: ArrayLike, omega_d: ArrayLike
+    ) -> _F: ...
+    @property
+    def h(self) -> float: ...
+    @property
+    def inertia(self) -> _F: ...
+    def reset(self) -> None: ...
+
+@final
+class EuclideanSMC:
+    def __new__(
+        cls,
+        inertia: ArrayLike,
+        *,
+        m0: float = 6.0,
+        lambda_: ArrayLike | None = None,
+        k_s: ArrayLike | None = None,
+    ) -> EuclideanSMC: ...
+    def torque(
+        self,
+        q: ArrayLike,
+        omega: ArrayLike,
+        q_d: ArrayLike,
+        omega_d: ArrayLike,
+        omega_d_dot: ArrayLike | None = None,
+    ) -> _F: ...
+    def sliding_variable(
+        self, q: ArrayLike, omega: ArrayLike, q_d: ArrayLike, omega_d: ArrayLike
+    ) -> _F: ...
+    @property
+    def inertia(self) -> _F: ...
+    def reset(self) -> None: ...
+
+# closed loop
+class SimulationError(RuntimeError): ...
+
+def simulate(
+    controller: str,
+    *,
+    inertia: ArrayLike,
+    inertia_model: ArrayLike | None = None,
+    inertia_scale: float = 1.0,
+    m0: float = 6.0,
+    lam: float = 0.1,
+    k_r: ArrayLike | None = None,
+    lambda_: ArrayLike | None = None,
+    k_s: ArrayLike | None = None,
+    q0: ArrayLike,
+    omega0: ArrayLike,
+    q_d0: ArrayLike,
+    omega_d: ArrayLike,
+    omega_d_amplitude: ArrayLike | None = None,
+    omega_d_frequency: float = 0.0,
+    noise: tuple[float, float] | None = None,
+    seed: int = 0,
+    sign_mode: str = "none",
+    hysteresis: float = 0.1,
+    tau_max: float | None = None,
+    disturbance: ArrayLike | None = None,
+    t_final: float = 100.0,
+    dt: float = 1e-3,
+    record_every: int = 1,
+    plant: str = "euler",
+) -> dict[str, Any]: ...

@@ -46,20 +46,33 @@ __all__ = [
 ]
 
 
+def _quaternion_array(q: ArrayLike, name: str = "q") -> NDArray[np.float64]:
+    """``q`` as a finite float64 array whose last axis has length 4, or a ValueError."""
+    try:
+        a = np.asarray(q)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name}: must be a real numeric array with last axis 4 ({exc})") from None
+    if a.dtype.kind not in "iuf":
+        raise ValueError(f"{name}: must be a real numeric array, got dtype {a.dtype}")
+    if a.shape[-1:] != (4,):
+        raise ValueError(f"{name}: last axis must have length 4, got shape {a.shape}")
+    a = a.astype(np.float64)
+    if not np.isfinite(a).all():
+        raise ValueError(f"{name}: must be finite (no NaN or infinity)")
+    return a
+
+
 def to_scalar_last(q: ArrayLike) -> NDArray[np.float64]:
     """``[q0, qx, qy, qz]`` → ``[qx, qy, qz, q0]``, the order of SciPy's ``Rotation.from_quat``.
 
-    Works on a single quaternion or on an array whose last axis has length 4.
+    Works on one quaternion or on an array whose last axis has length 4 (a pure reordering:
+    no normalization, so a batch may hold any finite values).
     """
-    a = np.asarray(q, dtype=np.float64)
-    if a.shape[-1:] != (4,):
-        raise ValueError(f"q: last axis must have length 4, got shape {a.shape}")
+    a = _quaternion_array(q)
     return np.concatenate([a[..., 1:], a[..., :1]], axis=-1)
 
 
 def from_scalar_last(q: ArrayLike) -> NDArray[np.float64]:
     """``[qx, qy, qz, q0]`` (SciPy's ``Rotation.as_quat``) → ``[q0, qx, qy, qz]``."""
-    a = np.asarray(q, dtype=np.float64)
-    if a.shape[-1:] != (4,):
-        raise ValueError(f"q: last axis must have length 4, got shape {a.shape}")
+    a = _quaternion_array(q)
     return np.concatenate([a[..., 3:], a[..., :3]], axis=-1)

@@ -1,46 +1,32 @@
 //! The inertia tensor `M = Mᵀ > 0` of the rigid body (eq:DynB), validated once.
 
-use nalgebra::{convert, Matrix3, Matrix4, RealField};
+use nalgebra::{convert, Matrix3, Matrix4, RealField, SymmetricEigen};
 
 use crate::error::ParamError;
 
-/// The eigenvalues of a symmetric 3×3 matrix in ascending order, in closed form
-/// (the trigonometric method of O. K. Smith, 1961): no iteration, so it cannot hang or panic.
-/// The matrix is scaled by its largest entry first so that huge or tiny entries do not
-/// overflow. Non-finite input gives non-finite output.
+/// The eigenvalues of a symmetric 3×3 matrix in ascending order, by nalgebra's symmetric
+/// QR iteration with a bounded number of sweeps (`try_new`: it returns `None` instead of
+/// looping or panicking). The matrix is scaled by its largest entry first so that huge or
+/// tiny entries do not overflow. A closed-form (trigonometric) solution was tried first and
+/// dropped: `acos` is ill-conditioned for nearly equal eigenvalues (5e-8 relative error).
 #[must_use]
-pub fn symmetric_eigenvalues<T: RealField + Copy>(a: &Matrix3<T>) -> [T; 3] {
+pub fn symmetric_eigenvalues<T: RealField + Copy>(a: &Matrix3<T>) -> Option<[T; 3]> {
     let big = a.iter().fold(T::zero(), |m, v| m.max(v.abs()));
-    if big == T::zero() || !big.is_finite() {
-        return [a[(0, 0)] * big, a[(1, 1)] * big, a[(2, 2)] * big];
+    if !big.is_finite() {
+        return None;
     }
-    let b = a / big;
-    let p1 = b[(0, 1)] * b[(0, 1)] + b[(0, 2)] * b[(0, 2)] + b[(1, 2)] * b[(1, 2)];
-    let three: T = convert(3.0);
-    let mut e = if p1 == T::zero() {
-        [b[(0, 0)], b[(1, 1)], b[(2, 2)]]
-    } else {
-        let qm = b.trace() / three;
-        let d0 = b[(0, 0)] - qm;
-        let d1 = b[(1, 1)] - qm;
-        let d2 = b[(2, 2)] - qm;
-        let p2 = d0 * d0 + d1 * d1 + d2 * d2 + p1 * convert(2.0);
-        let p = (p2 / convert(6.0)).sqrt();
-        let c = (b - Matrix3::identity() * qm) / p;
-        let r = (c.determinant() * convert(0.5)).clamp(-T::one(), T::one());
-        let phi = r.acos() / three;
-        let two_p: T = p * convert(2.0);
-        let hi = qm + two_p * phi.cos();
-        let lo = qm + two_p * (phi + T::two_pi() / three).cos();
-        [lo, qm * three - hi - lo, hi]
-    };
+    if big == T::zero() {
+        return Some([T::zero(); 3]);
+    }
+    let eig = SymmetricEigen::try_new(a / big, T::default_epsilon(), 256)?;
+    let mut e = [eig.eigenvalues[0], eig.eigenvalues[1], eig.eigenvalues[2]];
     // Ascending order (three elements: a small sorting network).
     for (i, j) in [(0, 1), (1, 2), (0, 1)] {
         if e[i] > e[j] {
             e.swap(i, j);
         }
     }
-    e.map(|x| x * big)
+    Some(e.map(|x| x * big))
 }
 
 /// The validated inertia tensor `M`, with `M⁻¹`, `λmin(M)` and `λmax(M)` computed once.
@@ -65,7 +51,8 @@ impl<T: RealField + Copy> Inertia<T> {
             return Err(ParamError::NotSymmetric);
         }
         let m = (m + m.transpose()) * convert::<f64, T>(0.5);
-        let [lambda_min, _, lambda_max] = symmetric_eigenvalues(&m);
+        let [lambda_min, _, lambda_max] =
+            symmetric_eigenvalues(&m).ok_or(ParamError::NotPositiveDefinite)?;
         // Positive definite, and well enough conditioned that M⁻¹ exists in this precision.
         if !(lambda_min > lambda_max * T::default_epsilon() * convert(16.0)) {
             return Err(ParamError::NotPositiveDefinite);

@@ -98,6 +98,18 @@ pub fn rotation<T: RealField + Copy>(q: &Vector4<T>) -> Matrix3<T> {
     Matrix3::identity() + v * (two * q[0]) + v * v * two
 }
 
+/// The Euclidean norm of `v`, computed without overflow or underflow: the entries are
+/// scaled by the largest magnitude first (plain `‖v‖` squares them, so entries below ~1e-154
+/// lose digits as subnormals and entries above ~1e154 overflow).
+#[must_use]
+pub fn norm3<T: RealField + Copy>(v: &Vector3<T>) -> T {
+    let big = v.iter().fold(T::zero(), |m, x| m.max(x.abs()));
+    if big == T::zero() || !big.is_finite() {
+        return big;
+    }
+    (v / big).norm() * big
+}
+
 /// The unit quaternion of a finite, nonzero `x`, computed without overflow or underflow
 /// (the entries are scaled by the largest magnitude first). `None` for a zero or
 /// non-finite `x`.
@@ -127,7 +139,7 @@ pub fn normalize<T: RealField + Copy>(x: &Vector4<T>) -> Option<Vector4<T>> {
 #[must_use]
 pub fn exp<T: RealField + Copy>(theta: &Vector3<T>) -> Vector4<T> {
     let half: T = convert(0.5);
-    let angle = theta.norm();
+    let angle = norm3(theta);
     let h = angle * half;
     // sin(h)/angle, by its Taylor series where the quotient loses accuracy.
     let k = if angle < convert(1e-4) {
@@ -150,7 +162,7 @@ pub fn exp<T: RealField + Copy>(theta: &Vector3<T>) -> Vector4<T> {
 pub fn log<T: RealField + Copy>(q: &Vector4<T>) -> Vector3<T> {
     let two: T = convert(2.0);
     let v = vec_part(q);
-    let n = v.norm();
+    let n = norm3(&v);
     let q0 = q[0];
     if n < convert(1e-8) {
         if q0 > T::zero() {

@@ -2,9 +2,11 @@
 //! arguments, validates them into `ValueError`s and releases the GIL for long work; every
 //! number is computed by the core.
 
+mod control;
 mod convert;
 mod dynamics;
 mod lie;
+mod simulate;
 
 use pyo3::prelude::*;
 
@@ -14,5 +16,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     lie::register(m)?;
     dynamics::register(m)?;
+    control::register(m)?;
+    simulate::register(m)?;
     Ok(())
 }
