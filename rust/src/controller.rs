@@ -32,7 +32,12 @@ pub trait Controller<T: RealField + Copy> {
 
     /// The sliding variable at `(q, ω)` with the current internal state, without changing it
     /// (used to evaluate the true state beside the measured one).
-    fn sliding_variable(&self, q: &Vector4<T>, omega: &Vector3<T>, desired: &Desired<T>) -> Vector4<T>;
+    fn sliding_variable(
+        &self,
+        q: &Vector4<T>,
+        omega: &Vector3<T>,
+        desired: &Desired<T>,
+    ) -> Vector4<T>;
 
     /// Returns the controller to its initial internal state.
     fn reset(&mut self) {}

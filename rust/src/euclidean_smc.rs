@@ -41,7 +41,11 @@ fn rates<T: RealField + Copy>(
 
 impl<T: RealField + Copy> EuclideanSmc<T> {
     /// The baseline; `Λ` and `K_s` must be symmetric positive definite (then symmetrized).
-    pub fn new(model: Lagrangian<T>, lambda: Matrix4<T>, k_s: Matrix4<T>) -> Result<Self, ParamError> {
+    pub fn new(
+        model: Lagrangian<T>,
+        lambda: Matrix4<T>,
+        k_s: Matrix4<T>,
+    ) -> Result<Self, ParamError> {
         Ok(Self {
             model,
             lambda: check_gain4(&lambda)?,
@@ -64,8 +68,9 @@ impl<T: RealField + Copy> Controller<T> for EuclideanSmc<T> {
         let qdot_r = qdot_d - self.lambda * (q - d.q_d);
         let qddot_r = qddot_d - self.lambda * (qdot - qdot_d);
         let s0 = qdot - qdot_r;
-        let c = self.model.c_plant(q, &qdot);
-        let tau_bar = self.model.d(q) * qddot_r + c * qdot_r - self.k_s * s0;
+        let h = self.model.inertia.matrix() * omega;
+        let tau_bar =
+            self.model.d_mul(q, &qddot_r) + self.model.c_mul(q, &qdot, &h, &qdot_r) - self.k_s * s0;
         Command {
             tau: tau_from_bar(q, &tau_bar),
             s: s0,

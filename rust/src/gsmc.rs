@@ -128,10 +128,12 @@ impl<T: RealField + Copy> Gsmc<T> {
         let (q_e, qd_e) = (e.q_e, e.qdot_e);
         let s = self.s_of(e);
         let w_r = e.w_r(&self.model.inertia);
-        let d = self.model.d(&q_e);
-        let c = self.model.c(&q_e, &qd_e, &w_r);
+        // D(q_e)(q0,e q̇_e + q̇0,e q_e) + C(q_e, q̇_e; w_r)(q0,e q_e − 1̄), matrix-free.
         let sliding_rate = qd_e * q_e[0] + q_e * qd_e[0];
-        let tau_bar_c = -(d * sliding_rate + c * (q_e * q_e[0] - identity::<T>())) * lam - self.k_r * s;
+        let offset = q_e * q_e[0] - identity::<T>();
+        let model_terms =
+            self.model.d_mul(&q_e, &sliding_rate) + self.model.c_mul(&q_e, &qd_e, &w_r, &offset);
+        let tau_bar_c = -model_terms * lam - self.k_r * s;
         let tau_c = tau_from_bar(&q_e, &tau_bar_c);
         Command {
             tau: e.applied_torque(&self.model.inertia, &tau_c, omega_d_dot),
@@ -149,7 +151,12 @@ impl<T: RealField + Copy> Controller<T> for Gsmc<T> {
     }
 
     /// eq:s1 with the current `h`.
-    fn sliding_variable(&self, q: &Vector4<T>, omega: &Vector3<T>, desired: &Desired<T>) -> Vector4<T> {
+    fn sliding_variable(
+        &self,
+        q: &Vector4<T>,
+        omega: &Vector3<T>,
+        desired: &Desired<T>,
+    ) -> Vector4<T> {
         let e = TrackingError::new(q, omega, &desired.q_d, &desired.omega_d);
         self.s_of(&signed(e, self.h))
     }

@@ -5,7 +5,7 @@ use nalgebra::{convert, Matrix4, RealField, Vector3, Vector4};
 
 use crate::error::ParamError;
 use crate::inertia::Inertia;
-use crate::s3::{hat, jmap, qmat};
+use crate::s3::{conj, hat, jmap, pure, qmat, qmul, vec_part};
 
 /// eq:bTau — `τ̄ = ½ J(q) τ`, the body torque as a generalized force in ℝ⁴.
 #[must_use]
@@ -64,6 +64,31 @@ impl<T: RealField + Copy> Lagrangian<T> {
     pub fn c_plant(&self, q: &Vector4<T>, qdot: &Vector4<T>) -> Matrix4<T> {
         let h = self.inertia.matrix() * body_rate(q, qdot);
         self.c(q, qdot, &h)
+    }
+
+    /// eq:Dq applied to a vector without forming `D`:
+    /// `D(q) x = J(q) M Jᵀ(q) x + m0 q (qᵀ x)`, with `Jᵀ(q) x = vec(q* ⊗ x)` and
+    /// `J(q) y = q ⊗ [0, y]` (eq:J). About 60 flops instead of the 4×4 product's 200.
+    #[must_use]
+    pub fn d_mul(&self, q: &Vector4<T>, x: &Vector4<T>) -> Vector4<T> {
+        let jt_x = vec_part(&qmul(&conj(q), x));
+        qmul(q, &pure(&(self.inertia.matrix() * jt_x))) + q * (q.dot(x) * self.m0)
+    }
+
+    /// eq:Cqqp applied to a vector without forming `C`:
+    /// `C(q, q̇; h) x = −J(q) (h × Jᵀ(q) x) − D(q) (q̇ ⊗ (q* ⊗ x))`, since
+    /// `Q(q̇) Qᵀ(q) x = q̇ ⊗ (q* ⊗ x)` (eq:Q, `Qᵀ(q) = Q(q*)`).
+    #[must_use]
+    pub fn c_mul(
+        &self,
+        q: &Vector4<T>,
+        qdot: &Vector4<T>,
+        h: &Vector3<T>,
+        x: &Vector4<T>,
+    ) -> Vector4<T> {
+        let qc_x = qmul(&conj(q), x);
+        let gyro = qmul(q, &pure(&h.cross(&vec_part(&qc_x))));
+        -gyro - self.d_mul(q, &qmul(qdot, &qc_x))
     }
 
     /// eq:EL-model solved for `q̈ = D(q)⁻¹ (τ̄ − C(q, q̇; h) q̇)`.

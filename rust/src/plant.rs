@@ -60,7 +60,10 @@ impl<T: RealField + Copy> System<T, 7> for EulerPlant<T> {
     fn rhs(&self, _t: T, x: &SVector<T, 7>) -> SVector<T, 7> {
         let q: Vector4<T> = x.fixed_rows::<4>(0).into_owned();
         let w: Vector3<T> = x.fixed_rows::<3>(4).into_owned();
-        pack(&kinematics(&q, &w), &euler_dynamics(&self.inertia, &w, &self.tau))
+        pack(
+            &kinematics(&q, &w),
+            &euler_dynamics(&self.inertia, &w, &self.tau),
+        )
     }
 
     /// Renormalizes `q`; ω is a free vector in ℝ³.
@@ -132,7 +135,10 @@ impl<T: RealField + Copy> RigidBody<T> {
             tau: *tau,
         };
         let x = self.rk4.step(&plant, T::zero(), &pack(q, omega), dt);
-        (x.fixed_rows::<4>(0).into_owned(), x.fixed_rows::<3>(4).into_owned())
+        (
+            x.fixed_rows::<4>(0).into_owned(),
+            x.fixed_rows::<3>(4).into_owned(),
+        )
     }
 }
 
@@ -194,7 +200,9 @@ impl<T: RealField + Copy> Plant<T> for LagrangeBody<T> {
             model: self.model,
             tau: *tau,
         };
-        let x = self.rk4.step(&plant, T::zero(), &pack(q, &kinematics(q, omega)), dt);
+        let x = self
+            .rk4
+            .step(&plant, T::zero(), &pack(q, &kinematics(q, omega)), dt);
         let q1: Vector4<T> = x.fixed_rows::<4>(0).into_owned();
         let qd1: Vector4<T> = x.fixed_rows::<4>(4).into_owned();
         (q1, body_rate(&q1, &qd1))

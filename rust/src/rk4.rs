@@ -44,7 +44,13 @@ impl Default for Rk4 {
 impl Rk4 {
     /// One step of length `dt` from `(t, x)`, then the projection if enabled.
     #[must_use]
-    pub fn step<T, S, const N: usize>(&self, sys: &S, t: T, x: &SVector<T, N>, dt: T) -> SVector<T, N>
+    pub fn step<T, S, const N: usize>(
+        &self,
+        sys: &S,
+        t: T,
+        x: &SVector<T, N>,
+        dt: T,
+    ) -> SVector<T, N>
     where
         T: RealField + Copy,
         S: System<T, N> + ?Sized,

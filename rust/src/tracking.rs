@@ -54,7 +54,12 @@ impl<T: RealField + Copy> TrackingError<T> {
 
     /// eq:Tff — `τ_c = (M v)^ v − M Rᵀ(q_e) ω̇_d + τ`, the torque that drives the error model.
     #[must_use]
-    pub fn tau_c(&self, inertia: &Inertia<T>, tau: &Vector3<T>, omega_d_dot: &Vector3<T>) -> Vector3<T> {
+    pub fn tau_c(
+        &self,
+        inertia: &Inertia<T>,
+        tau: &Vector3<T>,
+        omega_d_dot: &Vector3<T>,
+    ) -> Vector3<T> {
         let m = inertia.matrix();
         (m * self.v).cross(&self.v) - m * (self.rt * omega_d_dot) + tau
     }
@@ -76,6 +81,10 @@ impl<T: RealField + Copy> TrackingError<T> {
 /// `g_d = (q_d, q̇_d)`, with the group law eq:GPct of parameter `λ`. Its first component is
 /// `q_e`; `p_e` differs from `q̇_e` by the λ-terms of eq:gErr.
 #[must_use]
-pub fn group_error<T: RealField + Copy>(ts3: &Ts3<T>, g: &Tangent<T>, g_d: &Tangent<T>) -> Tangent<T> {
+pub fn group_error<T: RealField + Copy>(
+    ts3: &Ts3<T>,
+    g: &Tangent<T>,
+    g_d: &Tangent<T>,
+) -> Tangent<T> {
     ts3.mul(&ts3.inv(g_d), g)
 }

@@ -61,8 +61,8 @@ impl<T: RealField + Copy> Ts3<T> {
         let q1m = qmat(&g1.q);
         let w2 = wmat(&g2.q);
         let q12 = q1m * g2.q;
-        let p12 = q1m * g2.p + w2 * g1.p + q1m * lift(l, &g2.q) + w2 * lift(l, &g1.q)
-            - lift(l, &q12);
+        let p12 =
+            q1m * g2.p + w2 * g1.p + q1m * lift(l, &g2.q) + w2 * lift(l, &g1.q) - lift(l, &q12);
         Tangent::new(q12, p12)
     }
 

@@ -28,7 +28,10 @@ pub fn sign_mode(name: &str, hysteresis: f64) -> PyResult<SignMode<f64>> {
         "memoryless" => Ok(SignMode::Memoryless),
         "hysteresis" => {
             if !(hysteresis > 0.0 && hysteresis < 1.0) {
-                return Err(bad("hysteresis", format!("must lie in (0, 1), got {hysteresis}")));
+                return Err(bad(
+                    "hysteresis",
+                    format!("must lie in (0, 1), got {hysteresis}"),
+                ));
             }
             Ok(SignMode::Hysteresis { delta: hysteresis })
         }
@@ -52,7 +55,10 @@ pub fn make_gsmc(
     let k_r = gain_or(k_r, "k_r", 3.0)?;
     let mode = sign_mode(mode, hysteresis)?;
     if !(lam.is_finite() && lam > 0.0) {
-        return Err(bad("lam", format!("must be positive and finite, got {lam}")));
+        return Err(bad(
+            "lam",
+            format!("must be positive and finite, got {lam}"),
+        ));
     }
     CoreGsmc::new(model, lam, k_r, mode).map_err(param("k_r"))
 }
@@ -108,7 +114,14 @@ impl Gsmc {
         hysteresis: f64,
     ) -> PyResult<Self> {
         Ok(Self {
-            inner: make_gsmc(self::inertia(inertia, "inertia")?, m0, lam, k_r, sign_mode, hysteresis)?,
+            inner: make_gsmc(
+                self::inertia(inertia, "inertia")?,
+                m0,
+                lam,
+                k_r,
+                sign_mode,
+                hysteresis,
+            )?,
         })
     }
 

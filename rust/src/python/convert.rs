@@ -33,7 +33,11 @@ fn shape_text(shape: &[usize]) -> String {
         [n] => format!("({n},)"),
         _ => format!(
             "({})",
-            shape.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(", ")
+            shape
+                .iter()
+                .map(|d| d.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
     }
 }
@@ -52,7 +56,13 @@ fn read_into(obj: &Bound<'_, PyAny>, name: &str, shape: &[usize], out: &mut [f64
         Ok(a) => a,
         Err(_) => {
             let any = asarray(py)?.call1((obj,)).map_err(|_| {
-                bad(name, format!("must be a real numeric array of shape {}", shape_text(shape)))
+                bad(
+                    name,
+                    format!(
+                        "must be a real numeric array of shape {}",
+                        shape_text(shape)
+                    ),
+                )
             })?;
             let kind: char = any
                 .getattr("dtype")
@@ -62,7 +72,10 @@ fn read_into(obj: &Bound<'_, PyAny>, name: &str, shape: &[usize], out: &mut [f64
             if !matches!(kind, 'i' | 'u' | 'f') {
                 return Err(bad(
                     name,
-                    format!("must be a real numeric array of shape {}", shape_text(shape)),
+                    format!(
+                        "must be a real numeric array of shape {}",
+                        shape_text(shape)
+                    ),
                 ));
             }
             converted = any
@@ -75,10 +88,16 @@ fn read_into(obj: &Bound<'_, PyAny>, name: &str, shape: &[usize], out: &mut [f64
     if arr.shape() != shape {
         return Err(bad(
             name,
-            format!("must have shape {}, got {}", shape_text(shape), shape_text(arr.shape())),
+            format!(
+                "must have shape {}, got {}",
+                shape_text(shape),
+                shape_text(arr.shape())
+            ),
         ));
     }
-    let ro = arr.try_readonly().map_err(|_| bad(name, "array is being written elsewhere"))?;
+    let ro = arr
+        .try_readonly()
+        .map_err(|_| bad(name, "array is being written elsewhere"))?;
     for (o, v) in out.iter_mut().zip(ro.as_array().iter()) {
         if !v.is_finite() {
             return Err(bad(name, "must be finite (no NaN or infinity)"));

@@ -18,7 +18,11 @@ type Arr2<'py> = Bound<'py, PyArray2<f64>>;
 /// eq:Dq: D(q) = J(q) M Jᵀ(q) + m0 q qᵀ (4×4). q is normalized; inertia must be symmetric
 /// positive definite and m0 in [λmin(M), λmax(M)] (lem2).
 #[pyfunction]
-fn inertia_matrix<'py>(q: &Bound<'py, PyAny>, inertia: &Bound<'py, PyAny>, m0: f64) -> PyResult<Arr2<'py>> {
+fn inertia_matrix<'py>(
+    q: &Bound<'py, PyAny>,
+    inertia: &Bound<'py, PyAny>,
+    m0: f64,
+) -> PyResult<Arr2<'py>> {
     let q = quat(q, "q")?;
     let model = lagrangian(self::inertia(inertia, "inertia")?, m0)?;
     Ok(out_mat(inertia.py(), &model.d(&q)))
@@ -59,7 +63,10 @@ fn euler_rhs<'py>(
     let w = vec3(omega, "omega")?;
     let tau = vec3(tau, "tau")?;
     let m = self::inertia(inertia, "inertia")?;
-    Ok((out_vec(py, &kinematics(&q, &w)), out_vec(py, &euler_dynamics(&m, &w, &tau))))
+    Ok((
+        out_vec(py, &kinematics(&q, &w)),
+        out_vec(py, &euler_dynamics(&m, &w, &tau)),
+    ))
 }
 
 /// eq:EL-model solved for q̈ = D(q)⁻¹ (τ̄ − C(q, q̇) q̇), τ̄ = ½ J(q) τ (eq:bTau), with the
@@ -77,7 +84,10 @@ fn lagrange_qddot<'py>(
     let tau = vec3(tau, "tau")?;
     let model = lagrangian(self::inertia(inertia, "inertia")?, m0)?;
     let h = model.inertia.matrix() * body_rate(&q, &qd);
-    Ok(out_vec(inertia.py(), &model.qddot(&q, &qd, &h, &tau_bar(&q, &tau))))
+    Ok(out_vec(
+        inertia.py(),
+        &model.qddot(&q, &qd, &h, &tau_bar(&q, &tau)),
+    ))
 }
 
 /// eq:bTau: τ̄ = ½ J(q) τ. q is normalized.
@@ -91,7 +101,10 @@ fn generalized_torque<'py>(q: &Bound<'py, PyAny>, tau: &Bound<'py, PyAny>) -> Py
 #[pyfunction]
 fn body_torque<'py>(q: &Bound<'py, PyAny>, tau_bar: &Bound<'py, PyAny>) -> PyResult<Arr1<'py>> {
     let u = quat(q, "q")?;
-    Ok(out_vec(q.py(), &lagrange::tau_from_bar(&u, &vec4(tau_bar, "tau_bar")?)))
+    Ok(out_vec(
+        q.py(),
+        &lagrange::tau_from_bar(&u, &vec4(tau_bar, "tau_bar")?),
+    ))
 }
 
 /// The intrinsic tracking error of eq:gErr … eq:Tff at one instant.
@@ -222,7 +235,10 @@ impl RigidBody {
     }
 
     fn __repr__(&self) -> String {
-        format!("RigidBody(inertia={:?})", self.body.inertia.matrix().transpose().as_slice())
+        format!(
+            "RigidBody(inertia={:?})",
+            self.body.inertia.matrix().transpose().as_slice()
+        )
     }
 }
 

@@ -82,7 +82,11 @@ fn pair<'py>(py: Python<'py>, g: &Tangent<f64>) -> Pair<'py> {
 /// eq:GPct: the product g1·g2 on TS³ with parameter lam > 0. Each g is a pair (q, p)
 /// with p tangent to q (q·p = 0 up to round-off, then projected); q is normalized.
 #[pyfunction]
-fn tangent_mul<'py>(g1: &Bound<'py, PyAny>, g2: &Bound<'py, PyAny>, lam: f64) -> PyResult<Pair<'py>> {
+fn tangent_mul<'py>(
+    g1: &Bound<'py, PyAny>,
+    g2: &Bound<'py, PyAny>,
+    lam: f64,
+) -> PyResult<Pair<'py>> {
     let (q1, p1) = element(g1, "g1")?;
     let (q2, p2) = element(g2, "g2")?;
     let group = Ts3::new(positive(lam, "lam")?);

@@ -86,7 +86,10 @@ impl Recorder<f64> for Columns {
     }
 }
 
-fn col<'py, const N: usize>(py: Python<'py>, v: Vec<[f64; N]>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+fn col<'py, const N: usize>(
+    py: Python<'py>,
+    v: Vec<[f64; N]>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let n = v.len();
     let arr = Array2::from_shape_vec((n, N), v.into_flattened())
         .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
@@ -115,11 +118,17 @@ pub fn steps(t_final: f64, dt: f64, record_every: i64) -> PyResult<(usize, usize
         return Err(bad("t_final", format!("must be >= 0, got {t_final}")));
     }
     if record_every < 1 {
-        return Err(bad("record_every", format!("must be >= 1, got {record_every}")));
+        return Err(bad(
+            "record_every",
+            format!("must be >= 1, got {record_every}"),
+        ));
     }
     let n = (t_final / dt).round();
     if n > 1e15 {
-        return Err(bad("t_final", format!("t_final/dt = {n:.3e} steps is too many")));
+        return Err(bad(
+            "t_final",
+            format!("t_final/dt = {n:.3e} steps is too many"),
+        ));
     }
     let n = n as usize;
     let every = usize::try_from(record_every).unwrap_or(usize::MAX);
@@ -140,7 +149,8 @@ pub fn steps(t_final: f64, dt: f64, record_every: i64) -> PyResult<(usize, usize
 pub fn noise_level(noise: Option<(f64, f64)>) -> PyResult<Option<NoiseLevel>> {
     noise
         .map(|(a, b)| {
-            NoiseLevel::new(a, b).map_err(|e| bad("noise", format!("amplitudes {e}, got ({a}, {b})")))
+            NoiseLevel::new(a, b)
+                .map_err(|e| bad("noise", format!("amplitudes {e}, got ({a}, {b})")))
         })
         .transpose()
 }
@@ -170,7 +180,10 @@ pub fn reference(
     let q_d0 = quat(q_d0, "q_d0")?;
     let offset = vec3(omega_d, "omega_d")?;
     let frequency = finite(frequency, "omega_d_frequency")?;
-    let profile = match amplitude.map(|a| vec3(a, "omega_d_amplitude")).transpose()? {
+    let profile = match amplitude
+        .map(|a| vec3(a, "omega_d_amplitude"))
+        .transpose()?
+    {
         Some(amplitude) if amplitude != Vector3::zeros() => Profile::Sinusoid {
             offset,
             amplitude,
@@ -239,7 +252,12 @@ fn simulate<'py>(
             m,
             m0.clamp(m.lambda_min(), m.lambda_max()),
         )?)),
-        other => return Err(bad("plant", format!("must be 'euler' or 'lagrange', got {other:?}"))),
+        other => {
+            return Err(bad(
+                "plant",
+                format!("must be 'euler' or 'lagrange', got {other:?}"),
+            ))
+        }
     };
     let q0 = quat(q0, "q0")?;
     let omega0 = vec3(omega0, "omega0")?;
@@ -247,7 +265,10 @@ fn simulate<'py>(
     let level = noise_level(noise)?;
     let tau_max = match tau_max {
         Some(t) if !(t.is_finite() && t > 0.0) => {
-            return Err(bad("tau_max", format!("must be positive and finite, got {t}")))
+            return Err(bad(
+                "tau_max",
+                format!("must be positive and finite, got {t}"),
+            ))
         }
         other => other,
     };
@@ -296,7 +317,10 @@ fn simulate<'py>(
     out.set_item("s", col(py, cols.s)?)?;
     out.set_item("s_measured", col(py, cols.s_measured)?)?;
     out.set_item("q_err", PyArray1::from_vec(py, cols.q_err))?;
-    out.set_item("q_err_measured", PyArray1::from_vec(py, cols.q_err_measured))?;
+    out.set_item(
+        "q_err_measured",
+        PyArray1::from_vec(py, cols.q_err_measured),
+    )?;
     out.set_item("energy", PyArray1::from_vec(py, cols.energy))?;
     Ok(out)
 }
