@@ -150,18 +150,30 @@ fn lem6_bound_along_the_sampled_data_loop_up_to_the_hold_floor() {
     let mut excess = Vec::new();
     for dt in [1e-3, 5e-4] {
         let mut c = gsmc(Matrix4::identity() * 3.0, SignMode::None);
-        let rec = sampled(&RigidBody::new(m), &mut c, &table1_q0(), &Vector3::zeros(), options(dt, 100.0));
+        let rec = sampled(
+            &RigidBody::new(m),
+            &mut c,
+            &table1_q0(),
+            &Vector3::zeros(),
+            options(dt, 100.0),
+        );
         let (worst, first) = max_excess(&rec, rate, factor);
         if dt == 1e-3 {
             // Before 40 s the bound holds strictly at every recorded step.
-            assert!(first.is_none_or(|t| t > 40.0), "bound broken at t = {first:?}");
+            assert!(
+                first.is_none_or(|t| t > 40.0),
+                "bound broken at t = {first:?}"
+            );
             // What remains is at most 1e-6 of ‖s(0)‖: a floor of the hold, not a trend.
             assert!(worst < 1e-6 * rec[0].s.norm(), "excess {worst:e}");
         }
         excess.push(worst);
     }
     // Halving dt must at least halve the excess (it is the hold's error, O(dt) or better).
-    assert!(excess[1] < 0.5 * excess[0], "excess {excess:?} does not shrink with dt");
+    assert!(
+        excess[1] < 0.5 * excess[0],
+        "excess {excess:?} does not shrink with dt"
+    );
 }
 
 /// lem5: started on H (s = 0), the loop stays near H and `V = 1 − q0,e` obeys
@@ -173,7 +185,12 @@ fn lem5_sliding_on_h_follows_the_reduced_dynamics() {
     // q_e(0) with q0,e = 0.3 and q̇_e(0) = −λ(q0,e q_e − 1̄), so s(0) = 0; q_d(0) = 1̄.
     let axis = Vector3::new(0.3, -0.5, 0.8).normalize();
     let half = 0.3_f64.acos();
-    let qe0 = Vector4::new(half.cos(), axis[0] * half.sin(), axis[1] * half.sin(), axis[2] * half.sin());
+    let qe0 = Vector4::new(
+        half.cos(),
+        axis[0] * half.sin(),
+        axis[1] * half.sin(),
+        axis[2] * half.sin(),
+    );
     let qdot_e0 = -(qe0 * qe0[0] - identity::<f64>()) * lam;
     let omega_e0 = geosmc::lagrange::body_rate(&qe0, &qdot_e0);
     let w0 = omega_e0 + geosmc::s3::rotation(&qe0).transpose() * OMEGA_D;
@@ -188,7 +205,11 @@ fn lem5_sliding_on_h_follows_the_reduced_dynamics() {
         let v = 1.0 - q_e[0];
         let exact = 2.0 * v0 / (v0 + (2.0 - v0) * (2.0 * lam * x.t).exp());
         // |V − V_exact| is driven by the small s above, integrated at rate ≤ 2λ: ≤ 1e-4.
-        assert!((v - exact).abs() < 1e-4, "t = {}: V = {v}, reduced = {exact}", x.t);
+        assert!(
+            (v - exact).abs() < 1e-4,
+            "t = {}: V = {v}, reduced = {exact}",
+            x.t
+        );
     }
 }
 
@@ -202,16 +223,34 @@ fn thm1_table1_converges_ideal_and_uncertain() {
     for scale in [1.0, 1.3, 0.7] {
         let model = Lagrangian::new(m.scaled(scale).unwrap(), 6.0).unwrap();
         let mut c = Gsmc::new(model, 0.1, Matrix4::identity() * 3.0, SignMode::None).unwrap();
-        let rec = sampled(&RigidBody::new(m), &mut c, &table1_q0(), &Vector3::zeros(), options(1e-3, 100.0));
+        let rec = sampled(
+            &RigidBody::new(m),
+            &mut c,
+            &table1_q0(),
+            &Vector3::zeros(),
+            options(1e-3, 100.0),
+        );
         let last = rec.last().unwrap();
         let at_80 = rec[80_000].q_err;
         if scale == 1.0 {
-            assert!(last.q_err < 1e-3, "ideal: final ‖q_e − 1̄‖ = {:e}", last.q_err);
+            assert!(
+                last.q_err < 1e-3,
+                "ideal: final ‖q_e − 1̄‖ = {:e}",
+                last.q_err
+            );
             // Converging, not merely small: the ideal loop contracts at rate ≈ 2λ·½ = 0.1/s.
-            assert!(last.q_err < 0.5 * at_80, "ideal: {at_80:e} at 80 s, {:e} at 100 s", last.q_err);
+            assert!(
+                last.q_err < 0.5 * at_80,
+                "ideal: {at_80:e} at 80 s, {:e} at 100 s",
+                last.q_err
+            );
         } else {
             // Converged: three orders below the start (√2) and no longer growing.
-            assert!(last.q_err < 1.5e-3, "M̂ = {scale} M: final ‖q_e − 1̄‖ = {:e}", last.q_err);
+            assert!(
+                last.q_err < 1.5e-3,
+                "M̂ = {scale} M: final ‖q_e − 1̄‖ = {:e}",
+                last.q_err
+            );
             assert!(last.q_err < 1.2 * at_80);
         }
     }
@@ -230,16 +269,29 @@ fn remark1_memoryless_sign_is_tangent_and_stabilises_minus_identity() {
     };
     for (mode, target) in [(SignMode::Memoryless, -1.0), (SignMode::None, 1.0)] {
         let mut c = gsmc(Matrix4::identity() * 3.0, mode);
-        let rec = sampled(&RigidBody::new(m), &mut c, &q0, &Vector3::zeros(), options(1e-3, 100.0));
+        let rec = sampled(
+            &RigidBody::new(m),
+            &mut c,
+            &q0,
+            &Vector3::zeros(),
+            options(1e-3, 100.0),
+        );
         for x in rec.iter().step_by(100) {
             let q_e = qmul(&geosmc::s3::conj(&x.q_d), &x.q);
-            let h = if matches!(mode, SignMode::Memoryless) && q_e[0] < 0.0 { -1.0 } else { 1.0 };
+            let h = if matches!(mode, SignMode::Memoryless) && q_e[0] < 0.0 {
+                -1.0
+            } else {
+                1.0
+            };
             // s is a combination of O(1) terms: tangency to round-off.
             assert!((q_e * h).dot(&x.s).abs() < 1e-12);
         }
         let last = rec.last().unwrap();
         let q_e = qmul(&geosmc::s3::conj(&last.q_d), &last.q);
-        assert!((q_e - identity::<f64>() * target).norm() < 1e-3, "{mode:?}: q_e = {q_e:?}");
+        assert!(
+            (q_e - identity::<f64>() * target).norm() < 1e-3,
+            "{mode:?}: q_e = {q_e:?}"
+        );
     }
 }
 
@@ -259,13 +311,31 @@ fn closed_loop_lagrange_plant_equals_euler_plant() {
             )
         } else {
             let model = Lagrangian::new(m, 6.0).unwrap();
-            let e = EuclideanSmc::new(model, Matrix4::identity() * 0.1, Matrix4::identity() * 3.0).unwrap();
+            let e = EuclideanSmc::new(model, Matrix4::identity() * 0.1, Matrix4::identity() * 3.0)
+                .unwrap();
             (Box::new(e), Box::new(e))
         };
-        let ra = sampled(&euler, a.as_mut(), &table1_q0(), &Vector3::zeros(), options(1e-3, 20.0));
-        let rb = sampled(&lagrange, b.as_mut(), &table1_q0(), &Vector3::zeros(), options(1e-3, 20.0));
+        let ra = sampled(
+            &euler,
+            a.as_mut(),
+            &table1_q0(),
+            &Vector3::zeros(),
+            options(1e-3, 20.0),
+        );
+        let rb = sampled(
+            &lagrange,
+            b.as_mut(),
+            &table1_q0(),
+            &Vector3::zeros(),
+            options(1e-3, 20.0),
+        );
         for (x, y) in ra.iter().zip(&rb) {
-            assert!((x.q - y.q).norm() < 1e-9, "t = {}: q differs by {:e}", x.t, (x.q - y.q).norm());
+            assert!(
+                (x.q - y.q).norm() < 1e-9,
+                "t = {}: q differs by {:e}",
+                x.t,
+                (x.q - y.q).norm()
+            );
             assert!((x.omega - y.omega).norm() < 1e-9);
             assert!((x.tau - y.tau).norm() < 1e-9);
         }
@@ -277,7 +347,13 @@ fn noisy_run(seed: u64) -> Vec<Sample<f64>> {
     let mut c = gsmc(Matrix4::identity() * 3.0, SignMode::None);
     let mut opts = options(1e-3, 5.0);
     opts.noise = Some(Noise::new(NoiseLevel::PAPER, seed, 0));
-    sampled(&RigidBody::new(m), &mut c, &table1_q0(), &Vector3::zeros(), opts)
+    sampled(
+        &RigidBody::new(m),
+        &mut c,
+        &table1_q0(),
+        &Vector3::zeros(),
+        opts,
+    )
 }
 
 /// Same seed → identical records; different seed → different noise.

@@ -10,7 +10,7 @@
 
 mod common;
 
-use common::{any_inertia_and_m0, max_abs, quat_and_tangent, unit_quat, vec3, vec4, EPS};
+use common::{any_body, any_inertia_and_m0, max_abs, quat_and_tangent, unit_quat, vec3, vec4, EPS};
 use geosmc::lagrange::{body_rate, tau_bar, tau_from_bar};
 use geosmc::plant::{euler_dynamics, kinematics};
 use geosmc::s3::jmap;
@@ -35,23 +35,27 @@ fn d_dot(model: &Lagrangian<f64>, q: &Vector4<f64>, qd: &Vector4<f64>) -> Matrix
 proptest! {
     /// lem2 (1) — D(q) is symmetric and `λmin(M) I ≤ D(q) ≤ λmax(M) I`. In fact, for unit q
     /// the columns of J(q) are orthonormal and orthogonal to q, so the spectrum of D is
-    /// exactly `spec(M) ∪ {m0}`; that is checked too. The symmetric eigensolver is backward
-    /// stable (error ≲ c ε ‖D‖ with ‖D‖ ≤ λmax ≤ 10), hence the `64 ε λmax` slack.
+    /// exactly `spec(M) ∪ {m0}`; that is checked too. The reference spectrum of M is not the
+    /// core's (see `common::any_body`), so this tests D alone. The floating-point M is within
+    /// 8 ε λmax of its reference spectrum (Weyl), D adds a few ε λmax of rounding and the
+    /// symmetric eigensolver is backward stable (error ≲ c ε ‖D‖, ‖D‖ ≤ λmax ≤ 10), hence the
+    /// `64 ε λmax` slack.
     #[test]
-    fn lem2_d_symmetric_with_eigenvalue_bounds((m, m0) in any_inertia_and_m0(), q in unit_quat()) {
-        let model = Lagrangian::new(m, m0).expect("m0 in range");
+    fn lem2_d_symmetric_with_eigenvalue_bounds(b in any_body(), q in unit_quat()) {
+        let model = Lagrangian::new(b.inertia, b.m0).expect("m0 in range");
+        let [lmin, _, lmax] = b.spectrum;
         let d = model.d(&q);
-        let tol = 64.0 * EPS * m.lambda_max();
+        let tol = 64.0 * EPS * lmax;
         prop_assert!(max_abs(&(d - d.transpose())) <= tol);
         let mut eig: Vec<f64> = SymmetricEigen::new(d).eigenvalues.iter().copied().collect();
         eig.sort_by(f64::total_cmp);
-        prop_assert!(eig[0] >= m.lambda_min() - tol, "{eig:?}, λmin = {}", m.lambda_min());
-        prop_assert!(eig[3] <= m.lambda_max() + tol, "{eig:?}, λmax = {}", m.lambda_max());
-        let mut expect: Vec<f64> = SymmetricEigen::new(*m.matrix()).eigenvalues.iter().copied().collect();
-        expect.push(m0);
+        prop_assert!(eig[0] >= lmin - tol, "{eig:?}, λmin = {lmin}");
+        prop_assert!(eig[3] <= lmax + tol, "{eig:?}, λmax = {lmax}");
+        let mut expect = b.spectrum.to_vec();
+        expect.push(b.m0);
         expect.sort_by(f64::total_cmp);
-        for (a, b) in eig.iter().zip(&expect) {
-            prop_assert!((a - b).abs() <= tol, "{eig:?} vs {expect:?}");
+        for (x, y) in eig.iter().zip(&expect) {
+            prop_assert!((x - y).abs() <= tol, "{eig:?} vs {expect:?}");
         }
     }
 
@@ -154,4 +158,82 @@ fn lagrangian_rejects_m0_out_of_range() {
     assert!(Lagrangian::new(m, m.lambda_max() * 1.01).is_err());
     assert!(Lagrangian::new(m, f64::NAN).is_err());
     assert!(Lagrangian::new(m, 6.0).is_ok());
+}
+
+/// lem2 needs λmin(M) and λmax(M) (the admissible range of m0, and the bounds of D), and
+/// `Inertia` must report them to round-off — also for an axisymmetric or nearly
+/// axisymmetric body (two equal or close principal inertias, the common case in practice)
+/// in a rotated frame.
+///
+/// Tolerance: the test matrices `R diag(a, b, c) Rᵀ` are built in floating point, so they
+/// are the exact matrices perturbed by a symmetric E with ‖E‖ ≲ 8 ε λmax; by Weyl's theorem
+/// their eigenvalues are within ‖E‖ of `a, b, c`. A backward-stable eigensolver adds another
+/// few ε λmax, hence `64 ε λmax`.
+///
+/// This failed against the core of commit 4b675c2, whose closed-form trigonometric
+/// `inertia::symmetric_eigenvalues` computes φ = acos(r)/3 with r = det(C)/2, and r → ±1 as
+/// two eigenvalues merge, where acos has an infinite derivative. An O(ε) rounding error in r
+/// becomes an eigenvalue error ≈ ε p²/gap (p the spread of the spectrum), saturating at
+/// ≈ √ε p for an exactly repeated eigenvalue: ≈ 7·10⁻⁸ absolute (3·10⁷ ε relative to λmax)
+/// for spec (1, 10, 10). nalgebra's `SymmetricEigen::try_new(m, ε, n)` (no std, no
+/// allocation for a `Matrix3`) stays within 10 ε on the same matrices.
+#[test]
+fn lem2_inertia_eigenvalues_accurate_for_near_repeated_spectra() {
+    use geosmc::s3::rotation;
+    use nalgebra::{Matrix3, Vector3};
+    let spectra = [
+        [1.0, 1.0, 10.0],
+        [1.0, 10.0, 10.0],
+        [3.6, 3.6, 9.3],
+        [1.0, 1.0 + 1e-4, 10.0],
+        [1.0, 10.0 - 1e-3, 10.0],
+    ];
+    let mut worst = 0.0f64;
+    let mut worst_case = None;
+    for k in 0..200 {
+        let a = k as f64 * 0.37;
+        let q =
+            Vector4::new(a.cos(), (1.3 * a).sin(), (0.7 * a).cos(), (2.1 * a).sin()).normalize();
+        let r = rotation(&q);
+        for spectrum in spectra {
+            let m = r * Matrix3::from_diagonal(&Vector3::from(spectrum)) * r.transpose();
+            let m = (m + m.transpose()) * 0.5;
+            let inertia = geosmc::Inertia::new(m).expect("SPD");
+            let ev = (inertia.lambda_min(), inertia.lambda_max());
+            let err = (ev.0 - spectrum[0]).abs().max((ev.1 - spectrum[2]).abs()) / spectrum[2];
+            if err > worst {
+                worst = err;
+                worst_case = Some((spectrum, q, ev));
+            }
+        }
+    }
+    assert!(
+        worst <= 64.0 * EPS,
+        "relative eigenvalue error {worst:e} (= {:.0} ε) at (spectrum, q, (λmin, λmax)) = {worst_case:?}",
+        worst / EPS
+    );
+}
+
+/// The user-visible consequence of the defect above: lem2 admits `m0 = λmax(M)`, but for
+/// `M = diag(1, 9.999, 10)` with a 10⁻¹² off-diagonal entry (true eigenvalues 1, 9.999, 10
+/// to within 10⁻²¹) the core reports λmax = 9.999999999997005 (1350 ε low) and
+/// `Lagrangian::new(M, 10)` returns `M0OutOfRange`, beyond `check_m0`'s slack of 1000 ε.
+/// (Failed against the core of commit 4b675c2; see the test above.)
+#[test]
+fn lem2_admits_m0_at_the_ends_of_a_nearly_axisymmetric_spectrum() {
+    use nalgebra::Matrix3;
+    let mut m = Matrix3::from_diagonal(&nalgebra::Vector3::new(1.0, 9.999, 10.0));
+    m[(0, 1)] = 1e-12;
+    m[(1, 0)] = 1e-12;
+    let inertia = geosmc::Inertia::new(m).expect("SPD");
+    assert!(
+        Lagrangian::new(inertia, 1.0).is_ok(),
+        "m0 = λmin(M) = 1 refused; core λmin = {:.17}",
+        inertia.lambda_min()
+    );
+    assert!(
+        Lagrangian::new(inertia, 10.0).is_ok(),
+        "m0 = λmax(M) = 10 refused; core λmax = {:.17}",
+        inertia.lambda_max()
+    );
 }

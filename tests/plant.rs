@@ -31,11 +31,17 @@ fn torque(t: f64) -> Vector3<f64> {
 }
 
 fn split7(x: &SVector<f64, 7>) -> (Vector4<f64>, Vector3<f64>) {
-    (x.fixed_rows::<4>(0).into_owned(), x.fixed_rows::<3>(4).into_owned())
+    (
+        x.fixed_rows::<4>(0).into_owned(),
+        x.fixed_rows::<3>(4).into_owned(),
+    )
 }
 
 fn split8(x: &SVector<f64, 8>) -> (Vector4<f64>, Vector4<f64>) {
-    (x.fixed_rows::<4>(0).into_owned(), x.fixed_rows::<4>(4).into_owned())
+    (
+        x.fixed_rows::<4>(0).into_owned(),
+        x.fixed_rows::<4>(4).into_owned(),
+    )
 }
 
 /// Integrates Euler's equations and the Lagrangian model side by side over 10 s
@@ -126,11 +132,17 @@ fn rk4_observed_order_is_four() {
     let sols: Vec<_> = dts.iter().map(|&dt| torque_free(dt, t_end)).collect();
     let errs: Vec<f64> = sols.iter().map(|x| (x - reference).norm()).collect();
     for e in &errs {
-        assert!(*e > 1e6 * EPS, "error {e:e} too close to round-off to measure an order");
+        assert!(
+            *e > 1e6 * EPS,
+            "error {e:e} too close to round-off to measure an order"
+        );
     }
     for i in 0..2 {
         let p = (errs[i] / errs[i + 1]).log2();
-        assert!((p - 4.0).abs() <= 0.25, "order vs reference {p} (errors {errs:?})");
+        assert!(
+            (p - 4.0).abs() <= 0.25,
+            "order vs reference {p} (errors {errs:?})"
+        );
     }
     let p_rich = ((sols[0] - sols[1]).norm() / (sols[1] - sols[2]).norm()).log2();
     assert!((p_rich - 4.0).abs() <= 0.25, "Richardson order {p_rich}");

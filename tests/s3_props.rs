@@ -246,11 +246,12 @@ proptest! {
 // exp and log.
 // ---------------------------------------------------------------------------------------
 
-/// A rotation vector of norm < 2π − 0.1 whose magnitude spans 10⁻¹²…6, so both the Taylor
-/// branches (‖θ‖ < 10⁻⁴ in exp, ‖q⃗‖ < 10⁻⁸ in log) and the closed forms are exercised.
+/// A rotation vector of norm < 2π − 0.1 whose magnitude spans 10⁻³⁰⁰…6, so both the Taylor
+/// branches (‖θ‖ < 10⁻⁴ in exp, ‖q⃗‖ < 10⁻⁸ in log), the closed forms, and magnitudes whose
+/// squares underflow (< 10⁻¹⁵⁴) are exercised.
 fn rotation_vector() -> impl Strategy<Value = Vector3<f64>> {
     let max = 2.0 * std::f64::consts::PI - 0.1;
-    (vec3(1.0), -12.0..=0.0f64, 0.0..=1.0f64).prop_filter_map(
+    (vec3(1.0), -300.0..=0.0f64, 0.0..=1.0f64).prop_filter_map(
         "direction too short",
         move |(d, log_scale, t)| {
             let n = d.norm();
@@ -269,11 +270,12 @@ fn rotation_vector() -> impl Strategy<Value = Vector3<f64>> {
 }
 
 /// A unit quaternion that is either random, or a small perturbation of ±1̄ (where log has its
-/// Taylor branch and its singular axis).
+/// Taylor branch and its singular axis), down to vector parts of 10⁻³⁰⁰ whose squares
+/// underflow.
 fn any_unit_quat() -> impl Strategy<Value = Vector4<f64>> {
     prop_oneof![
         unit_quat(),
-        (vec3(1.0), -14.0..=-1.0f64, any::<bool>()).prop_map(|(d, e, neg)| {
+        (vec3(1.0), -300.0..=-1.0f64, any::<bool>()).prop_map(|(d, e, neg)| {
             let s = if neg { -1.0 } else { 1.0 };
             let x = Vector4::new(s, 0.0, 0.0, 0.0) + pure(&(d * 10f64.powf(e)));
             x / x.norm()

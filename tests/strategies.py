@@ -175,3 +175,12 @@ def paper_inertia() -> st.SearchStrategy[tuple[np.ndarray, float]]:
 def inertias() -> st.SearchStrategy[tuple[np.ndarray, float]]:
     """Random SPD inertias, and the paper's eq:M, each with a valid m0."""
     return st.one_of(spd_inertias(), paper_inertia())
+
+
+@st.composite
+def spd_gains4(draw, lo: float = 0.1, scale: float = 3.0) -> np.ndarray:
+    """A random symmetric positive-definite 4×4 gain K = lo I4 + A Aᵀ with the entries of A in
+    [-scale, scale], so λmin(K) ≥ lo and K is in general not diagonal (K_r, K_s, Λ)."""
+    a = np.array([[draw(floats(-scale, scale)) for _ in range(4)] for _ in range(4)])
+    k = lo * np.eye(4) + a @ a.T
+    return 0.5 * (k + k.T)

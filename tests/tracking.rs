@@ -71,9 +71,9 @@ proptest! {
     /// magnitudes of every term that enters (D q̈_e, C q̇_e, τ_c's three terms, and
     /// λmax(M) times the terms of ω̇_e, with ω̇'s terms amplified by 1/λmin(M)), and
     /// c = 256 covers the ≤ 16-term inner products of the 4×4 and 4×3 products with
-    /// margin. An error in w_r or τ_c (e.g. a sign of the `tr(M) I − 2M` term, or S(x) read
-    /// as anything but x^) gives a residual of order `scale` (checked by hand), ~10¹³ times
-    /// the tolerance.
+    /// margin (over 2000 random cases the worst residual was 0.43 ε · scale). Flipping the
+    /// sign of the `(tr(M) I − 2M) v` term of w_r, or reading eq:Tff's `S(Mv) v` as
+    /// `v × (Mv)`, gave residuals ≥ 3·10¹¹ ε · scale in every one of those cases.
     #[test]
     fn error_model_holds_for_the_true_error(c in case()) {
         let model = Lagrangian::new(c.m, c.m0).expect("m0 in range");
@@ -202,7 +202,8 @@ impl System<f64, 11> for TrueMotion {
         let q: Vector4<f64> = x.fixed_rows::<4>(0).into_owned();
         let w: Vector3<f64> = x.fixed_rows::<3>(4).into_owned();
         let q_d: Vector4<f64> = x.fixed_rows::<4>(7).into_owned();
-        let head: SVector<f64, 7> = pack(&kinematics(&q, &w), &euler_dynamics(&self.m, &w, &self.tau));
+        let head: SVector<f64, 7> =
+            pack(&kinematics(&q, &w), &euler_dynamics(&self.m, &w, &self.tau));
         pack(&head, &kinematics(&q_d, &self.w_d(t)))
     }
 }
@@ -214,12 +215,13 @@ proptest! {
     /// trajectory: `(q̇_e(h) − q̇_e(−h)) / 2h` with the states at ±h from one RK4 step of
     /// ±h (local error O(h⁵) ≈ 10⁻²⁵, negligible).
     ///
-    /// Tolerance: with h = 10⁻⁵ the truncation error is `h²/6 |d³q̇_e/dt³|` ≈ 1.7·10⁻¹¹ ·
-    /// |q_e⁽⁴⁾|. With |ω|, |ω_d| ≤ √3 rad/s, |ω̇_d| ≤ 0.9 rad/s² and |ω̇| ≤ 10·3 + 3.5 ≈ 34
-    /// rad/s² (cond(M) ≤ 10), each time derivative brings a factor ≲ 10, so
-    /// |q_e⁽⁴⁾| ≲ 10⁴ and the truncation error is ≲ 2·10⁻⁷ in the worst case (typically
-    /// ≈ 10⁻¹⁰). Rounding contributes ≈ ε |q̇_e| / h ≈ 10⁻¹⁰. So 10⁻⁶ (1 + |q̈_e|) bounds
-    /// both with margin, while an error in q̈_e of even 10⁻⁵ relative would be caught.
+    /// Tolerance: the truncation error of the central difference is `h²/6 |d³q̇_e/dt³|`.
+    /// A calibration run over 2000 random cases at h = 10⁻³ gave a worst relative error
+    /// `|FD − q̈_e| / (1 + |q̈_e|)` of 1.8·10⁻⁶, i.e. `|q_e⁽⁴⁾| ≲ 10 (1 + |q̈_e|)` for these
+    /// input ranges; at h = 10⁻⁵ the truncation is therefore ≲ 2·10⁻¹⁰ (relative). Rounding
+    /// adds ≈ (a few ε in the states at ±h) / h ≈ 10⁻¹⁰. The worst observed value at
+    /// h = 10⁻⁵ was 3.4·10⁻¹⁰, so 10⁻⁸ (1 + |q̈_e|) leaves a 30× margin while still
+    /// resolving q̈_e to 8 digits (a wrong term in ω̇_e, e.g. the sign of `ω_e × v`, is O(1)).
     #[test]
     fn qddot_e_matches_finite_difference(c in case()) {
         let sys = TrueMotion { m: c.m, tau: c.tau, w_d0: c.w_d, w_d_dot: c.w_d_dot };
@@ -232,6 +234,6 @@ proptest! {
         prop_assert!(max_abs(&(te.qdot_e - sys.qdot_e(0.0, &x0))) == 0.0);
         let (qdd, _, _) = qddot_e(&c, &te);
         let err = max_abs(&(fd - qdd));
-        prop_assert!(err <= 1e-6 * (1.0 + qdd.norm()), "FD {fd:?} vs analytic {qdd:?} ({err:e})");
+        prop_assert!(err <= 1e-8 * (1.0 + qdd.norm()), "FD {fd:?} vs analytic {qdd:?} ({err:e})");
     }
 }

@@ -54,7 +54,9 @@ impl<T: RealField + Copy> Inertia<T> {
         let [lambda_min, _, lambda_max] =
             symmetric_eigenvalues(&m).ok_or(ParamError::NotPositiveDefinite)?;
         // Positive definite, and well enough conditioned that M⁻¹ exists in this precision.
-        if !(lambda_min > lambda_max * T::default_epsilon() * convert(16.0)) {
+        // Written as a negated `>` so that a NaN eigenvalue is refused too.
+        let floor = lambda_max * T::default_epsilon() * convert(16.0);
+        if lambda_min.partial_cmp(&floor) != Some(core::cmp::Ordering::Greater) {
             return Err(ParamError::NotPositiveDefinite);
         }
         let m_inv = m.try_inverse().ok_or(ParamError::NotPositiveDefinite)?;

@@ -58,13 +58,23 @@ pub fn quat_and_tangent(scale: f64) -> impl Strategy<Value = (Vector4<f64>, Vect
 }
 
 /// A random symmetric positive definite `R diag(a, b, c) Rᵀ` with `a, b, c ∈ [1, 10]` and a
-/// random rotation `R`, symmetrized exactly (so [`Inertia::new`] keeps it as it is).
-pub fn spd_matrix() -> impl Strategy<Value = Matrix3<f64>> {
+/// random rotation `R`, symmetrized exactly (so [`Inertia::new`] keeps it as it is), with its
+/// spectrum `[a, b, c]` sorted ascending. The floating-point matrix differs from the exact
+/// one by a symmetric E with ‖E‖ ≲ 8 ε max(a, b, c), so (Weyl) its eigenvalues are within
+/// that of the returned spectrum.
+pub fn spd_with_spectrum() -> impl Strategy<Value = (Matrix3<f64>, [f64; 3])> {
     (unit_quat(), prop::array::uniform3(1.0..=10.0f64)).prop_map(|(q, e)| {
         let r = rotation(&q);
         let m = r * Matrix3::from_diagonal(&Vector3::from(e)) * r.transpose();
-        (m + m.transpose()) * 0.5
+        let mut e = e;
+        e.sort_by(f64::total_cmp);
+        ((m + m.transpose()) * 0.5, e)
     })
+}
+
+/// A random SPD matrix (see [`spd_with_spectrum`]).
+pub fn spd_matrix() -> impl Strategy<Value = Matrix3<f64>> {
+    spd_with_spectrum().prop_map(|(m, _)| m)
 }
 
 /// A random validated inertia (see [`spd_matrix`]).
@@ -72,25 +82,64 @@ pub fn inertia() -> impl Strategy<Value = Inertia<f64>> {
     spd_matrix().prop_map(|m| Inertia::new(m).expect("spd_matrix is SPD"))
 }
 
-/// A random inertia and a virtual inertia `m0 ∈ [λmin(M), λmax(M)]` (lem2), endpoints
-/// included.
+/// A body for the Lagrangian model: an inertia M, a virtual inertia m0 and a reference
+/// spectrum of M (ascending) computed independently of the core.
+#[derive(Clone, Copy, Debug)]
+pub struct Body {
+    /// The validated inertia M.
+    pub inertia: Inertia<f64>,
+    /// m0 ∈ [λmin(M), λmax(M)] (lem2), endpoints included.
+    pub m0: f64,
+    /// The eigenvalues of M, ascending, not computed by the core.
+    pub spectrum: [f64; 3],
+}
+
+/// `m0 = λmin + t (λmax − λmin)` in the intersection of the reference range and the range
+/// the core reports, so that [`Lagrangian::new`](geosmc::Lagrangian::new) accepts it even
+/// where the core's eigenvalues are less accurate than the reference (see
+/// `lem2_inertia_eigenvalues_accurate_for_near_repeated_spectra` in lagrange_props.rs).
+fn body(inertia: Inertia<f64>, spectrum: [f64; 3], t: f64) -> Body {
+    let lo = spectrum[0].max(inertia.lambda_min());
+    let hi = spectrum[2].min(inertia.lambda_max());
+    let m0 = (lo + t * (hi - lo)).clamp(lo, hi);
+    Body {
+        inertia,
+        m0,
+        spectrum,
+    }
+}
+
+/// The paper's inertia eq:M (reference spectrum by nalgebra's backward-stable symmetric
+/// eigensolver; its eigenvalues are well separated), or a random one, each with an
+/// admissible m0.
+pub fn any_body() -> impl Strategy<Value = Body> {
+    prop_oneof![
+        (0.0..=1.0f64).prop_map(|t| {
+            let mut e: Vec<f64> = nalgebra::SymmetricEigen::new(paper_m())
+                .eigenvalues
+                .iter()
+                .copied()
+                .collect();
+            e.sort_by(f64::total_cmp);
+            body(paper_inertia(), [e[0], e[1], e[2]], t)
+        }),
+        (spd_with_spectrum(), 0.0..=1.0f64).prop_map(|((m, e), t)| {
+            body(Inertia::new(m).expect("spd_with_spectrum is SPD"), e, t)
+        }),
+    ]
+}
+
+/// A random (not the paper's) inertia with an admissible m0, as `(M, m0)`.
 pub fn inertia_and_m0() -> impl Strategy<Value = (Inertia<f64>, f64)> {
-    (inertia(), 0.0..=1.0f64).prop_map(|(m, t)| {
-        let m0 = m.lambda_min() + t * (m.lambda_max() - m.lambda_min());
-        (m, m0.clamp(m.lambda_min(), m.lambda_max()))
+    (spd_with_spectrum(), 0.0..=1.0f64).prop_map(|((m, e), t)| {
+        let b = body(Inertia::new(m).expect("spd_with_spectrum is SPD"), e, t);
+        (b.inertia, b.m0)
     })
 }
 
-/// The paper's inertia eq:M, or a random one, each with an admissible `m0`.
+/// [`any_body`] as `(M, m0)`.
 pub fn any_inertia_and_m0() -> impl Strategy<Value = (Inertia<f64>, f64)> {
-    prop_oneof![
-        (0.0..=1.0f64).prop_map(|t| {
-            let m = paper_inertia();
-            let m0 = m.lambda_min() + t * (m.lambda_max() - m.lambda_min());
-            (m, m0.clamp(m.lambda_min(), m.lambda_max()))
-        }),
-        inertia_and_m0(),
-    ]
+    any_body().prop_map(|b| (b.inertia, b.m0))
 }
 
 /// The max-abs entry of a matrix or vector (a norm that every entry error is bounded by).

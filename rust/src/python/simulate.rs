@@ -114,7 +114,7 @@ impl AnyController {
 /// The step count `N = round(t_final / dt)` and the record size, validated.
 pub fn steps(t_final: f64, dt: f64, record_every: i64) -> PyResult<(usize, usize)> {
     let dt = positive(dt, "dt")?;
-    if !(finite(t_final, "t_final")? >= 0.0) {
+    if finite(t_final, "t_final")? < 0.0 {
         return Err(bad("t_final", format!("must be >= 0, got {t_final}")));
     }
     if record_every < 1 {
