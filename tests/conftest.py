@@ -2,7 +2,7 @@
 
 Profiles (select with ``HYPOTHESIS_PROFILE=...``; ``ci`` is the default):
 
-- ``ci``: 100 examples per property, no deadline (the first call into the compiled module
+- ``ci``: 100 examples per property (derandomized when ``CI=true``), no deadline (the first call into the compiled module
   and numpy's first linear-algebra call are slow, and timing is not what is tested);
 - ``dev``: 20 examples, for a quick local loop;
 - ``thorough``: 2000 examples, for an occasional deep run.
@@ -27,7 +27,15 @@ if _HERE not in sys.path:
 
 from strategies import PAPER_M  # noqa: E402
 
-settings.register_profile("ci", max_examples=100, deadline=None, print_blob=True)
+# Under CI (CI=true) the examples are derandomized, so a run is reproducible; locally each
+# run explores new examples (that is how the edge cases near −1̄ and 1e-300 were found).
+settings.register_profile(
+    "ci",
+    max_examples=100,
+    deadline=None,
+    print_blob=True,
+    derandomize=os.environ.get("CI") == "true",
+)
 settings.register_profile("dev", max_examples=20, deadline=None)
 settings.register_profile("thorough", max_examples=2000, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))

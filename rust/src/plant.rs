@@ -7,12 +7,12 @@ use nalgebra::{convert, RealField, SVector, Vector3, Vector4};
 use crate::inertia::Inertia;
 use crate::lagrange::{body_rate, tau_bar, Lagrangian};
 use crate::rk4::{Rk4, System};
-use crate::s3::{jmap, normalize};
+use crate::s3::{normalize, pure, qmul};
 
-/// eq:KinQ — `q̇ = ½ J(q) ω`.
+/// eq:KinQ — `q̇ = ½ J(q) ω = ½ q ⊗ [0, ω]`.
 #[must_use]
 pub fn kinematics<T: RealField + Copy>(q: &Vector4<T>, omega: &Vector3<T>) -> Vector4<T> {
-    jmap(q) * omega * convert::<f64, T>(0.5)
+    qmul(q, &pure(omega)) * convert::<f64, T>(0.5)
 }
 
 /// eq:DynB — `ω̇ = M⁻¹ ((M ω)^ ω + τ)`.

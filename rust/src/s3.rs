@@ -90,12 +90,27 @@ pub fn conj<T: RealField + Copy>(x: &Vector4<T>) -> Vector4<T> {
 }
 
 /// The rotation matrix of a unit quaternion by Rodrigues' formula (§2):
-/// `R(q) = I3 + 2 q0 q⃗^ + 2 (q⃗^)²`, mapping body to inertial coordinates.
+/// `R(q) = I3 + 2 q0 q⃗^ + 2 (q⃗^)²`, mapping body to inertial coordinates; expanded entrywise
+/// (`(q⃗^)² = q⃗ q⃗ᵀ − ‖q⃗‖² I3`), which is the same formula in 20 multiplications.
 #[must_use]
 pub fn rotation<T: RealField + Copy>(q: &Vector4<T>) -> Matrix3<T> {
     let two: T = convert(2.0);
-    let v = hat(&vec_part(q));
-    Matrix3::identity() + v * (two * q[0]) + v * v * two
+    let (w, x, y, z) = (q[0], q[1], q[2], q[3]);
+    let (xx, yy, zz) = (x * x, y * y, z * z);
+    let (xy, xz, yz) = (x * y, x * z, y * z);
+    let (wx, wy, wz) = (w * x, w * y, w * z);
+    let one = T::one();
+    Matrix3::new(
+        one - two * (yy + zz),
+        two * (xy - wz),
+        two * (xz + wy),
+        two * (xy + wz),
+        one - two * (xx + zz),
+        two * (yz - wx),
+        two * (xz - wy),
+        two * (yz + wx),
+        one - two * (xx + yy),
+    )
 }
 
 /// The Euclidean norm of `v`, computed without overflow or underflow: the entries are
@@ -174,7 +189,8 @@ pub fn log<T: RealField + Copy>(q: &Vector4<T>) -> Vector3<T> {
             return Vector3::new(two * T::pi(), T::zero(), T::zero());
         }
     }
-    v * (two * n.atan2(q0) / n)
+    // The axis first: v/n has entries ≤ 1 even for a subnormal n, where 2π/n would overflow.
+    (v / n) * (two * n.atan2(q0))
 }
 
 #[cfg(test)]

@@ -8,7 +8,7 @@ use nalgebra::{Matrix3, RealField, Vector3, Vector4};
 
 use crate::inertia::Inertia;
 use crate::plant::kinematics;
-use crate::s3::{qmat, rotation};
+use crate::s3::{conj, qmul, rotation};
 use crate::ts3::{Tangent, Ts3};
 
 /// The tracking error of a state `(q, ω)` against a desired `(q_d, ω_d)`.
@@ -30,7 +30,8 @@ impl<T: RealField + Copy> TrackingError<T> {
     /// eq:qErr, eq:qErrp — the error of `(q, ω)` against `(q_d, ω_d)`.
     #[must_use]
     pub fn new(q: &Vector4<T>, omega: &Vector3<T>, q_d: &Vector4<T>, omega_d: &Vector3<T>) -> Self {
-        let q_e = qmat(q_d).transpose() * q;
+        // Qᵀ(q_d) q = Q(q_d*) q = q_d* ⊗ q (eq:Q).
+        let q_e = qmul(&conj(q_d), q);
         let rt = rotation(&q_e).transpose();
         let v = rt * omega_d;
         let omega_e = omega - v;

@@ -3,7 +3,7 @@
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
-use super::convert::{element, out_mat, out_vec, positive, quat, vec3, vec4};
+use super::convert::{bad, element, out_mat, out_vec, positive, quat, vec3, vec4};
 use crate::s3;
 use crate::ts3::{Tangent, Ts3};
 
@@ -63,7 +63,11 @@ fn rotation<'py>(q: &Bound<'py, PyAny>) -> PyResult<Arr2<'py>> {
 /// by the angle ‖theta‖ about theta/‖theta‖, [cos(‖θ‖/2), sin(‖θ‖/2) θ/‖θ‖].
 #[pyfunction]
 fn qexp<'py>(theta: &Bound<'py, PyAny>) -> PyResult<Arr1<'py>> {
-    Ok(out_vec(theta.py(), &s3::exp(&vec3(theta, "theta")?)))
+    let th = vec3(theta, "theta")?;
+    if !s3::norm3(&th).is_finite() {
+        return Err(bad("theta", "must have a finite norm (an angle below ~1.8e308 rad)"));
+    }
+    Ok(out_vec(theta.py(), &s3::exp(&th)))
 }
 
 /// Logarithm, the inverse of qexp: 2 atan2(‖q⃗‖, q0) q⃗/‖q⃗‖. exp(log q) = q for every q;
