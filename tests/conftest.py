@@ -2,8 +2,9 @@
 
 Profiles (select with ``HYPOTHESIS_PROFILE=...``; ``ci`` is the default):
 
-- ``ci``: 100 examples per property (derandomized when ``CI=true``), no deadline (the first call into the compiled module
-  and numpy's first linear-algebra call are slow, and timing is not what is tested);
+- ``ci``: 100 examples per property (derandomized when ``CI=true``), no deadline (the first
+  call into the compiled module and numpy's first linear-algebra call are slow, and timing is
+  not what is tested);
 - ``dev``: 20 examples, for a quick local loop;
 - ``thorough``: 2000 examples, for an occasional deep run.
 

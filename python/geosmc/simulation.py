@@ -155,12 +155,23 @@ def scenario_parameters(scenario: str, overrides: Mapping[str, Any] | None = Non
 
 def _noise_pair(noise: Any) -> tuple[float, float]:
     """``noise`` as ``(n1_max, n2_max)``: a pair, or one number for both."""
-    if np.ndim(noise) == 0:
-        return (float(noise), float(noise))
-    pair = tuple(float(x) for x in np.asarray(noise, dtype=float).ravel())
-    if len(pair) != 2:
-        raise ValueError(f"noise: must be None, a number or a pair (n1_max, n2_max), got {noise!r}")
-    return pair  # type: ignore[return-value]
+    rule = f"noise: must be None, a number or a pair (n1_max, n2_max), got {noise!r}"
+    try:
+        values = np.asarray(noise, dtype=float).ravel()
+    except (TypeError, ValueError):
+        raise ValueError(rule) from None
+    if values.size == 1 and np.ndim(noise) == 0:
+        return (float(values[0]), float(values[0]))
+    if values.size != 2:
+        raise ValueError(rule)
+    return (float(values[0]), float(values[1]))
+
+
+def check_seed(seed: Any) -> int:
+    """``seed`` as an int in ``[0, 2**64)``, or a ValueError naming it."""
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or not 0 <= seed < 2**64:
+        raise ValueError(f"seed: must be an integer in [0, 2**64), got {seed!r}")
+    return int(seed)
 
 
 def simulate(
@@ -198,15 +209,15 @@ def simulate(
     if controller not in CONTROLLERS:
         raise ValueError(f"controller: must be one of {list(CONTROLLERS)}, got {controller!r}")
     params = scenario_parameters(scenario, overrides)
-    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
-        raise ValueError(f"seed: must be a non-negative integer, got {seed!r}")
+    check_seed(seed)
     if isinstance(record_every, bool) or not isinstance(record_every, int | np.integer):
         raise ValueError(f"record_every: must be an integer >= 1, got {record_every!r}")
     out = _core.simulate(
         controller,
         t_final=t_final,
         dt=dt,
-        record_every=int(record_every),
+        # Any value above the step count records only t = 0; 2**62 exceeds every valid count.
+        record_every=int(min(record_every, 2**62)),
         seed=int(seed),
         **params,
     )

@@ -11,7 +11,7 @@ use crate::controller::Controller;
 use crate::noise::Noise;
 use crate::plant::Plant;
 use crate::reference::Reference;
-use crate::s3::identity;
+use crate::s3::{conj, identity, qmul};
 use crate::tracking::TrackingError;
 
 /// What the loop does besides the plant and the controller.
@@ -53,6 +53,12 @@ pub struct Sample<T: RealField + Copy> {
     pub s: Vector4<T>,
     /// The sliding variable the controller computed from the measurement.
     pub s_measured: Vector4<T>,
+    /// The true tracking error `q_e = q_d⁻¹ ⊗ q` (eq:qErr).
+    pub q_e: Vector4<T>,
+    /// The true rate error `ω_e = ω − Rᵀ(q_e) ω_d`.
+    pub omega_e: Vector3<T>,
+    /// The controller's sign `h` after this sample (Remark 1; `+1` without sign switching).
+    pub h: T,
     /// `‖q_e − 1̄‖` of the true state.
     pub q_err: T,
     /// `‖q_e − 1̄‖` of the measured state.
@@ -82,10 +88,9 @@ pub fn recorded_samples(steps: usize, record_every: usize) -> usize {
     steps / record_every.max(1) + 1
 }
 
-/// `‖q_e − 1̄‖` of `(q, q_d)`.
-fn q_err<T: RealField + Copy>(q: &Vector4<T>, q_d: &Vector4<T>) -> T {
-    let e = TrackingError::new(q, &Vector3::zeros(), q_d, &Vector3::zeros());
-    (e.q_e - identity::<T>()).norm()
+/// `‖q_e − 1̄‖` of `(q, q_d)`, `q_e = q_d⁻¹ ⊗ q`.
+fn attitude_error<T: RealField + Copy>(q: &Vector4<T>, q_d: &Vector4<T>) -> T {
+    (qmul(&conj(q_d), q) - identity::<T>()).norm()
 }
 
 fn finite<T: RealField + Copy, const N: usize>(v: &nalgebra::SVector<T, N>) -> bool {
@@ -133,6 +138,8 @@ where
         }
         if k % every == 0 {
             let noisy = options.noise.is_some();
+            let truth = TrackingError::new(&q, &omega, &desired.q_d, &desired.omega_d);
+            let q_err = (truth.q_e - identity::<T>()).norm();
             recorder.record(&Sample {
                 step: k,
                 t,
@@ -147,11 +154,14 @@ where
                     cmd.s
                 },
                 s_measured: cmd.s,
-                q_err: q_err(&q, &desired.q_d),
+                q_e: truth.q_e,
+                omega_e: truth.omega_e,
+                h: controller.sign(),
+                q_err,
                 q_err_measured: if noisy {
-                    q_err(&q_m, &desired.q_d)
+                    attitude_error(&q_m, &desired.q_d)
                 } else {
-                    q_err(&q, &desired.q_d)
+                    q_err
                 },
                 energy: energy_sq.sqrt(),
             });

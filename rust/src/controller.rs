@@ -39,6 +39,12 @@ pub trait Controller<T: RealField + Copy> {
         desired: &Desired<T>,
     ) -> Vector4<T>;
 
+    /// The sign `h ∈ {+1, −1}` the controller currently applies to `q_e` (Remark 1); `+1` for
+    /// controllers without one.
+    fn sign(&self) -> T {
+        T::one()
+    }
+
     /// Returns the controller to its initial internal state.
     fn reset(&mut self) {}
 }

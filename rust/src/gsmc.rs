@@ -161,6 +161,10 @@ impl<T: RealField + Copy> Controller<T> for Gsmc<T> {
         self.s_of(&signed(e, self.h))
     }
 
+    fn sign(&self) -> T {
+        self.h
+    }
+
     fn reset(&mut self) {
         self.h = T::one();
     }

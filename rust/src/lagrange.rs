@@ -91,6 +91,22 @@ impl<T: RealField + Copy> Lagrangian<T> {
         -gyro - self.d_mul(q, &qmul(qdot, &qc_x))
     }
 
+    /// `D(q) a + C(q, q̇; h) b` in one pass (eq:Dq, eq:Cqqp), sharing the one product by `D`:
+    /// `D(q)(a − q̇ ⊗ (q* ⊗ b)) − J(q)(h × Jᵀ(q) b)`.
+    #[must_use]
+    pub fn d_mul_plus_c_mul(
+        &self,
+        q: &Vector4<T>,
+        a: &Vector4<T>,
+        qdot: &Vector4<T>,
+        h: &Vector3<T>,
+        b: &Vector4<T>,
+    ) -> Vector4<T> {
+        let qc_b = qmul(&conj(q), b);
+        let gyro = qmul(q, &pure(&h.cross(&vec_part(&qc_b))));
+        self.d_mul(q, &(a - qmul(qdot, &qc_b))) - gyro
+    }
+
     /// eq:EL-model solved for `q̈ = D(q)⁻¹ (τ̄ − C(q, q̇; h) q̇)`.
     ///
     /// `D(q)` is solved by Cholesky (no allocation for a fixed size); where it is not

@@ -19,6 +19,8 @@
 //! | [`reference`] | desired trajectories `q_d(t)`, `ω_d(t)` |
 //! | [`noise`] | the paper's measurement noise, seeded |
 //! | [`closed_loop`] | the sampled-data closed loop |
+//! | [`monte_carlo`] | per-run parameters and metrics for batch studies |
+//! | `parallel` | the parallel map over runs (feature `parallel`, rayon) |
 //!
 //! Conventions: Hamilton quaternions, scalar first; ω in the body frame; `R(q)` maps body to
 //! inertial coordinates. The core is `no_std` without the default `std` feature, never
@@ -34,7 +36,10 @@ pub mod euclidean_smc;
 pub mod gsmc;
 pub mod inertia;
 pub mod lagrange;
+pub mod monte_carlo;
 pub mod noise;
+#[cfg(feature = "parallel")]
+pub mod parallel;
 pub mod plant;
 pub mod reference;
 pub mod rk4;

@@ -7,12 +7,20 @@ use nalgebra::{convert, RealField, SVector, Vector3, Vector4};
 use crate::inertia::Inertia;
 use crate::lagrange::{body_rate, tau_bar, Lagrangian};
 use crate::rk4::{Rk4, System};
-use crate::s3::{normalize, pure, qmul};
+use crate::s3::normalize;
 
-/// eq:KinQ — `q̇ = ½ J(q) ω = ½ q ⊗ [0, ω]`.
+/// eq:KinQ — `q̇ = ½ J(q) ω = ½ [−q⃗·ω, q0 ω + q⃗ × ω]` (eq:J written out: 12 products).
 #[must_use]
 pub fn kinematics<T: RealField + Copy>(q: &Vector4<T>, omega: &Vector3<T>) -> Vector4<T> {
-    qmul(q, &pure(omega)) * convert::<f64, T>(0.5)
+    let half: T = convert(0.5);
+    let (q0, x, y, z) = (q[0], q[1], q[2], q[3]);
+    let (a, b, c) = (omega[0] * half, omega[1] * half, omega[2] * half);
+    Vector4::new(
+        -(x * a + y * b + z * c),
+        q0 * a + y * c - z * b,
+        q0 * b + z * a - x * c,
+        q0 * c + x * b - y * a,
+    )
 }
 
 /// eq:DynB — `ω̇ = M⁻¹ ((M ω)^ ω + τ)`.

@@ -65,7 +65,10 @@ fn rotation<'py>(q: &Bound<'py, PyAny>) -> PyResult<Arr2<'py>> {
 fn qexp<'py>(theta: &Bound<'py, PyAny>) -> PyResult<Arr1<'py>> {
     let th = vec3(theta, "theta")?;
     if !s3::norm3(&th).is_finite() {
-        return Err(bad("theta", "must have a finite norm (an angle below ~1.8e308 rad)"));
+        return Err(bad(
+            "theta",
+            "must have a finite norm (an angle below ~1.8e308 rad)",
+        ));
     }
     Ok(out_vec(theta.py(), &s3::exp(&th)))
 }

@@ -2,6 +2,7 @@
 //! arguments, validates them into `ValueError`s and releases the GIL for long work; every
 //! number is computed by the core.
 
+mod batch;
 mod control;
 mod convert;
 mod dynamics;
@@ -18,5 +19,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     dynamics::register(m)?;
     control::register(m)?;
     simulate::register(m)?;
+    batch::register(m)?;
     Ok(())
 }

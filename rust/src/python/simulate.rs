@@ -170,28 +170,27 @@ pub fn model_inertia(
     }
 }
 
-/// The reference trajectory from `q_d0`, `omega_d` and an optional sinusoid.
-pub fn reference(
-    q_d0: &Bound<'_, PyAny>,
+/// The desired-rate profile: constant `omega_d`, or a sinusoid about it.
+pub fn profile(
     omega_d: &Bound<'_, PyAny>,
     amplitude: Option<&Bound<'_, PyAny>>,
     frequency: f64,
-) -> PyResult<Reference<f64>> {
-    let q_d0 = quat(q_d0, "q_d0")?;
+) -> PyResult<Profile<f64>> {
     let offset = vec3(omega_d, "omega_d")?;
     let frequency = finite(frequency, "omega_d_frequency")?;
-    let profile = match amplitude
-        .map(|a| vec3(a, "omega_d_amplitude"))
-        .transpose()?
-    {
-        Some(amplitude) if amplitude != Vector3::zeros() => Profile::Sinusoid {
-            offset,
-            amplitude,
-            frequency,
+    Ok(
+        match amplitude
+            .map(|a| vec3(a, "omega_d_amplitude"))
+            .transpose()?
+        {
+            Some(amplitude) if amplitude != Vector3::zeros() => Profile::Sinusoid {
+                offset,
+                amplitude,
+                frequency,
+            },
+            _ => Profile::Constant(offset),
         },
-        _ => Profile::Constant(offset),
-    };
-    Ok(Reference::new(q_d0, profile))
+    )
 }
 
 /// The closed loop of Table 1 and its variations; see `geosmc.simulate` for the meaning of
@@ -261,7 +260,10 @@ fn simulate<'py>(
     };
     let q0 = quat(q0, "q0")?;
     let omega0 = vec3(omega0, "omega0")?;
-    let mut reference = reference(q_d0, omega_d, omega_d_amplitude, omega_d_frequency)?;
+    let mut reference = Reference::new(
+        quat(q_d0, "q_d0")?,
+        profile(omega_d, omega_d_amplitude, omega_d_frequency)?,
+    );
     let level = noise_level(noise)?;
     let tau_max = match tau_max {
         Some(t) if !(t.is_finite() && t > 0.0) => {
