@@ -15,11 +15,8 @@ from __future__ import annotations
 
 from typing import Any
 
-import geosmc
 import numpy as np
 import pytest
-from geosmc import GSMC, EuclideanSMC, lie
-from geosmc import dynamics as dy
 from hypothesis import assume, given
 from strategies import (
     EPS,
@@ -43,6 +40,10 @@ from test_validation import (
     bad_vec,
     expect_error,
 )
+
+import geosmc
+from geosmc import GSMC, EuclideanSMC, lie
+from geosmc import dynamics as dy
 
 # ----------------------------------------------------------------------------- numpy references
 

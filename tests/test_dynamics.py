@@ -9,11 +9,8 @@ number κ = λmax/λmin ≤ 40 of the random inertias where a linear system is s
 
 from __future__ import annotations
 
-import geosmc
 import numpy as np
 import pytest
-from geosmc import dynamics as dy
-from geosmc.lie import Q, qinv, qmul, rotation, tangent_inv, tangent_mul
 from hypothesis import given
 from strategies import (
     EPS,
@@ -28,6 +25,10 @@ from strategies import (
     vectors3,
     vectors4,
 )
+
+import geosmc
+from geosmc import dynamics as dy
+from geosmc.lie import Q, qinv, qmul, rotation, tangent_inv, tangent_mul
 
 
 def eig_range(m: np.ndarray) -> tuple[float, float]:

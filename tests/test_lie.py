@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from geosmc import lie
-from geosmc.lie import J, L, Q, W, qexp, qinv, qlog, qmul, rotation
 from hypothesis import assume, given
 from hypothesis import strategies as st
 from strategies import (
@@ -32,6 +30,9 @@ from strategies import (
     vectors3,
     vectors4,
 )
+
+from geosmc import lie
+from geosmc.lie import J, L, Q, W, qexp, qinv, qlog, qmul, rotation
 
 # Unit quaternions and matrices built from them have entries of size ≤ 1; a chain of up to
 # three 4×4 products gives a round-off of at most ~4³ EPS ≈ 1.4e-14. 64 EPS covers that.

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from geosmc import reproduce as rep
 from geosmc import simulate
 from geosmc.simulation import CONTROLLERS, SCENARIOS, SimulationResult

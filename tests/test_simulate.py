@@ -10,13 +10,14 @@ from __future__ import annotations
 
 from typing import Any
 
-import geosmc
 import numpy as np
 import pytest
-from geosmc import GSMC, TABLE1, EuclideanSMC, RigidBody, SimulationError, lie, simulate
-from geosmc.simulation import CONTROLLERS, SCENARIOS, SimulationResult, scenario_parameters
 from strategies import EPS, IDENTITY_Q, PAPER_M, assert_close
 from test_validation import expect_error
+
+import geosmc
+from geosmc import GSMC, TABLE1, EuclideanSMC, RigidBody, SimulationError, lie, simulate
+from geosmc.simulation import CONTROLLERS, SCENARIOS, SimulationResult, scenario_parameters
 
 AXIS = np.array([1.0, -2.0, 0.5]) / np.linalg.norm([1.0, -2.0, 0.5])
 #: q0,e = −0.9: a 52° error written with the "wrong" sign (q_d(0) = 1̄).

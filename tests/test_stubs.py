@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
+
 from geosmc import dynamics, lie
 
 PYPROJECT = Path(__file__).resolve().parents[1] / "pyproject.toml"

@@ -18,13 +18,14 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-import geosmc
 import numpy as np
 import pytest
-from geosmc import dynamics as dy
-from geosmc import lie
 from hypothesis import given
 from strategies import EPS, PAPER_M, spd_inertias
+
+import geosmc
+from geosmc import dynamics as dy
+from geosmc import lie
 
 # ----------------------------------------------------------------------------- the baselines
 # Baseline values are exact in float32, so float32 inputs give the same float64 values, and

@@ -157,6 +157,8 @@ def monte_carlo(
         if q0 != "random":
             raise ValueError(f"q0: must be 'random' or a quaternion, got {q0!r}")
         params["q0"] = None
+    else:
+        params["q0"] = q0
     if isinstance(q_d0, str):
         if q_d0 not in ("scenario", "random"):
             raise ValueError(f"q_d0: must be 'scenario', 'random' or a quaternion, got {q_d0!r}")
@@ -176,9 +178,12 @@ def monte_carlo(
         raise ValueError(f"threads: must be None or an integer >= 1, got {threads!r}")
     runs = int(runs)
     workers = threads or os.cpu_count() or 1
-    size = chunk_size or max(8, math.ceil(runs / 20), workers)
-    if isinstance(size, bool) or not isinstance(size, int) or size < 1:
+    if chunk_size is None:
+        size = max(8, math.ceil(runs / 20), workers)
+    elif isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
         raise ValueError(f"chunk_size: must be an integer >= 1, got {chunk_size!r}")
+    else:
+        size = chunk_size
     chunks = _chunks(runs, size) or [(0, 0)]
     bar = None
     if progress and len(chunks) > 1:

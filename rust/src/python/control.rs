@@ -140,7 +140,7 @@ impl Gsmc {
         let py = q.py();
         let (qv, w) = (quat(q, "q")?, vec3(omega, "omega")?);
         let d = desired(q_d, omega_d, omega_d_dot)?;
-        Ok(out_vec(py, &self.inner.command(&qv, &w, &d).tau))
+        out_vec(py, &self.inner.command(&qv, &w, &d).tau)
     }
 
     /// eq:s1: the sliding variable s (4,) at (q, omega) with the current sign h.
@@ -155,7 +155,7 @@ impl Gsmc {
         let py = q.py();
         let (qv, w) = (quat(q, "q")?, vec3(omega, "omega")?);
         let d = desired(q_d, omega_d, None)?;
-        Ok(out_vec(py, &self.inner.sliding_variable(&qv, &w, &d)))
+        out_vec(py, &self.inner.sliding_variable(&qv, &w, &d))
     }
 
     /// The current sign h ∈ {+1, −1} (always +1 for sign_mode="none").
@@ -166,7 +166,7 @@ impl Gsmc {
 
     /// The controller's inertia model M̂.
     #[getter]
-    fn inertia<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+    fn inertia<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         out_mat(py, self.inner.model.inertia.matrix())
     }
 
@@ -214,7 +214,7 @@ impl EuclideanSmc {
         let py = q.py();
         let (qv, w) = (quat(q, "q")?, vec3(omega, "omega")?);
         let d = desired(q_d, omega_d, omega_d_dot)?;
-        Ok(out_vec(py, &self.inner.command(&qv, &w, &d).tau))
+        out_vec(py, &self.inner.command(&qv, &w, &d).tau)
     }
 
     /// eq:s0: s0 = q̇ − q̇_d + Λ(q − q_d) (4,) at (q, omega).
@@ -229,12 +229,12 @@ impl EuclideanSmc {
         let py = q.py();
         let (qv, w) = (quat(q, "q")?, vec3(omega, "omega")?);
         let d = desired(q_d, omega_d, None)?;
-        Ok(out_vec(py, &self.inner.sliding_variable(&qv, &w, &d)))
+        out_vec(py, &self.inner.sliding_variable(&qv, &w, &d))
     }
 
     /// The controller's inertia model M̂.
     #[getter]
-    fn inertia<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+    fn inertia<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         out_mat(py, self.inner.model.inertia.matrix())
     }
 

@@ -212,18 +212,35 @@ pub fn element(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<(Vector4<f64>, Ve
     Ok((q, p))
 }
 
-/// A 1-D float64 array of a vector.
+/// Refuses a non-finite result: finite inputs so large that float64 overflows.
+fn finite_result<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> PyResult<()> {
+    if m.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(PyValueError::new_err(
+            "result: not finite (float64 overflow); the inputs are too large in magnitude",
+        ))
+    }
+}
+
+/// A 1-D float64 array of a vector; a ValueError if any entry is not finite.
 pub fn out_vec<'py, const N: usize>(
     py: Python<'py>,
     v: &SMatrix<f64, N, 1>,
-) -> Bound<'py, PyArray1<f64>> {
-    PyArray1::from_slice(py, v.as_slice())
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    finite_result(v)?;
+    Ok(PyArray1::from_slice(py, v.as_slice()))
 }
 
-/// A 2-D float64 array of a matrix (row-major, as numpy prints it).
+/// A 2-D float64 array of a matrix (row-major, as numpy prints it); a ValueError if any
+/// entry is not finite.
 pub fn out_mat<'py, const R: usize, const C: usize>(
     py: Python<'py>,
     m: &SMatrix<f64, R, C>,
-) -> Bound<'py, PyArray2<f64>> {
-    PyArray2::from_owned_array(py, Array2::from_shape_fn((R, C), |(i, j)| m[(i, j)]))
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    finite_result(m)?;
+    Ok(PyArray2::from_owned_array(
+        py,
+        Array2::from_shape_fn((R, C), |(i, j)| m[(i, j)]),
+    ))
 }

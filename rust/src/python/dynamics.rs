@@ -25,7 +25,7 @@ fn inertia_matrix<'py>(
 ) -> PyResult<Arr2<'py>> {
     let q = quat(q, "q")?;
     let model = lagrangian(self::inertia(inertia, "inertia")?, m0)?;
-    Ok(out_mat(inertia.py(), &model.d(&q)))
+    out_mat(inertia.py(), &model.d(&q))
 }
 
 /// eq:Cqqp: C(q, q̇; h) = −J(q) h^ Jᵀ(q) − D(q) Q(q̇) Qᵀ(q) (4×4). h defaults to M ω with
@@ -46,7 +46,7 @@ fn coriolis_matrix<'py>(
         Some(h) => vec3(h, "h")?,
         None => model.inertia.matrix() * body_rate(&q, &qd),
     };
-    Ok(out_mat(inertia.py(), &model.c(&q, &qd, &h)))
+    out_mat(inertia.py(), &model.c(&q, &qd, &h))
 }
 
 /// eq:KinQ, eq:DynB: the right-hand side (q̇, ω̇) of Euler's equations,
@@ -64,8 +64,8 @@ fn euler_rhs<'py>(
     let tau = vec3(tau, "tau")?;
     let m = self::inertia(inertia, "inertia")?;
     Ok((
-        out_vec(py, &kinematics(&q, &w)),
-        out_vec(py, &euler_dynamics(&m, &w, &tau)),
+        out_vec(py, &kinematics(&q, &w))?,
+        out_vec(py, &euler_dynamics(&m, &w, &tau))?,
     ))
 }
 
@@ -84,27 +84,24 @@ fn lagrange_qddot<'py>(
     let tau = vec3(tau, "tau")?;
     let model = lagrangian(self::inertia(inertia, "inertia")?, m0)?;
     let h = model.inertia.matrix() * body_rate(&q, &qd);
-    Ok(out_vec(
-        inertia.py(),
-        &model.qddot(&q, &qd, &h, &tau_bar(&q, &tau)),
-    ))
+    out_vec(inertia.py(), &model.qddot(&q, &qd, &h, &tau_bar(&q, &tau)))
 }
 
 /// eq:bTau: τ̄ = ½ J(q) τ. q is normalized.
 #[pyfunction]
 fn generalized_torque<'py>(q: &Bound<'py, PyAny>, tau: &Bound<'py, PyAny>) -> PyResult<Arr1<'py>> {
     let u = quat(q, "q")?;
-    Ok(out_vec(q.py(), &tau_bar(&u, &vec3(tau, "tau")?)))
+    out_vec(q.py(), &tau_bar(&u, &vec3(tau, "tau")?))
 }
 
 /// eq:bTau inverted: τ = 2 Jᵀ(q) τ̄. q is normalized.
 #[pyfunction]
 fn body_torque<'py>(q: &Bound<'py, PyAny>, tau_bar: &Bound<'py, PyAny>) -> PyResult<Arr1<'py>> {
     let u = quat(q, "q")?;
-    Ok(out_vec(
+    out_vec(
         q.py(),
         &lagrange::tau_from_bar(&u, &vec4(tau_bar, "tau_bar")?),
-    ))
+    )
 }
 
 /// The intrinsic tracking error of eq:gErr … eq:Tff at one instant.
@@ -120,32 +117,32 @@ pub struct TrackingError {
 impl TrackingError {
     /// eq:qErr: q_e = Qᵀ(q_d) q = q_d⁻¹ ⊗ q.
     #[getter]
-    fn q_e<'py>(&self, py: Python<'py>) -> Arr1<'py> {
+    fn q_e<'py>(&self, py: Python<'py>) -> PyResult<Arr1<'py>> {
         out_vec(py, &self.err.q_e)
     }
     /// ω_e = ω − Rᵀ(q_e) ω_d.
     #[getter]
-    fn omega_e<'py>(&self, py: Python<'py>) -> Arr1<'py> {
+    fn omega_e<'py>(&self, py: Python<'py>) -> PyResult<Arr1<'py>> {
         out_vec(py, &self.err.omega_e)
     }
     /// eq:qErrp: q̇_e = ½ J(q_e) ω_e.
     #[getter]
-    fn qdot_e<'py>(&self, py: Python<'py>) -> Arr1<'py> {
+    fn qdot_e<'py>(&self, py: Python<'py>) -> PyResult<Arr1<'py>> {
         out_vec(py, &self.err.qdot_e)
     }
     /// eq:gErr: p_e, the tangent part of g_e = g_d⁻¹ · g on TS³ (parameter lam).
     #[getter]
-    fn p_e<'py>(&self, py: Python<'py>) -> Arr1<'py> {
+    fn p_e<'py>(&self, py: Python<'py>) -> PyResult<Arr1<'py>> {
         out_vec(py, &self.p_e)
     }
     /// eq:w: w_r = M ω_e − (tr(M) I3 − 2M) Rᵀ(q_e) ω_d.
     #[getter]
-    fn w_r<'py>(&self, py: Python<'py>) -> Arr1<'py> {
+    fn w_r<'py>(&self, py: Python<'py>) -> PyResult<Arr1<'py>> {
         out_vec(py, &self.w_r)
     }
     /// eq:Tff: τ_c = (M v)^ v − M Rᵀ(q_e) ω̇_d + τ, v = Rᵀ(q_e) ω_d.
     #[getter]
-    fn tau_c<'py>(&self, py: Python<'py>) -> Arr1<'py> {
+    fn tau_c<'py>(&self, py: Python<'py>) -> PyResult<Arr1<'py>> {
         out_vec(py, &self.tau_c)
     }
     fn __repr__(&self) -> String {
@@ -163,15 +160,15 @@ impl TrackingError {
 #[pyfunction]
 #[pyo3(signature = (q, omega, q_d, omega_d, inertia, *, lam=0.1, tau=None, omega_d_dot=None))]
 #[allow(clippy::too_many_arguments)]
-fn tracking_error(
-    q: &Bound<'_, PyAny>,
-    omega: &Bound<'_, PyAny>,
-    q_d: &Bound<'_, PyAny>,
-    omega_d: &Bound<'_, PyAny>,
-    inertia: &Bound<'_, PyAny>,
+fn tracking_error<'py>(
+    q: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+    q_d: &Bound<'py, PyAny>,
+    omega_d: &Bound<'py, PyAny>,
+    inertia: &Bound<'py, PyAny>,
     lam: f64,
-    tau: Option<&Bound<'_, PyAny>>,
-    omega_d_dot: Option<&Bound<'_, PyAny>>,
+    tau: Option<&Bound<'py, PyAny>>,
+    omega_d_dot: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<TrackingError> {
     let q = quat(q, "q")?;
     let w = vec3(omega, "omega")?;
@@ -187,12 +184,20 @@ fn tracking_error(
     let err = CoreError::new(&q, &w, &q_d, &w_d);
     let g = Tangent::new(q, kinematics(&q, &w));
     let g_d = Tangent::new(q_d, kinematics(&q_d, &w_d));
-    Ok(TrackingError {
+    let out = TrackingError {
         err,
         p_e: tracking::group_error(&group, &g, &g_d).p,
         w_r: err.w_r(&m),
         tau_c: err.tau_c(&m, &tau, &wd_dot),
-    })
+    };
+    // Refuse an overflowed result now rather than on first access of a field.
+    let py = inertia.py();
+    out.q_e(py)?;
+    out.omega_e(py)?;
+    out.p_e(py)?;
+    out.w_r(py)?;
+    out.tau_c(py)?;
+    Ok(out)
 }
 
 /// A rigid body with inertia M (3×3, symmetric positive definite), integrated with RK4.
@@ -212,7 +217,7 @@ impl RigidBody {
 
     /// The inertia M (3×3).
     #[getter]
-    fn inertia<'py>(&self, py: Python<'py>) -> Arr2<'py> {
+    fn inertia<'py>(&self, py: Python<'py>) -> PyResult<Arr2<'py>> {
         out_mat(py, self.body.inertia.matrix())
     }
 
@@ -231,7 +236,7 @@ impl RigidBody {
         let tau = vec3(tau, "tau")?;
         let dt = positive(dt, "dt")?;
         let (q1, w1) = self.body.step(&q, &w, &tau, dt);
-        Ok((out_vec(py, &q1), out_vec(py, &w1)))
+        Ok((out_vec(py, &q1)?, out_vec(py, &w1)?))
     }
 
     fn __repr__(&self) -> String {

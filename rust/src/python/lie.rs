@@ -17,38 +17,38 @@ type Pair<'py> = (Arr1<'py>, Arr1<'py>);
 fn qmul<'py>(a: &Bound<'py, PyAny>, b: &Bound<'py, PyAny>) -> PyResult<Arr1<'py>> {
     let py = a.py();
     let (a, b) = (quat(a, "a")?, quat(b, "b")?);
-    Ok(out_vec(py, &s3::qmul(&a, &b)))
+    out_vec(py, &s3::qmul(&a, &b))
 }
 
 /// Inverse q⁻¹ = q* = [q0, -q⃗] of a unit quaternion (lem3). Normalizes q first.
 #[pyfunction]
 fn qinv<'py>(q: &Bound<'py, PyAny>) -> PyResult<Arr1<'py>> {
     let u = quat(q, "q")?;
-    Ok(out_vec(q.py(), &s3::conj(&u)))
+    out_vec(q.py(), &s3::conj(&u))
 }
 
 /// eq:J: J(x) = [-x⃗ᵀ; x0 I3 + x⃗^] (4×3) for any x in R⁴ (not normalized).
 #[pyfunction(name = "J")]
 fn jmap<'py>(x: &Bound<'py, PyAny>) -> PyResult<Arr2<'py>> {
-    Ok(out_mat(x.py(), &s3::jmap(&vec4(x, "x")?)))
+    out_mat(x.py(), &s3::jmap(&vec4(x, "x")?))
 }
 
 /// eq:L: L(x) = [-x⃗ᵀ; x0 I3 - x⃗^] (4×3) for any x in R⁴ (not normalized).
 #[pyfunction(name = "L")]
 fn lmap<'py>(x: &Bound<'py, PyAny>) -> PyResult<Arr2<'py>> {
-    Ok(out_mat(x.py(), &s3::lmap(&vec4(x, "x")?)))
+    out_mat(x.py(), &s3::lmap(&vec4(x, "x")?))
 }
 
 /// eq:Q: Q(x) = [x J(x)] (4×4), left multiplication Q(x) y = x ⊗ y; any x in R⁴.
 #[pyfunction(name = "Q")]
 fn qmat<'py>(x: &Bound<'py, PyAny>) -> PyResult<Arr2<'py>> {
-    Ok(out_mat(x.py(), &s3::qmat(&vec4(x, "x")?)))
+    out_mat(x.py(), &s3::qmat(&vec4(x, "x")?))
 }
 
 /// eq:Q: W(x) = [x L(x)] (4×4), right multiplication W(x) y = y ⊗ x; any x in R⁴.
 #[pyfunction(name = "W")]
 fn wmat<'py>(x: &Bound<'py, PyAny>) -> PyResult<Arr2<'py>> {
-    Ok(out_mat(x.py(), &s3::wmat(&vec4(x, "x")?)))
+    out_mat(x.py(), &s3::wmat(&vec4(x, "x")?))
 }
 
 /// Rotation matrix R(q) = I3 + 2 q0 q⃗^ + 2 (q⃗^)² (Rodrigues, §2), body to inertial.
@@ -56,7 +56,7 @@ fn wmat<'py>(x: &Bound<'py, PyAny>) -> PyResult<Arr2<'py>> {
 #[pyfunction]
 fn rotation<'py>(q: &Bound<'py, PyAny>) -> PyResult<Arr2<'py>> {
     let u = quat(q, "q")?;
-    Ok(out_mat(q.py(), &s3::rotation(&u)))
+    out_mat(q.py(), &s3::rotation(&u))
 }
 
 /// Exponential of a body rotation vector theta (rad): the unit quaternion of the rotation
@@ -70,7 +70,7 @@ fn qexp<'py>(theta: &Bound<'py, PyAny>) -> PyResult<Arr1<'py>> {
             "must have a finite norm (an angle below ~1.8e308 rad)",
         ));
     }
-    Ok(out_vec(theta.py(), &s3::exp(&th)))
+    out_vec(theta.py(), &s3::exp(&th))
 }
 
 /// Logarithm, the inverse of qexp: 2 atan2(‖q⃗‖, q0) q⃗/‖q⃗‖. exp(log q) = q for every q;
@@ -79,11 +79,11 @@ fn qexp<'py>(theta: &Bound<'py, PyAny>) -> PyResult<Arr1<'py>> {
 #[pyfunction]
 fn qlog<'py>(q: &Bound<'py, PyAny>) -> PyResult<Arr1<'py>> {
     let u = quat(q, "q")?;
-    Ok(out_vec(q.py(), &s3::log(&u)))
+    out_vec(q.py(), &s3::log(&u))
 }
 
-fn pair<'py>(py: Python<'py>, g: &Tangent<f64>) -> Pair<'py> {
-    (out_vec(py, &g.q), out_vec(py, &g.p))
+fn pair<'py>(py: Python<'py>, g: &Tangent<f64>) -> PyResult<Pair<'py>> {
+    Ok((out_vec(py, &g.q)?, out_vec(py, &g.p)?))
 }
 
 /// eq:GPct: the product g1·g2 on TS³ with parameter lam > 0. Each g is a pair (q, p)
@@ -98,7 +98,7 @@ fn tangent_mul<'py>(
     let (q2, p2) = element(g2, "g2")?;
     let group = Ts3::new(positive(lam, "lam")?);
     let g = group.mul(&Tangent::new(q1, p1), &Tangent::new(q2, p2));
-    Ok(pair(g1.py(), &g))
+    pair(g1.py(), &g)
 }
 
 /// lem3: the inverse g⁻¹ = (q*, p*) on TS³ (independent of lambda).
@@ -107,7 +107,7 @@ fn tangent_inv<'py>(g: &Bound<'py, PyAny>) -> PyResult<Pair<'py>> {
     let (q, p) = element(g, "g")?;
     // λ does not enter the inverse (lem3); any positive value gives the same result.
     let inv = Ts3::new(1.0).inv(&Tangent::new(q, p));
-    Ok(pair(g.py(), &inv))
+    pair(g.py(), &inv)
 }
 
 /// eq:s: the sliding variable s(g) = p + lam (q0 q − 1̄) of g = (q, p); H = {s = 0}.
@@ -115,7 +115,7 @@ fn tangent_inv<'py>(g: &Bound<'py, PyAny>) -> PyResult<Pair<'py>> {
 fn sliding_variable<'py>(g: &Bound<'py, PyAny>, lam: f64) -> PyResult<Arr1<'py>> {
     let (q, p) = element(g, "g")?;
     let s = Ts3::new(positive(lam, "lam")?).sliding_variable(&Tangent::new(q, p));
-    Ok(out_vec(g.py(), &s))
+    out_vec(g.py(), &s)
 }
 
 /// Registers the functions of `geosmc.lie`.

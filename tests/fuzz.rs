@@ -1,0 +1,94 @@
+//! Fuzzing the core (issue 5): arbitrary f64 inputs — NaN, ±∞, huge, tiny, subnormal — into
+//! every constructor, map, controller and a few closed-loop steps. The core never panics:
+//! constructors return `Err`, computations return values (possibly non-finite), and the
+//! closed loop returns `SimulationError` when its state becomes non-finite.
+
+use geosmc::closed_loop::{run, Options, Recorder, Sample};
+use geosmc::*;
+use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
+use proptest::prelude::*;
+
+fn any_f64() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        Just(f64::NAN),
+        Just(f64::INFINITY),
+        Just(f64::NEG_INFINITY),
+        Just(0.0),
+        Just(-0.0),
+        Just(f64::MAX),
+        Just(f64::MIN_POSITIVE),
+        Just(5e-324),
+        -10.0..10.0,
+        any::<f64>(),
+    ]
+}
+
+fn v3() -> impl Strategy<Value = Vector3<f64>> {
+    proptest::array::uniform3(any_f64()).prop_map(Vector3::from)
+}
+
+fn v4() -> impl Strategy<Value = Vector4<f64>> {
+    proptest::array::uniform4(any_f64()).prop_map(Vector4::from)
+}
+
+fn m3() -> impl Strategy<Value = Matrix3<f64>> {
+    proptest::array::uniform9(any_f64()).prop_map(|a| Matrix3::from_row_slice(&a))
+}
+
+struct Nothing;
+impl Recorder<f64> for Nothing {
+    fn record(&mut self, _: &Sample<f64>) {}
+}
+
+fn paper() -> Inertia<f64> {
+    Inertia::new(Matrix3::new(
+        3.6046, -0.0706, 0.1491, -0.0706, 8.6868, 0.0449, 0.1491, 0.0449, 9.3484,
+    ))
+    .unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    #[test]
+    fn maps_never_panic(a in v4(), b in v4(), w in v3()) {
+        let _ = s3::qmul(&a, &b);
+        let _ = s3::rotation(&a);
+        let _ = s3::exp(&w);
+        let _ = s3::log(&a);
+        let _ = s3::normalize(&a);
+        let g = Ts3::new(0.1);
+        let _ = g.mul(&Tangent::new(a, b), &Tangent::new(b, a));
+        let _ = TrackingError::new(&a, &w, &b, &w);
+    }
+
+    #[test]
+    fn constructors_refuse_or_accept_without_panic(m in m3(), m0 in any_f64(), lam in any_f64(), k in proptest::array::uniform16(any_f64())) {
+        let k = Matrix4::from_row_slice(&k);
+        if let Ok(inertia) = Inertia::new(m) {
+            prop_assert!(inertia.lambda_min() > 0.0);
+            if let Ok(model) = Lagrangian::new(inertia, m0) {
+                let _ = Gsmc::new(model, lam, k, SignMode::Hysteresis { delta: lam });
+                let _ = EuclideanSmc::new(model, k, k);
+                let _ = model.qddot(&Vector4::new(1.0, 0.0, 0.0, 0.0), &Vector4::zeros(), &Vector3::zeros(), &Vector4::zeros());
+            }
+        }
+        let _ = inertia::check_gain4(&k);
+    }
+
+    #[test]
+    fn controllers_and_loop_never_panic(q in v4(), w in v3(), qd in v4(), wd in v3(), dt in any_f64()) {
+        let model = Lagrangian::new(paper(), 6.0).unwrap();
+        let mut g = Gsmc::new(model, 0.1, Matrix4::identity() * 3.0, SignMode::Memoryless).unwrap();
+        let mut e = EuclideanSmc::new(model, Matrix4::identity() * 0.1, Matrix4::identity() * 3.0).unwrap();
+        let d = Desired { q_d: qd, omega_d: wd, omega_d_dot: w };
+        let _ = g.command(&q, &w, &d);
+        let _ = e.command(&q, &w, &d);
+        let body = RigidBody::new(paper());
+        let _ = body.step(&q, &w, &wd, dt);
+        let mut reference = Reference::new(qd, Profile::Sinusoid { offset: wd, amplitude: w, frequency: dt });
+        let mut opts = Options { dt, steps: 5, record_every: 1, noise: Some(Noise::new(NoiseLevel::PAPER, 1, 2)), disturbance: wd, tau_max: Some(dt) };
+        // Ok or a SimulationError: both are fine; a panic fails the test.
+        let _ = run(&body, &mut g, &mut reference, &q, &w, &mut opts, &mut Nothing);
+    }
+}

@@ -1,0 +1,143 @@
+"""geosmc.monte_carlo: determinism whatever the threads, chunks or executor; metrics."""
+
+from __future__ import annotations
+
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+import geosmc
+
+# Short runs keep the suite fast; the determinism argument does not depend on their length.
+SHORT = {"t_final": 5.0, "dt": 1e-3}
+
+
+def _same(a: geosmc.MonteCarloResult, b: geosmc.MonteCarloResult) -> None:
+    assert a.data.keys() == b.data.keys()
+    for k in a.data:
+        # Bitwise: the same runs computed in the same order of operations.
+        np.testing.assert_array_equal(a[k], b[k], err_msg=k)
+
+
+@pytest.fixture(scope="module")
+def reference() -> geosmc.MonteCarloResult:
+    return geosmc.monte_carlo(24, threads=1, progress=False, omega0_max=1.0, seed=3, **SHORT)
+
+
+def test_shapes_and_parameters(reference):
+    n = len(reference)
+    assert n == 24
+    assert reference["q0"].shape == (n, 4) and reference["omega0"].shape == (n, 3)
+    assert reference["inertia_model"].shape == (n, 3, 3)
+    np.testing.assert_allclose(np.linalg.norm(reference["q0"], axis=1), 1.0, atol=1e-15)
+    assert (np.linalg.norm(reference["omega0"], axis=1) <= 1.0 + 1e-12).all()
+    np.testing.assert_array_equal(reference["index"], np.arange(n))
+    assert (reference["failed_step"] == -1).all()
+    # M̂ within ±30 % of M entrywise, symmetric, and m0 inside its eigenvalue range.
+    m = geosmc.PAPER_INERTIA
+    for mh, m0 in zip(reference["inertia_model"], reference["m0"], strict=True):
+        np.testing.assert_array_equal(mh, mh.T)
+        assert (np.abs(mh - m) <= 0.3 * np.abs(m) + 1e-12).all()
+        lo, hi = np.linalg.eigvalsh(mh)[[0, -1]]
+        assert lo - 1e-12 <= m0 <= hi + 1e-12
+
+
+def test_thread_count_and_chunking_do_not_change_results(reference):
+    two = geosmc.monte_carlo(24, threads=2, progress=False, omega0_max=1.0, seed=3, **SHORT)
+    chunked = geosmc.monte_carlo(
+        24, threads=2, chunk_size=5, progress=False, omega0_max=1.0, seed=3, **SHORT
+    )
+    _same(reference, two)
+    _same(reference, chunked)
+
+
+def test_prefix_of_a_larger_study_is_the_smaller_study(reference):
+    more = geosmc.monte_carlo(30, threads=2, progress=False, omega0_max=1.0, seed=3, **SHORT)
+    for k in reference.data:
+        np.testing.assert_array_equal(more[k][:24], reference[k], err_msg=k)
+
+
+def test_seed_changes_the_draws(reference):
+    other = geosmc.monte_carlo(24, threads=2, progress=False, omega0_max=1.0, seed=4, **SHORT)
+    assert not np.array_equal(other["q0"], reference["q0"])
+
+
+@pytest.mark.parametrize("pool", [ThreadPoolExecutor, ProcessPoolExecutor])
+def test_executor_gives_the_local_result(reference, pool):
+    with pool(max_workers=2) as ex:
+        res = geosmc.monte_carlo(
+            24, executor=ex, chunk_size=7, progress=False, omega0_max=1.0, seed=3, **SHORT
+        )
+    _same(reference, res)
+
+
+def test_dask_local_cluster_gives_the_local_result(reference):
+    distributed = pytest.importorskip("dask.distributed")
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        res = geosmc.monte_carlo(
+            24, executor=client, chunk_size=6, progress=False, omega0_max=1.0, seed=3, **SHORT
+        )
+    _same(reference, res)
+
+
+def test_fixed_start_matches_simulate():
+    # With no spread and a fixed start, every run is simulate()'s Table 1 run.
+    res = geosmc.monte_carlo(
+        2, inertia_spread=0.0, q0=geosmc.TABLE1["q0"], progress=False, t_final=20.0
+    )
+    sim = geosmc.simulate("gsmc", "ideal", t_final=20.0)
+    np.testing.assert_array_equal(res["q_err_final"], sim.q_err[-1])
+    np.testing.assert_array_equal(res["energy"], sim.energy[-1])
+    np.testing.assert_array_equal(res["peak_tau"], np.linalg.norm(sim.tau, axis=1).max())
+    above = sim.t[sim.q_err > 0.05]
+    np.testing.assert_array_equal(res["t_q_err_above_0.05"], above[-1])
+
+
+def test_noise_streams_differ_per_run_and_repeat_per_seed():
+    kw = {"q0": geosmc.TABLE1["q0"], "inertia_spread": 0.0, "progress": False, **SHORT}
+    a = geosmc.monte_carlo(3, scenario="noisy", **kw)
+    b = geosmc.monte_carlo(3, scenario="noisy", **kw)
+    _same(a, b)
+    assert len(set(a["energy"])) == 3  # same start, different noise per run
+
+
+def test_converged_flags():
+    res = geosmc.monte_carlo(4, progress=False, t_final=100.0, q0=geosmc.TABLE1["q0"])
+    assert res.converged.all() and res.attitude_converged.all()
+    d = res.to_dict()
+    assert d["converged"].dtype == bool
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [
+        ({"runs": -1}, "runs"),
+        ({"runs": 2.5}, "runs"),
+        ({"controller": "pid"}, "controller"),
+        ({"scenario": "windy"}, "scenario"),
+        ({"seed": -1}, "seed"),
+        ({"threads": 0}, "threads"),
+        ({"inertia_spread": 1.5}, "inertia_spread"),
+        ({"inertia_spread": float("nan")}, "inertia_spread"),
+        ({"omega0_max": -1.0}, "omega0_max"),
+        ({"q0": "sideways"}, "q0"),
+        ({"q0": [0, 0, 0, 0]}, "q0"),
+        ({"q_d0": "nowhere"}, "q_d0"),
+        ({"noise": (-0.1, 0.1)}, "noise"),
+        ({"tol": 0.0}, "tol"),
+        ({"dt": 0.0}, "dt"),
+        ({"t_final": -1.0}, "t_final"),
+        ({"chunk_size": 0}, "chunk_size"),
+    ],
+)
+def test_bad_arguments_raise_value_error_naming_them(kwargs, name):
+    args = {"runs": 2, "progress": False, "t_final": 1.0, **kwargs}
+    runs = args.pop("runs")
+    with pytest.raises(ValueError, match=rf"^{name}\b"):
+        geosmc.monte_carlo(runs, **args)
