@@ -22,7 +22,9 @@ from geosmc.simulation import CONTROLLERS, SCENARIOS, SimulationResult
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 FIGURES = ("fig1_ideal.png", "fig2_sliding.png", "fig3_uncertain.png", "fig4_noisy.png")
-N_CLAIMS = 3 + len(SCENARIOS) + 2 + 4  # ideal ×3, torque/energy per scenario, ±30 %, noisy ×4
+# ideal ×6 (three time claims, each by a level and by the 2 % band), torque/energy per
+# scenario, ±30 %, noisy ×4
+N_CLAIMS = 6 + len(SCENARIOS) + 2 + 4
 
 pytest.importorskip("matplotlib")
 
@@ -242,7 +244,9 @@ def _holding_metrics() -> dict:
         {
             "t_last_q_err_above_0.05": 30.0,
             "t_last_q_err_above_0.01": 40.0,
+            "t_settle_2pct_q_err": 35.0,
             "t_last_s_above_0.01": 10.0,
+            "t_settle_2pct_s": 12.0,
             "peak_s": 1.0,
             "peak_tau": 1.0,
             "energy_final": 1.0,
@@ -258,7 +262,9 @@ def _holding_metrics() -> dict:
         {
             "t_last_q_err_above_0.05": 45.0,
             "t_last_q_err_above_0.01": 50.0,
+            "t_settle_2pct_q_err": 45.0,
             "t_last_s_above_0.01": 40.0,
+            "t_settle_2pct_s": 39.0,
             "peak_s": 2.0,
             "peak_tau": 2.0,
             "energy_final": 2.0,
@@ -280,7 +286,9 @@ FLIPS = [
     ("ideal", "gsmc", "t_last_s_above_0.01", 17.0, "GSMC settles ‖s‖ by about 15"),
     ("ideal", "euclidean_smc", "t_last_s_above_0.01", 30.0, "baseline settles ‖s0‖"),
     ("ideal", "euclidean_smc", "t_last_s_above_0.01", 44.5, "baseline settles ‖s0‖"),
-    ("ideal", "euclidean_smc", "peak_s", 0.5, "baseline settles ‖s0‖"),
+    ("ideal", "gsmc", "t_settle_2pct_q_err", 56.0, "about 50 s [2 % band]"),
+    ("ideal", "gsmc", "t_settle_2pct_s", 16.6, "‖s‖ by about 15 s [2 % band]"),
+    ("ideal", "euclidean_smc", "t_settle_2pct_s", 35.0, "later than the GSMC [2 % band]"),
     ("ideal", "gsmc", "peak_tau", 3.0, "Ideal case: the GSMC needs a lower peak torque"),
     ("ideal", "gsmc", "energy_final", 2.5, "Ideal case: the GSMC needs a lower peak torque"),
     ("uncertain_plus", "euclidean_smc", "energy_final", 0.5, "M̂ = 1.3 M: the GSMC needs"),

@@ -21,6 +21,9 @@ from geosmc.simulation import CONTROLLER_LABELS, CONTROLLERS, SCENARIOS, Simulat
 #: Steady-state window for the noisy case (s): statistics are taken over t ≥ this.
 STEADY_FROM = 60.0
 
+#: The settling band, relative to a signal's start (‖q_e − 1̄‖) or peak (‖s‖).
+SETTLE = 0.02
+
 #: "about" in the paper's claims: a stated time counts as met within +10 %.
 ABOUT = 1.10
 
@@ -45,6 +48,9 @@ def metrics(r: SimulationResult) -> dict[str, float]:
         "t_last_q_err_above_0.05": last_time_above(r.t, r.q_err, 0.05),
         "t_last_q_err_above_0.01": last_time_above(r.t, r.q_err, 0.01),
         "t_last_s_above_0.01": last_time_above(r.t, n["s"], 0.01),
+        # The usual settling time: the last exit from a band of 2 % of the peak (or start).
+        "t_settle_2pct_q_err": last_time_above(r.t, r.q_err, SETTLE * float(r.q_err[0])),
+        "t_settle_2pct_s": last_time_above(r.t, n["s"], SETTLE * float(n["s"].max())),
         "peak_s": float(n["s"].max()),
         "peak_tau": float(n["tau"].max()),
         "energy_final": float(r.energy[-1]),
@@ -81,10 +87,13 @@ def judge(m: dict[str, dict[str, dict[str, float]]]) -> list[Claim]:
     """Each claim of §5 (as listed in NOTES) against the metrics ``m[scenario][controller]``."""
     g, b = m["ideal"]["gsmc"], m["ideal"]["euclidean_smc"]
     claims = []
+    # The paper does not say how it read its times off the figures, so each time claim is
+    # judged twice: by an absolute level (the issue's 0.05 / 0.01) and by the usual 2 %
+    # settling band. Both verdicts are reported; neither is preferred.
     t_g, t_b = g["t_last_q_err_above_0.05"], b["t_last_q_err_above_0.05"]
     claims.append(
         Claim(
-            "Ideal case: both controllers converge by about 50 s.",
+            "Ideal case: both controllers converge by about 50 s [level 0.05].",
             f"‖q_e − 1̄‖ stays below 0.05 from t ≤ {50 * ABOUT:g} s on, for both",
             max(t_g, t_b) <= 50 * ABOUT,
             f"last time above 0.05: GSMC {_fmt(t_g)} s, baseline {_fmt(t_b)} s; above 0.01: "
@@ -92,26 +101,39 @@ def judge(m: dict[str, dict[str, dict[str, float]]]) -> list[Claim]:
             f"baseline {_fmt(b['t_last_q_err_above_0.01'])} s",
         )
     )
-    s_g, s_b = g["t_last_s_above_0.01"], b["t_last_s_above_0.01"]
+    t_g, t_b = g["t_settle_2pct_q_err"], b["t_settle_2pct_q_err"]
     claims.append(
         Claim(
-            "Ideal case: the GSMC settles ‖s‖ by about 15 s.",
-            f"‖s‖ stays below 0.01 from t ≤ {15 * ABOUT:g} s on",
-            s_g <= 15 * ABOUT,
-            f"GSMC ‖s‖ last above 0.01 at {_fmt(s_g)} s",
+            "Ideal case: both controllers converge by about 50 s [2 % band].",
+            f"‖q_e − 1̄‖ settles into 2 % of its start by t ≤ {50 * ABOUT:g} s, for both",
+            max(t_g, t_b) <= 50 * ABOUT,
+            f"2 % settling time: GSMC {_fmt(t_g)} s, baseline {_fmt(t_b)} s",
         )
     )
-    claims.append(
-        Claim(
-            "Ideal case: the baseline settles ‖s0‖ by about 40 s, after a larger transient, "
-            "i.e. later than the GSMC.",
-            "‖s0‖ last above 0.01 within 40 s ± 10 %, later than the GSMC, and peak ‖s0‖ > "
-            "peak ‖s‖",
-            abs(s_b - 40.0) <= 4.0 and s_b > s_g and b["peak_s"] > g["peak_s"],
-            f"baseline ‖s0‖ last above 0.01 at {_fmt(s_b)} s (GSMC {_fmt(s_g)} s); peak ‖s0‖ "
-            f"{_fmt(b['peak_s'])} vs peak ‖s‖ {_fmt(g['peak_s'])}",
+    for key, level, tag in (
+        ("t_last_s_above_0.01", "below 0.01", "level 0.01"),
+        ("t_settle_2pct_s", "in 2 % of its peak", "2 % band"),
+    ):
+        s_g, s_b = g[key], b[key]
+        claims.append(
+            Claim(
+                f"Ideal case: the GSMC settles ‖s‖ by about 15 s [{tag}].",
+                f"‖s‖ stays {level} from t ≤ {15 * ABOUT:g} s on",
+                s_g <= 15 * ABOUT,
+                f"GSMC ‖s‖ settles at {_fmt(s_g)} s",
+            )
         )
-    )
+        claims.append(
+            Claim(
+                "Ideal case: the baseline settles ‖s0‖ by about 40 s, after a larger transient, "
+                f"i.e. later than the GSMC [{tag}].",
+                f"‖s0‖ stays {level} from 40 s ± 10 % on, later than the GSMC, and peak ‖s0‖ > "
+                "peak ‖s‖",
+                abs(s_b - 40.0) <= 4.0 and s_b > s_g and b["peak_s"] > g["peak_s"],
+                f"baseline ‖s0‖ settles at {_fmt(s_b)} s (GSMC {_fmt(s_g)} s); peak ‖s0‖ "
+                f"{_fmt(b['peak_s'])} vs peak ‖s‖ {_fmt(g['peak_s'])}",
+            )
+        )
     for sc, label in (
         ("ideal", "Ideal case"),
         ("uncertain_plus", "M̂ = 1.3 M"),
@@ -245,8 +267,8 @@ def _markdown(m: dict, claims: list[Claim], meta: dict[str, Any]) -> str:
         "recorded time above the level.",
         "",
         "| scenario | controller | ‖q_e−1̄‖ @50 s | final | last >0.05 (s) | last >0.01 (s) "
-        "| ‖s‖ last >0.01 (s) | peak ‖τ‖ (N m) | final E |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| 2 % settle (s) | ‖s‖ last >0.01 (s) | ‖s‖ 2 % settle (s) | peak ‖τ‖ (N m) | final E |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for sc in SCENARIOS:
         for c in CONTROLLERS:
@@ -254,7 +276,8 @@ def _markdown(m: dict, claims: list[Claim], meta: dict[str, Any]) -> str:
             lines.append(
                 f"| {sc} | {c} | {x['q_err_at_50s']:.3e} | {x['q_err_final']:.3e} | "
                 f"{x['t_last_q_err_above_0.05']:.2f} | {x['t_last_q_err_above_0.01']:.2f} | "
-                f"{x['t_last_s_above_0.01']:.2f} | {x['peak_tau']:.3f} | "
+                f"{x['t_settle_2pct_q_err']:.2f} | {x['t_last_s_above_0.01']:.2f} | "
+                f"{x['t_settle_2pct_s']:.2f} | {x['peak_tau']:.3f} | "
                 f"{x['energy_final']:.3f} |"
             )
     lines += [
