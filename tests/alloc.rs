@@ -1,0 +1,269 @@
+//! The core never allocates: a counting global allocator (this test binary only) checks that
+//! the controllers, the plant step, a whole noisy closed-loop run and a Monte Carlo run make
+//! zero heap allocations.
+//!
+//! libtest runs tests on several threads at once and allocates on its own threads, so the
+//! allocator counts only on a thread that has switched counting on ([`count`]), in a
+//! thread-local counter: each measurement sees exactly the allocations of its own closure.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::hint::black_box;
+
+use geosmc::closed_loop::{recorded_samples, run, Options, Recorder, Sample};
+use geosmc::monte_carlo::{ControllerSpec, Draw, Spread, Study};
+use geosmc::s3::identity;
+use geosmc::*;
+use nalgebra::{convert, Matrix3, Matrix4, RealField, Vector3, Vector4};
+
+thread_local! {
+    /// Whether allocations on this thread are being counted.
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+    /// The allocations (alloc, alloc_zeroed, realloc) counted on this thread.
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+/// `System`, counting the allocations of threads that have switched counting on.
+struct Counting;
+
+fn note() {
+    // `try_with`: during thread teardown the thread-locals may be gone; never panic here.
+    let _ = COUNTING.try_with(|on| {
+        if on.get() {
+            let _ = COUNT.try_with(|n| n.set(n.get() + 1));
+        }
+    });
+}
+
+// SAFETY: every call is forwarded unchanged to `System`; the bookkeeping touches only
+// const-initialized thread-local `Cell`s, which neither allocate nor unwind.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        note();
+        // SAFETY: the caller upholds `GlobalAlloc::alloc`'s contract, which `System` shares.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        note();
+        // SAFETY: as for `alloc`.
+        unsafe { System.alloc_zeroed(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` was returned by `System` (every allocation goes through it).
+        unsafe { System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        note();
+        // SAFETY: as for `dealloc`; the caller upholds `realloc`'s contract.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Runs `f` with counting on for this thread; returns its result and the number of heap
+/// allocations it made.
+fn count<R>(f: impl FnOnce() -> R) -> (R, usize) {
+    COUNT.with(|n| n.set(0));
+    COUNTING.with(|on| on.set(true));
+    let r = f();
+    COUNTING.with(|on| on.set(false));
+    (r, COUNT.with(Cell::get))
+}
+
+fn c<T: RealField + Copy>(x: f64) -> T {
+    convert::<f64, T>(x)
+}
+
+fn paper_inertia<T: RealField + Copy>() -> Inertia<T> {
+    let m = Matrix3::new(
+        3.6046, -0.0706, 0.1491, //
+        -0.0706, 8.6868, 0.0449, //
+        0.1491, 0.0449, 9.3484,
+    );
+    Inertia::new(m.map(c::<T>)).expect("eq:M is SPD")
+}
+
+fn model<T: RealField + Copy>() -> Lagrangian<T> {
+    Lagrangian::new(paper_inertia(), c(6.0)).expect("m0 = 6 lies in [λmin, λmax]")
+}
+
+fn gsmc<T: RealField + Copy>() -> Gsmc<T> {
+    Gsmc::new(
+        model(),
+        c(0.1),
+        Matrix4::identity() * c::<T>(3.0),
+        SignMode::None,
+    )
+    .unwrap()
+}
+
+fn baseline<T: RealField + Copy>() -> EuclideanSmc<T> {
+    EuclideanSmc::new(
+        model(),
+        Matrix4::identity() * c::<T>(0.1),
+        Matrix4::identity() * c::<T>(3.0),
+    )
+    .unwrap()
+}
+
+fn table1_q0<T: RealField + Copy>() -> Vector4<T> {
+    let u = Vector3::new(1.0, 2.0, 3.0).normalize();
+    Vector4::new(0.0, u[0], u[1], u[2]).map(c::<T>)
+}
+
+fn reference<T: RealField + Copy>() -> Reference<T> {
+    Reference::new(
+        identity(),
+        Profile::Constant(Vector3::new(0.0, 0.0, 0.1).map(c::<T>)),
+    )
+}
+
+/// Pushes every sample into a `Vec` sized beforehand, so pushing never reallocates.
+struct Keep<T: RealField + Copy>(Vec<Sample<T>>);
+
+impl<T: RealField + Copy> Recorder<T> for Keep<T> {
+    fn record(&mut self, s: &Sample<T>) {
+        self.0.push(*s);
+    }
+}
+
+#[test]
+fn the_counter_sees_allocations() {
+    let (v, n) = count(|| black_box(Vec::<u64>::with_capacity(16)));
+    assert_eq!(n, 1, "one Vec::with_capacity is one allocation");
+    drop(v);
+    let (mut v, n) = count(|| black_box(vec![1u8]));
+    assert_eq!(n, 1);
+    let ((), n) = count(|| v.reserve(1 << 20));
+    assert_eq!(n, 1, "a growing reserve is one realloc");
+    let ((), n) = count(|| black_box(()));
+    assert_eq!(n, 0);
+}
+
+fn kernels<T: RealField + Copy>() {
+    let mut g = gsmc::<T>();
+    let mut hyst = Gsmc::new(
+        model(),
+        c(0.1),
+        Matrix4::identity() * c::<T>(3.0),
+        SignMode::Hysteresis { delta: c(0.1) },
+    )
+    .unwrap();
+    let mut b = baseline::<T>();
+    let body = RigidBody::new(paper_inertia::<T>());
+    let lagrange_body = LagrangeBody::new(model::<T>());
+    let mut r = reference::<T>();
+    r.advance(c(1.0));
+    let d = r.desired();
+    let q = Vector4::new(0.3, 0.5, 0.6, 0.55).normalize().map(c::<T>);
+    let omega = Vector3::new(0.02, -0.03, 0.05).map(c::<T>);
+    let tau = Vector3::new(0.1, -0.2, 0.05).map(c::<T>);
+
+    let (_, n) = count(|| black_box(g.command(black_box(&q), black_box(&omega), &d)));
+    assert_eq!(n, 0, "GSMC command");
+    let (_, n) = count(|| black_box(hyst.command(black_box(&q), black_box(&omega), &d)));
+    assert_eq!(n, 0, "GSMC command (hysteresis)");
+    let (_, n) = count(|| black_box(b.command(black_box(&q), black_box(&omega), &d)));
+    assert_eq!(n, 0, "baseline command");
+    let (_, n) = count(|| black_box(body.step(black_box(&q), &omega, &tau, c(1e-3))));
+    assert_eq!(n, 0, "RigidBody::step");
+    let (_, n) = count(|| black_box(lagrange_body.advance(black_box(&q), &omega, &tau, c(1e-3))));
+    assert_eq!(n, 0, "LagrangeBody::advance");
+    let (_, n) = count(|| r.advance(black_box(c(1.001))));
+    assert_eq!(n, 0, "Reference::advance");
+    let mut noise = Noise::new(NoiseLevel::PAPER, 7, 0);
+    let (_, n) = count(|| black_box(noise.measure(black_box(&q), &omega)));
+    assert_eq!(n, 0, "Noise::measure");
+}
+
+#[test]
+fn one_command_and_one_step_do_not_allocate() {
+    kernels::<f64>();
+    kernels::<f32>();
+}
+
+/// Table 1 for `steps` steps with the paper's noise, every sample kept.
+fn noisy_run<T: RealField + Copy, C: Controller<T>>(controller: &mut C, steps: usize) {
+    let body = RigidBody::new(paper_inertia::<T>());
+    let mut r = reference::<T>();
+    let mut options = Options {
+        dt: c(1e-3),
+        steps,
+        record_every: 1,
+        noise: Some(Noise::new(NoiseLevel::PAPER, 1, 0)),
+        disturbance: Vector3::zeros(),
+        tau_max: None,
+    };
+    let samples = recorded_samples(steps, 1);
+    let mut keep = Keep(Vec::with_capacity(samples));
+    let (result, n) = count(|| {
+        run(
+            &body,
+            controller,
+            &mut r,
+            &table1_q0(),
+            &Vector3::zeros(),
+            &mut options,
+            &mut keep,
+        )
+    });
+    assert!(result.is_ok());
+    assert_eq!(keep.0.len(), samples, "every sample recorded");
+    assert_eq!(keep.0.capacity(), samples, "the Vec never grew");
+    assert_eq!(n, 0, "closed_loop::run allocated {n} times");
+}
+
+#[test]
+fn a_noisy_closed_loop_run_does_not_allocate() {
+    noisy_run::<f64, _>(&mut gsmc(), 10_000);
+    noisy_run::<f64, _>(&mut baseline(), 10_000);
+    noisy_run::<f32, _>(&mut gsmc(), 10_000);
+}
+
+fn study<T: RealField + Copy>(controller: ControllerSpec<T>) -> Study<T> {
+    Study {
+        plant: paper_inertia(),
+        controller,
+        spread: Spread {
+            inertia_model: paper_inertia(),
+            inertia_spread: c(0.3),
+            q0: Draw::Uniform,
+            omega0_max: c(0.1),
+            omega0: Vector3::zeros(),
+            q_d0: Draw::Uniform,
+        },
+        profile: Profile::Constant(Vector3::new(0.0, 0.0, 0.1).map(c::<T>)),
+        noise: Some(NoiseLevel::PAPER),
+        seed: 3,
+        dt: c(1e-3),
+        steps: 100_000,
+        tau_max: None,
+        disturbance: Vector3::zeros(),
+    }
+}
+
+#[test]
+fn a_monte_carlo_run_does_not_allocate() {
+    let gsmc_spec = ControllerSpec::Gsmc {
+        m0: 6.0,
+        lambda: 0.1,
+        k_r: Matrix4::identity() * 3.0,
+        sign_mode: SignMode::None,
+    };
+    let baseline_spec = ControllerSpec::Baseline {
+        m0: 6.0,
+        lambda: Matrix4::identity() * 0.1,
+        k_s: Matrix4::identity() * 3.0,
+    };
+    for spec in [gsmc_spec, baseline_spec] {
+        let s = study::<f64>(spec);
+        let (outcome, n) = count(|| s.run(black_box(5)));
+        assert!(outcome.metrics.is_ok());
+        assert_eq!(n, 0, "Study::run allocated {n} times");
+    }
+}
