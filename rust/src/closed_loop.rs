@@ -138,7 +138,10 @@ where
         }
         if k % every == 0 {
             let noisy = options.noise.is_some();
-            let truth = TrackingError::new(&q, &omega, &desired.q_d, &desired.omega_d);
+            let truth = match cmd.error {
+                Some(e) if !noisy => e,
+                _ => TrackingError::new(&q, &omega, &desired.q_d, &desired.omega_d),
+            };
             let q_err = (truth.q_e - identity::<T>()).norm();
             recorder.record(&Sample {
                 step: k,

@@ -4,6 +4,8 @@
 
 use nalgebra::{RealField, Vector3, Vector4};
 
+use crate::tracking::TrackingError;
+
 /// The desired motion at one instant: `q_d`, `ω_d` and `ω̇_d` (§4.1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Desired<T: RealField + Copy> {
@@ -22,6 +24,10 @@ pub struct Command<T: RealField + Copy> {
     pub tau: Vector3<T>,
     /// The controller's sliding variable (eq:s1 for the GSMC, eq:s0 for the baseline).
     pub s: Vector4<T>,
+    /// The tracking error (eq:qErr, eq:qErrp) of the measurement, if the controller formed
+    /// it (the GSMC does, the baseline does not); the closed loop reuses it when the
+    /// measurement is the true state instead of forming it again.
+    pub error: Option<TrackingError<T>>,
 }
 
 /// A tracking controller.

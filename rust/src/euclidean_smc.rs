@@ -69,11 +69,11 @@ impl<T: RealField + Copy> Controller<T> for EuclideanSmc<T> {
         let qddot_r = qddot_d - self.lambda * (qdot - qdot_d);
         let s0 = qdot - qdot_r;
         let h = self.model.inertia.matrix() * omega;
-        let tau_bar =
-            self.model.d_mul(q, &qddot_r) + self.model.c_mul(q, &qdot, &h, &qdot_r) - self.k_s * s0;
+        let tau_bar = self.model.d_mul_plus_c_mul(q, &qddot_r, &qdot, &h, &qdot_r) - self.k_s * s0;
         Command {
             tau: tau_from_bar(q, &tau_bar),
             s: s0,
+            error: None,
         }
     }
 

@@ -138,6 +138,7 @@ impl<T: RealField + Copy> Gsmc<T> {
         Command {
             tau: e.applied_torque(&self.model.inertia, &tau_c, omega_d_dot),
             s,
+            error: None,
         }
     }
 }
@@ -147,7 +148,9 @@ impl<T: RealField + Copy> Controller<T> for Gsmc<T> {
     fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, desired: &Desired<T>) -> Command<T> {
         let e = TrackingError::new(q, omega, &desired.q_d, &desired.omega_d);
         self.h = self.next_h(e.q_e[0]);
-        self.law(&signed(e, self.h), &desired.omega_d_dot)
+        let mut cmd = self.law(&signed(e, self.h), &desired.omega_d_dot);
+        cmd.error = Some(e);
+        cmd
     }
 
     /// eq:s1 with the current `h`.

@@ -50,7 +50,12 @@ pub fn pack<T: RealField + Copy, const A: usize, const B: usize, const N: usize>
 /// failure stays visible to the caller (the closed loop reports it).
 fn renormalize_q<T: RealField + Copy, const N: usize>(x: &mut SVector<T, N>) {
     let q: Vector4<T> = x.fixed_rows::<4>(0).into_owned();
-    if let Some(u) = normalize(&q) {
+    // Fast path: after a step ‖q‖ ≈ 1, so the plain norm cannot overflow or underflow.
+    let n = q.norm();
+    let (lo, hi): (T, T) = (convert(0.5), convert(2.0));
+    if n > lo && n < hi {
+        x.fixed_rows_mut::<4>(0).copy_from(&(q / n));
+    } else if let Some(u) = normalize(&q) {
         x.fixed_rows_mut::<4>(0).copy_from(&u);
     }
 }

@@ -1,11 +1,11 @@
 //! Reference trajectories `(q_d(t), ω_d(t), ω̇_d(t))` with `q̇_d = ½ J(q_d) ω_d` (§4.1).
 
-use nalgebra::{RealField, SVector, Vector3, Vector4};
+use nalgebra::{convert, RealField, SVector, Vector3, Vector4};
 
 use crate::controller::Desired;
 use crate::plant::kinematics;
 use crate::rk4::{Rk4, System};
-use crate::s3::{exp, normalize, qmul};
+use crate::s3::{exp, identity, normalize, qmul};
 
 /// A desired body rate `ω_d(t)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -65,7 +65,17 @@ pub struct Reference<T: RealField + Copy> {
     pub profile: Profile<T>,
     q_d: Vector4<T>,
     t: T,
+    /// The increment `exp(ω_d Δt)` of a constant rate, the `Δt` it is for, and the steps
+    /// taken with it since `q_d` was last evaluated in closed form.
+    delta: Vector4<T>,
+    delta_t: T,
+    since_anchor: u32,
 }
+
+/// A constant-rate reference is advanced by the increment `exp(ω_d Δt)` (one product instead
+/// of a sine and a cosine) and re-evaluated in closed form every this many steps, so the
+/// rounding of the products cannot accumulate beyond ~1e-13.
+const ANCHOR_EVERY: u32 = 1000;
 
 impl<T: RealField + Copy> Reference<T> {
     /// The trajectory from the unit quaternion `q_d0` with the rate profile `profile`.
@@ -76,6 +86,9 @@ impl<T: RealField + Copy> Reference<T> {
             profile,
             q_d: q_d0,
             t: T::zero(),
+            delta: identity(),
+            delta_t: T::zero(),
+            since_anchor: ANCHOR_EVERY,
         }
     }
 
@@ -97,11 +110,26 @@ impl<T: RealField + Copy> Reference<T> {
     }
 
     /// Advances from the current time to `t1` (the caller passes `t1 = (k+1) dt`, so time
-    /// does not accumulate round-off): in closed form for a constant rate, by one RK4 step of
-    /// eq:KinQ otherwise.
+    /// does not accumulate round-off). A constant rate has `q_d(t) = q_d(0) ⊗ exp(t ω_d)` in
+    /// closed form, and so `q_d(t + Δt) = q_d(t) ⊗ exp(Δt ω_d)`: steps of one length use that
+    /// increment, with the closed form every [`ANCHOR_EVERY`] steps. A time-varying rate takes
+    /// one RK4 step of eq:KinQ.
     pub fn advance(&mut self, t1: T) {
         self.q_d = match self.profile {
-            Profile::Constant(w) => qmul(&self.q_d0, &exp(&(w * t1))),
+            Profile::Constant(w) => {
+                let dt = t1 - self.t;
+                let same = (dt - self.delta_t).abs() <= self.delta_t * convert::<f64, T>(1e-9);
+                if same && self.since_anchor < ANCHOR_EVERY {
+                    self.since_anchor += 1;
+                    let q = qmul(&self.q_d, &self.delta);
+                    q / q.norm()
+                } else {
+                    self.since_anchor = 0;
+                    self.delta_t = dt;
+                    self.delta = exp(&(w * dt));
+                    qmul(&self.q_d0, &exp(&(w * t1)))
+                }
+            }
             Profile::Sinusoid { .. } => {
                 Rk4::default().step(&self.profile, self.t, &self.q_d, t1 - self.t)
             }
@@ -113,5 +141,6 @@ impl<T: RealField + Copy> Reference<T> {
     pub fn reset(&mut self) {
         self.q_d = self.q_d0;
         self.t = T::zero();
+        self.since_anchor = ANCHOR_EVERY;
     }
 }

@@ -4,7 +4,7 @@
 //! `q_e = Qᵀ(q_d) q = q_d⁻¹ ⊗ q`, `ω_e = ω − Rᵀ(q_e) ω_d`, `q̇_e = ½ J(q_e) ω_e`, and the error
 //! obeys `D(q_e) q̈_e + C(q_e, q̇_e; w_r) q̇_e = ½ J(q_e) τ_c` (eq:ER-model).
 
-use nalgebra::{Matrix3, RealField, Vector3, Vector4};
+use nalgebra::{convert, Matrix3, RealField, Vector3, Vector4};
 
 use crate::inertia::Inertia;
 use crate::plant::kinematics;
@@ -49,8 +49,8 @@ impl<T: RealField + Copy> TrackingError<T> {
     #[must_use]
     pub fn w_r(&self, inertia: &Inertia<T>) -> Vector3<T> {
         let m = inertia.matrix();
-        let two = T::one() + T::one();
-        m * self.omega_e - (Matrix3::identity() * m.trace() - m * two) * self.v
+        // = M (ω_e + 2v) − tr(M) v: one product by M instead of forming tr(M) I3 − 2M.
+        m * (self.omega_e + self.v * convert::<f64, T>(2.0)) - self.v * m.trace()
     }
 
     /// eq:Tff — `τ_c = (M v)^ v − M Rᵀ(q_e) ω̇_d + τ`, the torque that drives the error model.
@@ -74,7 +74,13 @@ impl<T: RealField + Copy> TrackingError<T> {
         omega_d_dot: &Vector3<T>,
     ) -> Vector3<T> {
         let m = inertia.matrix();
-        tau_c - (m * self.v).cross(&self.v) + m * (self.rt * omega_d_dot)
+        let gyro = tau_c - (m * self.v).cross(&self.v);
+        // M Rᵀ(q_e) ω̇_d is exactly zero for a constant ω_d; skip its two products then.
+        if omega_d_dot.iter().all(|x| *x == T::zero()) {
+            gyro
+        } else {
+            gyro + m * (self.rt * omega_d_dot)
+        }
     }
 }
 
