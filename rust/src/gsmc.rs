@@ -131,8 +131,9 @@ impl<T: RealField + Copy> Gsmc<T> {
         // D(q_e)(q0,e q̇_e + q̇0,e q_e) + C(q_e, q̇_e; w_r)(q0,e q_e − 1̄), matrix-free.
         let sliding_rate = qd_e * q_e[0] + q_e * qd_e[0];
         let offset = q_e * q_e[0] - identity::<T>();
-        let model_terms =
-            self.model.d_mul(&q_e, &sliding_rate) + self.model.c_mul(&q_e, &qd_e, &w_r, &offset);
+        let model_terms = self
+            .model
+            .d_mul_plus_c_mul(&q_e, &sliding_rate, &qd_e, &w_r, &offset);
         let tau_bar_c = -model_terms * lam - self.k_r * s;
         let tau_c = tau_from_bar(&q_e, &tau_bar_c);
         Command {

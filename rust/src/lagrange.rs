@@ -75,24 +75,10 @@ impl<T: RealField + Copy> Lagrangian<T> {
         qmul(q, &pure(&(self.inertia.matrix() * jt_x))) + q * (q.dot(x) * self.m0)
     }
 
-    /// eq:Cqqp applied to a vector without forming `C`:
-    /// `C(q, q̇; h) x = −J(q) (h × Jᵀ(q) x) − D(q) (q̇ ⊗ (q* ⊗ x))`, since
-    /// `Q(q̇) Qᵀ(q) x = q̇ ⊗ (q* ⊗ x)` (eq:Q, `Qᵀ(q) = Q(q*)`).
-    #[must_use]
-    pub fn c_mul(
-        &self,
-        q: &Vector4<T>,
-        qdot: &Vector4<T>,
-        h: &Vector3<T>,
-        x: &Vector4<T>,
-    ) -> Vector4<T> {
-        let qc_x = qmul(&conj(q), x);
-        let gyro = qmul(q, &pure(&h.cross(&vec_part(&qc_x))));
-        -gyro - self.d_mul(q, &qmul(qdot, &qc_x))
-    }
-
-    /// `D(q) a + C(q, q̇; h) b` in one pass (eq:Dq, eq:Cqqp), sharing the one product by `D`:
-    /// `D(q)(a − q̇ ⊗ (q* ⊗ b)) − J(q)(h × Jᵀ(q) b)`.
+    /// eq:Dq and eq:Cqqp applied to vectors without forming `D` or `C`:
+    /// `D(q) a + C(q, q̇; h) b = D(q)(a − q̇ ⊗ (q* ⊗ b)) − J(q)(h × Jᵀ(q) b)`, since
+    /// `C(q, q̇; h) b = −J(q) h^ Jᵀ(q) b − D(q) Q(q̇) Qᵀ(q) b` and `Q(q̇) Qᵀ(q) b = q̇ ⊗ (q* ⊗ b)`
+    /// (eq:Q, `Qᵀ(q) = Q(q*)`), with `Jᵀ(q) b = vec(q* ⊗ b)` and `J(q) y = q ⊗ [0, y]`.
     #[must_use]
     pub fn d_mul_plus_c_mul(
         &self,

@@ -11,7 +11,7 @@ use pyo3::types::PyDict;
 use super::control::{gain_or, sign_mode};
 use super::convert::{bad, inertia, positive, quat, vec3};
 
-use super::simulate::{model_inertia, noise_level, profile, steps};
+use super::simulate::{model_inertia, noise_level, profile, steps, torque_limit};
 use crate::monte_carlo::{ControllerSpec, Draw, RunError, Spread, Study};
 use crate::parallel::run_batch;
 
@@ -111,15 +111,7 @@ fn monte_carlo<'py>(
         ));
     }
     let profile = profile(omega_d, omega_d_amplitude, omega_d_frequency)?;
-    let tau_max = match tau_max {
-        Some(t) if !(t.is_finite() && t > 0.0) => {
-            return Err(bad(
-                "tau_max",
-                format!("must be positive and finite, got {t}"),
-            ))
-        }
-        other => other,
-    };
+    let tau_max = torque_limit(tau_max)?;
     let (n, _) = steps(t_final, dt, 1)?;
     let study = Study {
         plant: m,

@@ -91,6 +91,33 @@ fn desired(
     })
 }
 
+/// `.torque(...)` of either controller: validate, one command, convert.
+fn torque_of<'py, C: Controller<f64>>(
+    c: &mut C,
+    q: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+    q_d: &Bound<'py, PyAny>,
+    omega_d: &Bound<'py, PyAny>,
+    omega_d_dot: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Arr1<'py>> {
+    let (qv, w) = (quat(q, "q")?, vec3(omega, "omega")?);
+    let d = desired(q_d, omega_d, omega_d_dot)?;
+    out_vec(q.py(), &c.command(&qv, &w, &d).tau)
+}
+
+/// `.sliding_variable(...)` of either controller: validate, evaluate, convert.
+fn sliding_of<'py, C: Controller<f64>>(
+    c: &C,
+    q: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+    q_d: &Bound<'py, PyAny>,
+    omega_d: &Bound<'py, PyAny>,
+) -> PyResult<Arr1<'py>> {
+    let (qv, w) = (quat(q, "q")?, vec3(omega, "omega")?);
+    let d = desired(q_d, omega_d, None)?;
+    out_vec(q.py(), &c.sliding_variable(&qv, &w, &d))
+}
+
 /// The geometric sliding-mode controller, eq:s1 and eq:CtrlS1, with eq:Tff for the applied
 /// torque. `inertia` is the controller's model M̂ (3×3 SPD); m0 in [λmin(M̂), λmax(M̂)];
 /// lam > 0; k_r a 4×4 SPD gain (default 3·I4); sign_mode "none" (the paper's law, target
@@ -137,10 +164,7 @@ impl Gsmc {
         omega_d: &Bound<'py, PyAny>,
         omega_d_dot: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Arr1<'py>> {
-        let py = q.py();
-        let (qv, w) = (quat(q, "q")?, vec3(omega, "omega")?);
-        let d = desired(q_d, omega_d, omega_d_dot)?;
-        out_vec(py, &self.inner.command(&qv, &w, &d).tau)
+        torque_of(&mut self.inner, q, omega, q_d, omega_d, omega_d_dot)
     }
 
     /// eq:s1: the sliding variable s (4,) at (q, omega) with the current sign h.
@@ -152,10 +176,7 @@ impl Gsmc {
         q_d: &Bound<'py, PyAny>,
         omega_d: &Bound<'py, PyAny>,
     ) -> PyResult<Arr1<'py>> {
-        let py = q.py();
-        let (qv, w) = (quat(q, "q")?, vec3(omega, "omega")?);
-        let d = desired(q_d, omega_d, None)?;
-        out_vec(py, &self.inner.sliding_variable(&qv, &w, &d))
+        sliding_of(&self.inner, q, omega, q_d, omega_d)
     }
 
     /// The current sign h ∈ {+1, −1} (always +1 for sign_mode="none").
@@ -211,10 +232,7 @@ impl EuclideanSmc {
         omega_d: &Bound<'py, PyAny>,
         omega_d_dot: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Arr1<'py>> {
-        let py = q.py();
-        let (qv, w) = (quat(q, "q")?, vec3(omega, "omega")?);
-        let d = desired(q_d, omega_d, omega_d_dot)?;
-        out_vec(py, &self.inner.command(&qv, &w, &d).tau)
+        torque_of(&mut self.inner, q, omega, q_d, omega_d, omega_d_dot)
     }
 
     /// eq:s0: s0 = q̇ − q̇_d + Λ(q − q_d) (4,) at (q, omega).
@@ -226,10 +244,7 @@ impl EuclideanSmc {
         q_d: &Bound<'py, PyAny>,
         omega_d: &Bound<'py, PyAny>,
     ) -> PyResult<Arr1<'py>> {
-        let py = q.py();
-        let (qv, w) = (quat(q, "q")?, vec3(omega, "omega")?);
-        let d = desired(q_d, omega_d, None)?;
-        out_vec(py, &self.inner.sliding_variable(&qv, &w, &d))
+        sliding_of(&self.inner, q, omega, q_d, omega_d)
     }
 
     /// The controller's inertia model M̂.

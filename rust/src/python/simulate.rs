@@ -155,6 +155,17 @@ pub fn noise_level(noise: Option<(f64, f64)>) -> PyResult<Option<NoiseLevel>> {
         .transpose()
 }
 
+/// The actuator limit `tau_max`: None, or positive and finite.
+pub fn torque_limit(tau_max: Option<f64>) -> PyResult<Option<f64>> {
+    match tau_max {
+        Some(t) if !(t.is_finite() && t > 0.0) => Err(bad(
+            "tau_max",
+            format!("must be positive and finite, got {t}"),
+        )),
+        other => Ok(other),
+    }
+}
+
 /// The model inertia `M̂`: explicit, or `inertia_scale · M`.
 pub fn model_inertia(
     plant: &Inertia<f64>,
@@ -265,15 +276,7 @@ fn simulate<'py>(
         profile(omega_d, omega_d_amplitude, omega_d_frequency)?,
     );
     let level = noise_level(noise)?;
-    let tau_max = match tau_max {
-        Some(t) if !(t.is_finite() && t > 0.0) => {
-            return Err(bad(
-                "tau_max",
-                format!("must be positive and finite, got {t}"),
-            ))
-        }
-        other => other,
-    };
+    let tau_max = torque_limit(tau_max)?;
     let disturbance = disturbance
         .map(|d| vec3(d, "disturbance"))
         .transpose()?
