@@ -141,3 +141,8 @@ def test_bad_arguments_raise_value_error_naming_them(kwargs, name):
     runs = args.pop("runs")
     with pytest.raises(ValueError, match=rf"^{name}\b"):
         geosmc.monte_carlo(runs, **args)
+
+
+def test_m0_must_fit_the_nominal_model():
+    with pytest.raises(ValueError, match="^m0"):
+        geosmc.monte_carlo(2, m0=20.0, progress=False, t_final=1.0)

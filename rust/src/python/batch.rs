@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use super::control::{gain_or, sign_mode};
-use super::convert::{bad, inertia, positive, quat, vec3};
+use super::convert::{bad, inertia, lagrangian, positive, quat, vec3};
 
 use super::simulate::{model_inertia, noise_level, profile, steps, torque_limit};
 use crate::monte_carlo::{ControllerSpec, Draw, RunError, Spread, Study};
@@ -82,9 +82,8 @@ fn monte_carlo<'py>(
             format!("must lie in [0, 1), got {inertia_spread}"),
         ));
     }
-    if !(m0.is_finite() && m0 > 0.0) {
-        return Err(bad("m0", format!("must be positive and finite, got {m0}")));
-    }
+    // m0 must fit the nominal M̂ (lem2); each run's perturbed M̂ then clips it into its range.
+    lagrangian(m_hat, m0)?;
     let spec = match controller {
         "gsmc" => ControllerSpec::Gsmc {
             m0,
