@@ -182,7 +182,13 @@ def judge(m: dict[str, dict[str, dict[str, float]]]) -> list[Claim]:
 
 
 def _plot(results: dict[str, dict[str, SimulationResult]], out: Path) -> list[Path]:
-    import matplotlib
+    try:
+        import matplotlib
+    except ImportError:
+        raise SystemExit(
+            "geosmc reproduce: the figures need matplotlib: pip install 'geosmc[plot]' "
+            "(or run with --no-plots for the summaries only)"
+        ) from None
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
