@@ -169,6 +169,9 @@ pub struct Metrics<T: RealField + Copy> {
 pub struct MetricsRecorder<T: RealField + Copy> {
     m: Metrics<T>,
     last: Option<(T, Vector3<T>, T, T)>,
+    /// The largest ‖τ‖², the last q_e: their square root and norm are taken once, at the end.
+    peak_tau_sq: T,
+    last_q_e: Vector4<T>,
 }
 
 impl<T: RealField + Copy> Default for MetricsRecorder<T> {
@@ -187,6 +190,8 @@ impl<T: RealField + Copy> Default for MetricsRecorder<T> {
                 tau_variation: T::zero(),
             },
             last: None,
+            peak_tau_sq: T::zero(),
+            last_q_e: identity(),
         }
     }
 }
@@ -195,7 +200,10 @@ impl<T: RealField + Copy> MetricsRecorder<T> {
     /// The metrics of the samples seen so far.
     #[must_use]
     pub fn metrics(&self) -> Metrics<T> {
-        self.m
+        let mut m = self.m;
+        m.peak_tau = self.peak_tau_sq.sqrt();
+        m.attitude_err_final = m.q_err_final.min((self.last_q_e + identity::<T>()).norm());
+        m
     }
 }
 
@@ -209,13 +217,14 @@ impl<T: RealField + Copy> Recorder<T> for MetricsRecorder<T> {
         if x.q_err > c001 {
             m.t_q_err_above_001 = x.t;
         }
-        if x.s.norm() > c001 {
+        // Squared norms against squared levels: no square root per sample.
+        if x.s.norm_squared() > c001 * c001 {
             m.t_s_above_001 = x.t;
         }
-        m.peak_tau = m.peak_tau.max(x.tau.norm());
+        self.peak_tau_sq = self.peak_tau_sq.max(x.tau.norm_squared());
         m.energy = x.energy;
         m.q_err_final = x.q_err;
-        m.attitude_err_final = x.q_err.min((x.q_e + identity::<T>()).norm());
+        self.last_q_e = x.q_e;
         let rate = x.omega_e.norm();
         if let Some((t, tau, h, w)) = self.last {
             // Trapezoidal ∫‖ω_e‖ dt over the recorded samples.
