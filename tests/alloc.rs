@@ -6,6 +6,8 @@
 //! allocator counts only on a thread that has switched counting on ([`count`]), in a
 //! thread-local counter: each measurement sees exactly the allocations of its own closure.
 
+mod common;
+
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::hint::black_box;
@@ -14,7 +16,7 @@ use geosmc::closed_loop::{recorded_samples, run, Options, Recorder, Sample};
 use geosmc::monte_carlo::{ControllerSpec, Draw, Spread, Study};
 use geosmc::s3::identity;
 use geosmc::*;
-use nalgebra::{convert, Matrix3, Matrix4, RealField, Vector3, Vector4};
+use nalgebra::{convert, Matrix4, RealField, Vector3, Vector4};
 
 thread_local! {
     /// Whether allocations on this thread are being counted.
@@ -79,17 +81,8 @@ fn c<T: RealField + Copy>(x: f64) -> T {
     convert::<f64, T>(x)
 }
 
-fn paper_inertia<T: RealField + Copy>() -> Inertia<T> {
-    let m = Matrix3::new(
-        3.6046, -0.0706, 0.1491, //
-        -0.0706, 8.6868, 0.0449, //
-        0.1491, 0.0449, 9.3484,
-    );
-    Inertia::new(m.map(c::<T>)).expect("eq:M is SPD")
-}
-
 fn model<T: RealField + Copy>() -> Lagrangian<T> {
-    Lagrangian::new(paper_inertia(), c(6.0)).expect("m0 = 6 lies in [λmin, λmax]")
+    Lagrangian::new(common::paper_inertia_in(), c(6.0)).expect("m0 = 6 lies in [λmin, λmax]")
 }
 
 fn gsmc<T: RealField + Copy>() -> Gsmc<T> {
@@ -155,7 +148,7 @@ fn kernels<T: RealField + Copy>() {
     )
     .unwrap();
     let mut b = baseline::<T>();
-    let body = RigidBody::new(paper_inertia::<T>());
+    let body = RigidBody::new(common::paper_inertia_in::<T>());
     let lagrange_body = LagrangeBody::new(model::<T>());
     let mut r = reference::<T>();
     r.advance(c(1.0));
@@ -189,7 +182,7 @@ fn one_command_and_one_step_do_not_allocate() {
 
 /// Table 1 for `steps` steps with the paper's noise, every sample kept.
 fn noisy_run<T: RealField + Copy, C: Controller<T>>(controller: &mut C, steps: usize) {
-    let body = RigidBody::new(paper_inertia::<T>());
+    let body = RigidBody::new(common::paper_inertia_in::<T>());
     let mut r = reference::<T>();
     let mut options = Options {
         dt: c(1e-3),
@@ -227,10 +220,10 @@ fn a_noisy_closed_loop_run_does_not_allocate() {
 
 fn study<T: RealField + Copy>(controller: ControllerSpec<T>) -> Study<T> {
     Study {
-        plant: paper_inertia(),
+        plant: common::paper_inertia_in(),
         controller,
         spread: Spread {
-            inertia_model: paper_inertia(),
+            inertia_model: common::paper_inertia_in(),
             inertia_spread: c(0.3),
             q0: Draw::Uniform,
             omega0_max: c(0.1),

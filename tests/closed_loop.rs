@@ -1,19 +1,14 @@
 //! Trajectory tests of §4–§5: lem5, lem6, thm1, Remark 1 (corrected), the two plant forms in
 //! closed loop, and seeded noise.
 
+mod common;
+
 use geosmc::closed_loop::{run, Options, Recorder, Sample};
 use geosmc::plant::{euler_dynamics, kinematics, pack};
 use geosmc::rk4::{rk4_step, System};
 use geosmc::s3::{exp, identity, qmul};
 use geosmc::*;
-use nalgebra::{Matrix3, Matrix4, SVector, Vector3, Vector4};
-
-fn paper_inertia() -> Inertia<f64> {
-    let m = Matrix3::new(
-        3.6046, -0.0706, 0.1491, -0.0706, 8.6868, 0.0449, 0.1491, 0.0449, 9.3484,
-    );
-    Inertia::new(m).expect("eq:M is SPD")
-}
+use nalgebra::{Matrix4, SVector, Vector3, Vector4};
 
 fn table1_q0() -> Vector4<f64> {
     let u = Vector3::new(1.0, 2.0, 3.0).normalize();
@@ -23,7 +18,7 @@ fn table1_q0() -> Vector4<f64> {
 const OMEGA_D: Vector3<f64> = Vector3::new(0.0, 0.0, 0.1);
 
 fn gsmc(k_r: Matrix4<f64>, mode: SignMode<f64>) -> Gsmc<f64> {
-    let model = Lagrangian::new(paper_inertia(), 6.0).unwrap();
+    let model = Lagrangian::new(common::paper_inertia(), 6.0).unwrap();
     Gsmc::new(model, 0.1, k_r, mode).unwrap()
 }
 
@@ -102,7 +97,7 @@ fn lambda_min_4(k: &Matrix4<f64>) -> f64 {
 /// every step of 1 ms over 100 s, for K_r = 3 I4 and for a non-diagonal K_r.
 #[test]
 fn lem6_bound_holds_along_the_continuous_closed_loop() {
-    let m = paper_inertia();
+    let m = common::paper_inertia();
     for k_r in [Matrix4::identity() * 3.0, k_r_full()] {
         let sys = Continuous {
             c: gsmc(k_r, SignMode::None),
@@ -144,7 +139,7 @@ fn max_excess(rec: &[Sample<f64>], rate: f64, factor: f64) -> (f64, Option<f64>)
 /// fallen by 6 orders), and the excess beyond the bound vanishes as dt → 0.
 #[test]
 fn lem6_bound_along_the_sampled_data_loop_up_to_the_hold_floor() {
-    let m = paper_inertia();
+    let m = common::paper_inertia();
     let rate = 3.0 / m.lambda_max();
     let factor = (m.lambda_max() / m.lambda_min()).sqrt();
     let mut excess = Vec::new();
@@ -180,7 +175,7 @@ fn lem6_bound_along_the_sampled_data_loop_up_to_the_hold_floor() {
 /// `V̇ = −λ(1 + q0,e) V`, whose solution is `V(t) = 2 V0 / (V0 + (2 − V0) e^{2λt})`.
 #[test]
 fn lem5_sliding_on_h_follows_the_reduced_dynamics() {
-    let m = paper_inertia();
+    let m = common::paper_inertia();
     let lam = 0.1;
     // q_e(0) with q0,e = 0.3 and q̇_e(0) = −λ(q0,e q_e − 1̄), so s(0) = 0; q_d(0) = 1̄.
     let axis = Vector3::new(0.3, -0.5, 0.8).normalize();
@@ -219,7 +214,7 @@ fn lem5_sliding_on_h_follows_the_reduced_dynamics() {
 /// error, so ‖q_e − 1̄‖ levels off (measured: 8.2e-4 for 1.3 M, 7.4e-4 for 0.7 M by 150 s).
 #[test]
 fn thm1_table1_converges_ideal_and_uncertain() {
-    let m = paper_inertia();
+    let m = common::paper_inertia();
     for scale in [1.0, 1.3, 0.7] {
         let model = Lagrangian::new(m.scaled(scale).unwrap(), 6.0).unwrap();
         let mut c = Gsmc::new(model, 0.1, Matrix4::identity() * 3.0, SignMode::None).unwrap();
@@ -260,7 +255,7 @@ fn thm1_table1_converges_ideal_and_uncertain() {
 /// `q0,e < 0`, drives `q_e` to `−1̄`; the paper's law drives it to `+1̄`.
 #[test]
 fn remark1_memoryless_sign_is_tangent_and_stabilises_minus_identity() {
-    let m = paper_inertia();
+    let m = common::paper_inertia();
     let axis = Vector3::new(1.0, -2.0, 0.5).normalize();
     // q0,e = −0.9: a 52° error written with the "wrong" sign.
     let q0 = {
@@ -300,7 +295,7 @@ fn remark1_memoryless_sign_is_tangent_and_stabilises_minus_identity() {
 /// they differ by the RK4 truncation of two equivalent coordinates, O(dt⁴) per unit time.
 #[test]
 fn closed_loop_lagrange_plant_equals_euler_plant() {
-    let m = paper_inertia();
+    let m = common::paper_inertia();
     let euler = RigidBody::new(m);
     let lagrange = LagrangeBody::new(Lagrangian::new(m, 6.0).unwrap());
     for which in 0..2 {
@@ -343,7 +338,7 @@ fn closed_loop_lagrange_plant_equals_euler_plant() {
 }
 
 fn noisy_run(seed: u64) -> Vec<Sample<f64>> {
-    let m = paper_inertia();
+    let m = common::paper_inertia();
     let mut c = gsmc(Matrix4::identity() * 3.0, SignMode::None);
     let mut opts = options(1e-3, 5.0);
     opts.noise = Some(Noise::new(NoiseLevel::PAPER, seed, 0));

@@ -2,22 +2,19 @@
 //! baseline in `f32` follow the `f64` runs to 1e-4 in `‖q_e − 1̄‖` at every recorded sample
 //! (every 100th step).
 
+mod common;
+
 use geosmc::closed_loop::{recorded_samples, run, Options, Recorder, Sample};
 use geosmc::s3::identity;
 use geosmc::*;
-use nalgebra::{convert, Matrix3, Matrix4, RealField, Vector3, Vector4};
+use nalgebra::{convert, Matrix4, RealField, Vector3, Vector4};
 
 fn c<T: RealField + Copy>(x: f64) -> T {
     convert::<f64, T>(x)
 }
 
 fn model<T: RealField + Copy>() -> (Inertia<T>, Lagrangian<T>) {
-    let m = Matrix3::new(
-        3.6046, -0.0706, 0.1491, //
-        -0.0706, 8.6868, 0.0449, //
-        0.1491, 0.0449, 9.3484,
-    );
-    let inertia = Inertia::new(m.map(c::<T>)).expect("eq:M is SPD");
+    let inertia = common::paper_inertia_in::<T>();
     (inertia, Lagrangian::new(inertia, c(6.0)).expect("m0 = 6"))
 }
 

@@ -3,6 +3,8 @@
 //! constructors return `Err`, computations return values (possibly non-finite), and the
 //! closed loop returns `SimulationError` when its state becomes non-finite.
 
+mod common;
+
 use geosmc::closed_loop::{run, Options, Recorder, Sample};
 use geosmc::*;
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
@@ -40,13 +42,6 @@ impl Recorder<f64> for Nothing {
     fn record(&mut self, _: &Sample<f64>) {}
 }
 
-fn paper() -> Inertia<f64> {
-    Inertia::new(Matrix3::new(
-        3.6046, -0.0706, 0.1491, -0.0706, 8.6868, 0.0449, 0.1491, 0.0449, 9.3484,
-    ))
-    .unwrap()
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(512))]
 
@@ -78,13 +73,13 @@ proptest! {
 
     #[test]
     fn controllers_and_loop_never_panic(q in v4(), w in v3(), qd in v4(), wd in v3(), dt in any_f64()) {
-        let model = Lagrangian::new(paper(), 6.0).unwrap();
+        let model = Lagrangian::new(common::paper_inertia(), 6.0).unwrap();
         let mut g = Gsmc::new(model, 0.1, Matrix4::identity() * 3.0, SignMode::Memoryless).unwrap();
         let mut e = EuclideanSmc::new(model, Matrix4::identity() * 0.1, Matrix4::identity() * 3.0).unwrap();
         let d = Desired { q_d: qd, omega_d: wd, omega_d_dot: w };
         let _ = g.command(&q, &w, &d);
         let _ = e.command(&q, &w, &d);
-        let body = RigidBody::new(paper());
+        let body = RigidBody::new(common::paper_inertia());
         let _ = body.step(&q, &w, &wd, dt);
         let mut reference = Reference::new(qd, Profile::Sinusoid { offset: wd, amplitude: w, frequency: dt });
         let mut opts = Options { dt, steps: 5, record_every: 1, noise: Some(Noise::new(NoiseLevel::PAPER, 1, 2)), disturbance: wd, tau_max: Some(dt) };

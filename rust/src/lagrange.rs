@@ -93,6 +93,14 @@ impl<T: RealField + Copy> Lagrangian<T> {
         self.d_mul(q, &(a - qmul(qdot, &qc_b))) - gyro
     }
 
+    /// eq:EL-model for the plant, solved for `q̈`: `h = M ω` with `ω = 2 Jᵀ(q) q̇`, and the
+    /// body torque applied as `τ̄ = ½ J(q) τ` (eq:bTau).
+    #[must_use]
+    pub fn plant_qddot(&self, q: &Vector4<T>, qdot: &Vector4<T>, tau: &Vector3<T>) -> Vector4<T> {
+        let h = self.inertia.matrix() * body_rate(q, qdot);
+        self.qddot(q, qdot, &h, &tau_bar(q, tau))
+    }
+
     /// eq:EL-model solved for `q̈ = D(q)⁻¹ (τ̄ − C(q, q̇; h) q̇)`.
     ///
     /// `D(q)` is solved by Cholesky (no allocation for a fixed size); where it is not

@@ -5,9 +5,10 @@
 use nalgebra::{convert, RealField, SVector, Vector3, Vector4};
 
 use crate::inertia::Inertia;
-use crate::lagrange::{body_rate, tau_bar, Lagrangian};
+use crate::lagrange::{body_rate, Lagrangian};
 use crate::rk4::{Rk4, System};
 use crate::s3::normalize;
+use crate::ts3::tangent_part;
 
 /// eq:KinQ — `q̇ = ½ J(q) ω = ½ [−q⃗·ω, q0 ω + q⃗ × ω]` (eq:J written out: 12 products).
 #[must_use]
@@ -99,8 +100,7 @@ impl<T: RealField + Copy> System<T, 8> for LagrangePlant<T> {
     fn rhs(&self, _t: T, x: &SVector<T, 8>) -> SVector<T, 8> {
         let q: Vector4<T> = x.fixed_rows::<4>(0).into_owned();
         let qd: Vector4<T> = x.fixed_rows::<4>(4).into_owned();
-        let h = self.model.inertia.matrix() * body_rate(&q, &qd);
-        pack(&qd, &self.model.qddot(&q, &qd, &h, &tau_bar(&q, &self.tau)))
+        pack(&qd, &self.model.plant_qddot(&q, &qd, &self.tau))
     }
 
     /// Renormalizes `q` and removes the normal part of `q̇` (`q̇ ← q̇ − (qᵀq̇) q`), so the
@@ -109,7 +109,7 @@ impl<T: RealField + Copy> System<T, 8> for LagrangePlant<T> {
         renormalize_q(x);
         let q: Vector4<T> = x.fixed_rows::<4>(0).into_owned();
         let qd: Vector4<T> = x.fixed_rows::<4>(4).into_owned();
-        let qd = qd - q * q.dot(&qd);
+        let qd = tangent_part(&q, &qd);
         x.fixed_rows_mut::<4>(4).copy_from(&qd);
     }
 }

@@ -84,6 +84,21 @@ impl<T: RealField + Copy> TrackingError<T> {
     }
 }
 
+/// eq:gErr for rigid-body motions: `g = (q, ½ J(q) ω)`, `g_d = (q_d, ½ J(q_d) ω_d)` (eq:KinQ),
+/// then [`group_error`].
+#[must_use]
+pub fn motion_group_error<T: RealField + Copy>(
+    ts3: &Ts3<T>,
+    q: &Vector4<T>,
+    omega: &Vector3<T>,
+    q_d: &Vector4<T>,
+    omega_d: &Vector3<T>,
+) -> Tangent<T> {
+    let g = Tangent::new(*q, kinematics(q, omega));
+    let g_d = Tangent::new(*q_d, kinematics(q_d, omega_d));
+    group_error(ts3, &g, &g_d)
+}
+
 /// eq:gErr — the intrinsic error `g_e = g_d⁻¹ · g = (q_e, p_e)` on TS³ of `g = (q, q̇)` and
 /// `g_d = (q_d, q̇_d)`, with the group law eq:GPct of parameter `λ`. Its first component is
 /// `q_e`; `p_e` differs from `q̇_e` by the λ-terms of eq:gErr.

@@ -27,6 +27,12 @@ impl<T: RealField + Copy> Tangent<T> {
     }
 }
 
+/// The part of `p` tangent to S³ at the unit `q`: `p − (qᵀp) q`, so that `qᵀp = 0`.
+#[must_use]
+pub fn tangent_part<T: RealField + Copy>(q: &Vector4<T>, p: &Vector4<T>) -> Vector4<T> {
+    p - q * q.dot(p)
+}
+
 /// The group TS³ with the parameter `λ` of its law eq:GPct.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Ts3<T: RealField + Copy> {

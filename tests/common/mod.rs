@@ -26,6 +26,11 @@ pub fn paper_inertia() -> Inertia<f64> {
     Inertia::new(paper_m()).expect("eq:M is symmetric positive definite")
 }
 
+/// eq:M as a validated [`Inertia`] in any scalar type (`f64`, `f32`).
+pub fn paper_inertia_in<T: nalgebra::RealField + Copy>() -> Inertia<T> {
+    Inertia::new(paper_m().map(nalgebra::convert::<f64, T>)).expect("eq:M is SPD in f32 and f64")
+}
+
 /// A vector in ℝ⁴ with entries in `[-scale, scale]`.
 pub fn vec4(scale: f64) -> impl Strategy<Value = Vector4<f64>> {
     prop::array::uniform4(-scale..=scale).prop_map(Vector4::from)

@@ -17,6 +17,7 @@ use crate::error::ParamError;
 use crate::inertia::{check_gain4, Inertia};
 use crate::lagrange::Lagrangian;
 use crate::s3::normalize;
+use crate::ts3::tangent_part;
 
 /// A `ValueError` whose message starts with the argument's name.
 pub fn bad(name: &str, rule: impl core::fmt::Display) -> PyErr {
@@ -149,7 +150,7 @@ pub fn tangent(obj: &Bound<'_, PyAny>, name: &str, q: &Vector4<f64>) -> PyResult
             format!("must be tangent to q (q·p = 0), got q·p = {normal:.3e}"),
         ));
     }
-    Ok(p - q * normal)
+    Ok(tangent_part(q, &p))
 }
 
 /// A finite scalar.

@@ -6,10 +6,10 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
 use super::convert::{inertia, lagrangian, out_mat, out_vec, positive, quat, vec3, vec4};
-use crate::lagrange::{body_rate, tau_bar};
+use crate::lagrange::tau_bar;
 use crate::plant::{euler_dynamics, kinematics};
 use crate::tracking::TrackingError as CoreError;
-use crate::ts3::{Tangent, Ts3};
+use crate::ts3::Ts3;
 use crate::{lagrange, plant, tracking};
 
 type Arr1<'py> = Bound<'py, PyArray1<f64>>;
@@ -42,11 +42,11 @@ fn coriolis_matrix<'py>(
     let q = quat(q, "q")?;
     let qd = vec4(qdot, "qdot")?;
     let model = lagrangian(self::inertia(inertia, "inertia")?, m0)?;
-    let h = match h {
-        Some(h) => vec3(h, "h")?,
-        None => model.inertia.matrix() * body_rate(&q, &qd),
+    let c = match h {
+        Some(h) => model.c(&q, &qd, &vec3(h, "h")?),
+        None => model.c_plant(&q, &qd),
     };
-    out_mat(inertia.py(), &model.c(&q, &qd, &h))
+    out_mat(inertia.py(), &c)
 }
 
 /// eq:KinQ, eq:DynB: the right-hand side (q̇, ω̇) of Euler's equations,
@@ -83,8 +83,7 @@ fn lagrange_qddot<'py>(
     let qd = vec4(qdot, "qdot")?;
     let tau = vec3(tau, "tau")?;
     let model = lagrangian(self::inertia(inertia, "inertia")?, m0)?;
-    let h = model.inertia.matrix() * body_rate(&q, &qd);
-    out_vec(inertia.py(), &model.qddot(&q, &qd, &h, &tau_bar(&q, &tau)))
+    out_vec(inertia.py(), &model.plant_qddot(&q, &qd, &tau))
 }
 
 /// eq:bTau: τ̄ = ½ J(q) τ. q is normalized.
@@ -182,11 +181,9 @@ fn tracking_error<'py>(
         .transpose()?
         .unwrap_or_default();
     let err = CoreError::new(&q, &w, &q_d, &w_d);
-    let g = Tangent::new(q, kinematics(&q, &w));
-    let g_d = Tangent::new(q_d, kinematics(&q_d, &w_d));
     let out = TrackingError {
         err,
-        p_e: tracking::group_error(&group, &g, &g_d).p,
+        p_e: tracking::motion_group_error(&group, &q, &w, &q_d, &w_d).p,
         w_r: err.w_r(&m),
         tau_c: err.tau_c(&m, &tau, &wd_dot),
     };
