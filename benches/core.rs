@@ -1,7 +1,8 @@
 //! Criterion benchmarks of the core, each in `f64` and `f32`:
 //!
-//! - `gsmc_command`: one `Controller::command` of the GSMC (eq:CtrlS1 + eq:Tff);
-//! - `baseline_command`: one `Controller::command` of the Euclidean baseline (eq:s0);
+//! - `command/<law>`: one `Controller::command` of every law of the registry (`gsmc`:
+//!   eq:CtrlS1 + eq:Tff; `euclidean_smc`: eq:s0; …), through `AnyController`, as the closed
+//!   loop calls it;
 //! - `plant_rhs`: one `System::rhs` of `EulerPlant` (eq:KinQ, eq:DynB);
 //! - `rigid_body_step`: one `RigidBody::step` (RK4 under a held torque, then renormalize q);
 //! - `closed_loop_step`: one step of the sampled-data loop (measure → GSMC → RK4 →
@@ -10,7 +11,8 @@
 //!   into a recorder that keeps nothing (`run1000_record_every`), and a hand-written per-step
 //!   closure (`direct`). The `run1000_*` times are per 1000 steps (`Throughput::Elements`);
 //!   divide by 1000 for one step;
-//! - `table1_100s`: the whole 100 s Table 1 GSMC run (100 000 steps, dt = 1 ms, ideal).
+//! - `table1_100s/<law>`: the whole 100 s Table 1 run of every law (100 000 steps,
+//!   dt = 1 ms, ideal).
 //!
 //! Table 1: q(0) = [0, ū], ū = [1,2,3]/‖·‖, ω(0) = 0, q_d(0) = 1̄, ω_d = [0,0,0.1] constant,
 //! m0 = 6, K_r = 3 I4, λ = 0.1, baseline K_s = 3 I4, Λ = 0.1 I4, M of eq:M.
@@ -25,22 +27,18 @@ use criterion::{criterion_group, criterion_main, BenchmarkGroup, Criterion, Thro
 use geosmc::closed_loop::{run, Options, Recorder, Sample};
 use geosmc::plant::{pack, EulerPlant};
 use geosmc::s3::identity;
-use geosmc::{
-    Controller, Desired, EuclideanSmc, Gsmc, Inertia, Lagrangian, Profile, Reference, RigidBody,
-    SignMode, System,
-};
-use nalgebra::{convert, Matrix3, Matrix4, RealField, SVector, Vector3, Vector4};
+use geosmc::{AnyController, Controller, Desired, Inertia, Profile, Reference, RigidBody, System};
+use nalgebra::{convert, Matrix3, RealField, SVector, Vector3, Vector4};
 
 /// The sample time of Table 1 (s).
 const DT: f64 = 1e-3;
 /// 100 s at 1 ms.
 const STEPS_100S: usize = 100_000;
 
-/// Everything of Table 1 in the scalar `T`.
+/// Everything of Table 1 in the scalar `T`, with the law `law` of the registry.
 struct Table1<T: RealField + Copy> {
     inertia: Inertia<T>,
-    gsmc: Gsmc<T>,
-    baseline: EuclideanSmc<T>,
+    law: AnyController<T>,
     body: RigidBody<T>,
     reference: Reference<T>,
     q0: Vector4<T>,
@@ -53,7 +51,7 @@ fn c<T: RealField + Copy>(x: f64) -> T {
 }
 
 impl<T: RealField + Copy> Table1<T> {
-    fn new() -> Self {
+    fn new(law: &str) -> Self {
         let m = Matrix3::new(
             3.6046, -0.0706, 0.1491, //
             -0.0706, 8.6868, 0.0449, //
@@ -61,30 +59,15 @@ impl<T: RealField + Copy> Table1<T> {
         )
         .map(c::<T>);
         let inertia = Inertia::new(m).expect("eq:M is SPD");
-        let model = Lagrangian::new(inertia, c(6.0)).expect("m0 = 6 lies in [λmin, λmax]");
-        let gsmc = Gsmc::new(
-            model,
-            c(0.1),
-            Matrix4::identity() * c::<T>(3.0),
-            SignMode::None,
-        )
-        .expect("valid GSMC gains");
-        let baseline = EuclideanSmc::new(
-            model,
-            Matrix4::identity() * c::<T>(0.1),
-            Matrix4::identity() * c::<T>(3.0),
-        )
-        .expect("valid baseline gains");
+        let law = AnyController::table1(law, inertia).expect("a registry name");
+        let omega_d = Vector3::new(0.0, 0.0, 0.1).map(c::<T>);
         let u = Vector3::new(1.0, 2.0, 3.0).normalize();
         Self {
             inertia,
-            gsmc,
-            baseline,
+            law,
             body: RigidBody::new(inertia),
-            reference: Reference::new(
-                identity(),
-                Profile::Constant(Vector3::new(0.0, 0.0, 0.1).map(c::<T>)),
-            ),
+            reference: Reference::new(identity(), Profile::constant(omega_d).expect("finite"))
+                .expect("a unit q_d(0)"),
             q0: Vector4::new(0.0, u[0], u[1], u[2]).map(c::<T>),
             omega0: Vector3::zeros(),
             dt: c(DT),
@@ -102,14 +85,9 @@ impl<T: RealField + Copy> Table1<T> {
     }
 
     fn options(&self, steps: usize, record_every: usize) -> Options<T> {
-        Options {
-            dt: self.dt,
-            steps,
-            record_every,
-            noise: None,
-            disturbance: Vector3::zeros(),
-            tau_max: None,
-        }
+        Options::new(self.dt, steps)
+            .and_then(|o| o.with_record_every(record_every))
+            .expect("valid options")
     }
 }
 
@@ -124,30 +102,20 @@ impl<T: RealField + Copy> Recorder<T> for Discard {
 
 type Group<'a> = BenchmarkGroup<'a, WallTime>;
 
-fn gsmc_command<T: RealField + Copy>(g: &mut Group, name: &str) {
-    let mut s = Table1::<T>::new();
+/// One command of the law `law` at a mid-transient point.
+fn command<T: RealField + Copy>(g: &mut Group, name: &str, law: &str) {
+    let mut s = Table1::<T>::new(law);
     let (q, omega, d) = s.point();
     g.bench_function(name, |b| {
         b.iter(|| {
-            s.gsmc
-                .command(black_box(&q), black_box(&omega), black_box(&d))
-        });
-    });
-}
-
-fn baseline_command<T: RealField + Copy>(g: &mut Group, name: &str) {
-    let mut s = Table1::<T>::new();
-    let (q, omega, d) = s.point();
-    g.bench_function(name, |b| {
-        b.iter(|| {
-            s.baseline
+            s.law
                 .command(black_box(&q), black_box(&omega), black_box(&d))
         });
     });
 }
 
 fn plant_rhs<T: RealField + Copy>(g: &mut Group, name: &str) {
-    let s = Table1::<T>::new();
+    let s = Table1::<T>::new("gsmc");
     let (q, omega, _) = s.point();
     let plant = EulerPlant {
         inertia: s.inertia,
@@ -160,7 +128,7 @@ fn plant_rhs<T: RealField + Copy>(g: &mut Group, name: &str) {
 }
 
 fn rigid_body_step<T: RealField + Copy>(g: &mut Group, name: &str) {
-    let s = Table1::<T>::new();
+    let s = Table1::<T>::new("gsmc");
     let (q, omega, _) = s.point();
     let tau = Vector3::new(0.1, -0.2, 0.05).map(c::<T>);
     g.bench_function(name, |b| {
@@ -175,19 +143,19 @@ fn rigid_body_step<T: RealField + Copy>(g: &mut Group, name: &str) {
     });
 }
 
-/// `closed_loop::run` over 1000 steps of Table 1 (from t = 0).
+/// `closed_loop::run` over 1000 steps of the Table 1 GSMC (from t = 0).
 fn run1000<T: RealField + Copy>(g: &mut Group, name: &str, record_every: usize) {
-    let mut s = Table1::<T>::new();
-    let mut options = s.options(1000, record_every);
+    let mut s = Table1::<T>::new("gsmc");
+    let options = s.options(1000, record_every);
     g.bench_function(name, |b| {
         b.iter(|| {
             run(
                 &s.body,
-                &mut s.gsmc,
-                &mut s.reference,
+                &mut s.law,
+                &s.reference,
                 black_box(&s.q0),
                 black_box(&s.omega0),
-                &mut options,
+                &options,
                 &mut Discard,
             )
         });
@@ -197,13 +165,13 @@ fn run1000<T: RealField + Copy>(g: &mut Group, name: &str, record_every: usize) 
 /// One closed-loop step written out: measure (ideal) → GSMC → RK4 + renormalize → advance
 /// q_d. The state runs along the Table 1 trajectory and starts over every 100 s.
 fn direct_step<T: RealField + Copy>(g: &mut Group, name: &str) {
-    let mut s = Table1::<T>::new();
+    let mut s = Table1::<T>::new("gsmc");
     let (mut q, mut omega, mut k) = (s.q0, s.omega0, 0usize);
     s.reference.reset();
     g.bench_function(name, |b| {
         b.iter(|| {
             let desired = s.reference.desired();
-            let cmd = s.gsmc.command(black_box(&q), black_box(&omega), &desired);
+            let cmd = s.law.command(black_box(&q), black_box(&omega), &desired);
             (q, omega) = s.body.step(&q, &omega, &cmd.tau, s.dt);
             k += 1;
             if k == STEPS_100S {
@@ -217,19 +185,19 @@ fn direct_step<T: RealField + Copy>(g: &mut Group, name: &str) {
     });
 }
 
-/// The whole 100 s Table 1 GSMC run, recording only t = 0 and t = 100 s.
-fn table1_100s<T: RealField + Copy>(g: &mut Group, name: &str) {
-    let mut s = Table1::<T>::new();
-    let mut options = s.options(STEPS_100S, STEPS_100S);
+/// The whole 100 s Table 1 run of `law`, recording only t = 0 and t = 100 s.
+fn table1_100s<T: RealField + Copy>(g: &mut Group, name: &str, law: &str) {
+    let mut s = Table1::<T>::new(law);
+    let options = s.options(STEPS_100S, STEPS_100S);
     g.bench_function(name, |b| {
         b.iter(|| {
             run(
                 &s.body,
-                &mut s.gsmc,
-                &mut s.reference,
+                &mut s.law,
+                &s.reference,
                 black_box(&s.q0),
                 black_box(&s.omega0),
-                &mut options,
+                &options,
                 &mut Discard,
             )
         });
@@ -257,20 +225,13 @@ fn short(g: &mut Group) {
 }
 
 fn kernels(c: &mut Criterion) {
-    pair(
-        c,
-        "gsmc_command",
-        short,
-        gsmc_command::<f64>,
-        gsmc_command::<f32>,
-    );
-    pair(
-        c,
-        "baseline_command",
-        short,
-        baseline_command::<f64>,
-        baseline_command::<f32>,
-    );
+    for law in AnyController::<f64>::NAMES {
+        let mut g = c.benchmark_group(format!("command/{law}"));
+        short(&mut g);
+        command::<f64>(&mut g, "f64", law);
+        command::<f32>(&mut g, "f32", law);
+        g.finish();
+    }
     pair(c, "plant_rhs", short, plant_rhs::<f64>, plant_rhs::<f32>);
     pair(
         c,
@@ -297,17 +258,15 @@ fn closed_loop(c: &mut Criterion) {
         direct_step::<f64>,
         direct_step::<f32>,
     );
-    pair(
-        c,
-        "table1_100s",
-        |g| {
-            g.sample_size(20)
-                .warm_up_time(Duration::from_secs(1))
-                .measurement_time(Duration::from_secs(2));
-        },
-        table1_100s::<f64>,
-        table1_100s::<f32>,
-    );
+    for law in AnyController::<f64>::NAMES {
+        let mut g = c.benchmark_group(format!("table1_100s/{law}"));
+        g.sample_size(20)
+            .warm_up_time(Duration::from_secs(1))
+            .measurement_time(Duration::from_secs(2));
+        table1_100s::<f64>(&mut g, "f64", law);
+        table1_100s::<f32>(&mut g, "f32", law);
+        g.finish();
+    }
 }
 
 criterion_group!(benches, kernels, closed_loop);

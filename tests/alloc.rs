@@ -1,6 +1,7 @@
 //! The core never allocates: a counting global allocator (this test binary only) checks that
-//! the controllers, the plant step, a whole noisy closed-loop run and a Monte Carlo run make
-//! zero heap allocations.
+//! every law of the registry (a contract: a new law is checked without an edit here), the
+//! plant step, a whole noisy closed-loop run and a Monte Carlo run make zero heap
+//! allocations.
 //!
 //! libtest runs tests on several threads at once and allocates on its own threads, so the
 //! allocator counts only on a thread that has switched counting on ([`count`]), in a
@@ -12,11 +13,11 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::hint::black_box;
 
-use geosmc::closed_loop::{recorded_samples, run, Options, Recorder, Sample};
-use geosmc::monte_carlo::{ControllerSpec, Draw, Spread, Study};
+use geosmc::closed_loop::{run, Options, Recorder, Sample};
+use geosmc::monte_carlo::{Draw, Spread, Study};
 use geosmc::s3::identity;
 use geosmc::*;
-use nalgebra::{convert, Matrix4, RealField, Vector3, Vector4};
+use nalgebra::{convert, RealField, Vector3, Vector4};
 
 thread_local! {
     /// Whether allocations on this thread are being counted.
@@ -81,39 +82,14 @@ fn c<T: RealField + Copy>(x: f64) -> T {
     convert::<f64, T>(x)
 }
 
-fn model<T: RealField + Copy>() -> Lagrangian<T> {
-    Lagrangian::new(common::paper_inertia_in(), c(6.0)).expect("m0 = 6 lies in [λmin, λmax]")
-}
-
-fn gsmc<T: RealField + Copy>() -> Gsmc<T> {
-    Gsmc::new(
-        model(),
-        c(0.1),
-        Matrix4::identity() * c::<T>(3.0),
-        SignMode::None,
-    )
-    .unwrap()
-}
-
-fn baseline<T: RealField + Copy>() -> EuclideanSmc<T> {
-    EuclideanSmc::new(
-        model(),
-        Matrix4::identity() * c::<T>(0.1),
-        Matrix4::identity() * c::<T>(3.0),
-    )
-    .unwrap()
-}
-
 fn table1_q0<T: RealField + Copy>() -> Vector4<T> {
     let u = Vector3::new(1.0, 2.0, 3.0).normalize();
     Vector4::new(0.0, u[0], u[1], u[2]).map(c::<T>)
 }
 
 fn reference<T: RealField + Copy>() -> Reference<T> {
-    Reference::new(
-        identity(),
-        Profile::Constant(Vector3::new(0.0, 0.0, 0.1).map(c::<T>)),
-    )
+    let omega_d = Vector3::new(0.0, 0.0, 0.1).map(c::<T>);
+    Reference::new(identity(), Profile::constant(omega_d).unwrap()).unwrap()
 }
 
 /// Pushes every sample into a `Vec` sized beforehand, so pushing never reallocates.
@@ -139,17 +115,9 @@ fn the_counter_sees_allocations() {
 }
 
 fn kernels<T: RealField + Copy>() {
-    let mut g = gsmc::<T>();
-    let mut hyst = Gsmc::new(
-        model(),
-        c(0.1),
-        Matrix4::identity() * c::<T>(3.0),
-        SignMode::Hysteresis { delta: c(0.1) },
-    )
-    .unwrap();
-    let mut b = baseline::<T>();
-    let body = RigidBody::new(common::paper_inertia_in::<T>());
-    let lagrange_body = LagrangeBody::new(model::<T>());
+    let inertia = common::paper_inertia_in::<T>();
+    let body = RigidBody::new(inertia);
+    let lagrange_body = LagrangeBody::new(Lagrangian::new(inertia, c(6.0)).unwrap());
     let mut r = reference::<T>();
     r.advance(c(1.0));
     let d = r.desired();
@@ -157,12 +125,14 @@ fn kernels<T: RealField + Copy>() {
     let omega = Vector3::new(0.02, -0.03, 0.05).map(c::<T>);
     let tau = Vector3::new(0.1, -0.2, 0.05).map(c::<T>);
 
-    let (_, n) = count(|| black_box(g.command(black_box(&q), black_box(&omega), &d)));
-    assert_eq!(n, 0, "GSMC command");
-    let (_, n) = count(|| black_box(hyst.command(black_box(&q), black_box(&omega), &d)));
-    assert_eq!(n, 0, "GSMC command (hysteresis)");
-    let (_, n) = count(|| black_box(b.command(black_box(&q), black_box(&omega), &d)));
-    assert_eq!(n, 0, "baseline command");
+    for (name, mut law) in common::every_law(inertia) {
+        let (_, n) = count(|| black_box(law.command(black_box(&q), black_box(&omega), &d)));
+        assert_eq!(n, 0, "{name}: command");
+        let (_, n) = count(|| black_box(law.diagnostics(black_box(&q), black_box(&omega), &d)));
+        assert_eq!(n, 0, "{name}: diagnostics");
+        let (_, n) = count(|| black_box(law.with_inertia(black_box(inertia))));
+        assert_eq!(n, 0, "{name}: with_inertia");
+    }
     let (_, n) = count(|| black_box(body.step(black_box(&q), &omega, &tau, c(1e-3))));
     assert_eq!(n, 0, "RigidBody::step");
     let (_, n) = count(|| black_box(lagrange_body.advance(black_box(&q), &omega, &tau, c(1e-3))));
@@ -181,82 +151,64 @@ fn one_command_and_one_step_do_not_allocate() {
 }
 
 /// Table 1 for `steps` steps with the paper's noise, every sample kept.
-fn noisy_run<T: RealField + Copy, C: Controller<T>>(controller: &mut C, steps: usize) {
+fn noisy_run<T: RealField + Copy>(name: &str, controller: &mut AnyController<T>, steps: usize) {
     let body = RigidBody::new(common::paper_inertia_in::<T>());
-    let mut r = reference::<T>();
-    let mut options = Options {
-        dt: c(1e-3),
-        steps,
-        record_every: 1,
-        noise: Some(Noise::new(NoiseLevel::PAPER, 1, 0)),
-        disturbance: Vector3::zeros(),
-        tau_max: None,
-    };
-    let samples = recorded_samples(steps, 1);
+    let r = reference::<T>();
+    let options = Options::new(c(1e-3), steps)
+        .unwrap()
+        .with_noise(NoiseLevel::PAPER, 1);
+    let samples = options.recorded_samples();
     let mut keep = Keep(Vec::with_capacity(samples));
     let (result, n) = count(|| {
         run(
             &body,
             controller,
-            &mut r,
+            &r,
             &table1_q0(),
             &Vector3::zeros(),
-            &mut options,
+            &options,
             &mut keep,
         )
     });
-    assert!(result.is_ok());
-    assert_eq!(keep.0.len(), samples, "every sample recorded");
-    assert_eq!(keep.0.capacity(), samples, "the Vec never grew");
-    assert_eq!(n, 0, "closed_loop::run allocated {n} times");
+    assert!(result.is_ok(), "{name}");
+    assert_eq!(keep.0.len(), samples, "{name}: every sample recorded");
+    assert_eq!(keep.0.capacity(), samples, "{name}: the Vec never grew");
+    assert_eq!(n, 0, "{name}: closed_loop::run allocated {n} times");
 }
 
 #[test]
 fn a_noisy_closed_loop_run_does_not_allocate() {
-    noisy_run::<f64, _>(&mut gsmc(), 10_000);
-    noisy_run::<f64, _>(&mut baseline(), 10_000);
-    noisy_run::<f32, _>(&mut gsmc(), 10_000);
+    for (name, mut law) in common::every_law(common::paper_inertia_in::<f64>()) {
+        noisy_run::<f64>(&name, &mut law, 10_000);
+    }
+    for (name, mut law) in common::every_law(common::paper_inertia_in::<f32>()) {
+        noisy_run::<f32>(&name, &mut law, 10_000);
+    }
 }
 
-fn study<T: RealField + Copy>(controller: ControllerSpec<T>) -> Study<T> {
-    Study {
-        plant: common::paper_inertia_in(),
+fn study<T: RealField + Copy>(controller: AnyController<T>) -> Study<T> {
+    let omega_d = Vector3::new(0.0, 0.0, 0.1).map(c::<T>);
+    Study::new(
+        common::paper_inertia_in(),
         controller,
-        spread: Spread {
-            inertia_model: common::paper_inertia_in(),
-            inertia_spread: c(0.3),
-            q0: Draw::Uniform,
-            omega0_max: c(0.1),
-            omega0: Vector3::zeros(),
-            q_d0: Draw::Uniform,
-        },
-        profile: Profile::Constant(Vector3::new(0.0, 0.0, 0.1).map(c::<T>)),
-        noise: Some(NoiseLevel::PAPER),
-        seed: 3,
-        dt: c(1e-3),
-        steps: 100_000,
-        tau_max: None,
-        disturbance: Vector3::zeros(),
-    }
+        Spread::new(Draw::Uniform, Draw::Uniform)
+            .and_then(|s| s.with_inertia_spread(c(0.3)))
+            .and_then(|s| s.with_omega0(Vector3::zeros(), c(0.1)))
+            .unwrap(),
+        Profile::constant(omega_d).unwrap(),
+        Options::new(c(1e-3), 100_000)
+            .unwrap()
+            .with_noise(NoiseLevel::PAPER, 3),
+        3,
+    )
 }
 
 #[test]
 fn a_monte_carlo_run_does_not_allocate() {
-    let gsmc_spec = ControllerSpec::Gsmc {
-        m0: 6.0,
-        lambda: 0.1,
-        k_r: Matrix4::identity() * 3.0,
-        sign_mode: SignMode::None,
-    };
-    let baseline_spec = ControllerSpec::Baseline {
-        m0: 6.0,
-        lambda: Matrix4::identity() * 0.1,
-        k_s: Matrix4::identity() * 3.0,
-    };
-    for spec in [gsmc_spec, baseline_spec] {
-        let s = study::<f64>(spec);
+    for (name, law) in common::every_law(common::paper_inertia_in::<f64>()) {
+        let s = study::<f64>(law);
         let (outcome, n) = count(|| s.run(black_box(5)));
-        assert!(outcome.metrics.is_ok());
-        assert_eq!(n, 0, "Study::run allocated {n} times");
+        assert!(outcome.metrics.is_ok(), "{name}");
+        assert_eq!(n, 0, "{name}: Study::run allocated {n} times");
     }
 }

@@ -17,9 +17,16 @@ fn table1_q0() -> Vector4<f64> {
 
 const OMEGA_D: Vector3<f64> = Vector3::new(0.0, 0.0, 0.1);
 
-fn gsmc(k_r: Matrix4<f64>, mode: SignMode<f64>) -> Gsmc<f64> {
+fn gsmc(k_r: Matrix4<f64>, mode: SignMode) -> Gsmc<f64> {
     let model = Lagrangian::new(common::paper_inertia(), 6.0).unwrap();
-    Gsmc::new(model, 0.1, k_r, mode).unwrap()
+    Gsmc::new(model, 0.1, k_r)
+        .and_then(|g| g.with_sign_mode(mode, 0.1))
+        .unwrap()
+}
+
+/// The sliding variable of a sample (every law of these tests has one).
+fn s_of(x: &Sample<f64>) -> Vector4<f64> {
+    x.diagnostics.s.expect("a law with a sliding variable")
 }
 
 /// A non-diagonal symmetric positive-definite K_r (Gershgorin: every row is diagonally
@@ -41,14 +48,7 @@ impl Recorder<f64> for Keep {
 }
 
 fn options(dt: f64, t_final: f64) -> Options<f64> {
-    Options {
-        dt,
-        steps: (t_final / dt).round() as usize,
-        record_every: 1,
-        noise: None,
-        disturbance: Vector3::zeros(),
-        tau_max: None,
-    }
+    Options::from_duration(t_final, dt).unwrap()
 }
 
 /// Runs the sampled-data loop (NOTES) of Table 1 from `(q0, ω0)` with `q_d(0) = 1̄`.
@@ -57,11 +57,11 @@ fn sampled<C: Controller<f64> + ?Sized, P: Plant<f64>>(
     c: &mut C,
     q0: &Vector4<f64>,
     w0: &Vector3<f64>,
-    mut opts: Options<f64>,
+    opts: Options<f64>,
 ) -> Vec<Sample<f64>> {
-    let mut reference = Reference::new(identity(), Profile::Constant(OMEGA_D));
-    let mut rec = Keep(Vec::with_capacity(opts.steps + 1));
-    run(plant, c, &mut reference, q0, w0, &mut opts, &mut rec).expect("finite run");
+    let reference = Reference::new(identity(), Profile::constant(OMEGA_D).unwrap()).unwrap();
+    let mut rec = Keep(Vec::with_capacity(opts.recorded_samples()));
+    run(plant, c, &reference, q0, w0, &opts, &mut rec).expect("finite run");
     rec.0
 }
 
@@ -84,7 +84,7 @@ impl System<f64, 7> for Continuous {
     fn rhs(&self, t: f64, x: &SVector<f64, 7>) -> SVector<f64, 7> {
         let q: Vector4<f64> = x.fixed_rows::<4>(0).into_owned();
         let w: Vector3<f64> = x.fixed_rows::<3>(4).into_owned();
-        let tau = self.c.law(&self.error(t, x), &Vector3::zeros()).tau;
+        let (tau, _) = self.c.law(&self.error(t, x), &Vector3::zeros());
         pack(&kinematics(&q, &w), &euler_dynamics(&self.m, &w, &tau))
     }
 }
@@ -121,11 +121,11 @@ fn lem6_bound_holds_along_the_continuous_closed_loop() {
 }
 
 fn max_excess(rec: &[Sample<f64>], rate: f64, factor: f64) -> (f64, Option<f64>) {
-    let s0 = rec[0].s.norm();
+    let s0 = s_of(&rec[0]).norm();
     let mut worst = 0.0_f64;
     let mut first = None;
     for x in rec {
-        let excess = x.s.norm() - factor * s0 * (-rate * x.t).exp();
+        let excess = s_of(x).norm() - factor * s0 * (-rate * x.t).exp();
         if excess > 0.0 && first.is_none() {
             first = Some(x.t);
         }
@@ -160,7 +160,7 @@ fn lem6_bound_along_the_sampled_data_loop_up_to_the_hold_floor() {
                 "bound broken at t = {first:?}"
             );
             // What remains is at most 1e-6 of ‖s(0)‖: a floor of the hold, not a trend.
-            assert!(worst < 1e-6 * rec[0].s.norm(), "excess {worst:e}");
+            assert!(worst < 1e-6 * s_of(&rec[0]).norm(), "excess {worst:e}");
         }
         excess.push(worst);
     }
@@ -191,12 +191,13 @@ fn lem5_sliding_on_h_follows_the_reduced_dynamics() {
     let w0 = omega_e0 + geosmc::s3::rotation(&qe0).transpose() * OMEGA_D;
     let mut c = gsmc(Matrix4::identity() * 3.0, SignMode::None);
     let rec = sampled(&RigidBody::new(m), &mut c, &qe0, &w0, options(1e-3, 60.0));
-    assert!(rec[0].s.norm() < 1e-15);
+    assert!(s_of(&rec[0]).norm() < 1e-15);
     let v0 = 1.0 - qe0[0];
     for x in &rec {
         let q_e = qmul(&geosmc::s3::conj(&x.q_d), &x.q);
         // The hold perturbs s by O(dt · ṡ-forcing) ≈ 1e-5 at most here (measured 4e-6).
-        assert!(x.s.norm() < 1e-5, "t = {}: ‖s‖ = {:e}", x.t, x.s.norm());
+        let s = s_of(x).norm();
+        assert!(s < 1e-5, "t = {}: ‖s‖ = {s:e}", x.t);
         let v = 1.0 - q_e[0];
         let exact = 2.0 * v0 / (v0 + (2.0 - v0) * (2.0 * lam * x.t).exp());
         // |V − V_exact| is driven by the small s above, integrated at rate ≤ 2λ: ≤ 1e-4.
@@ -216,8 +217,8 @@ fn lem5_sliding_on_h_follows_the_reduced_dynamics() {
 fn thm1_table1_converges_ideal_and_uncertain() {
     let m = common::paper_inertia();
     for scale in [1.0, 1.3, 0.7] {
-        let model = Lagrangian::new(m.scaled(scale).unwrap(), 6.0).unwrap();
-        let mut c = Gsmc::new(model, 0.1, Matrix4::identity() * 3.0, SignMode::None).unwrap();
+        // The uncertain models are built as simulate builds them: with_inertia.
+        let mut c = Gsmc::table1(m).with_inertia(m.scaled(scale).unwrap());
         let rec = sampled(
             &RigidBody::new(m),
             &mut c,
@@ -279,7 +280,7 @@ fn remark1_memoryless_sign_is_tangent_and_stabilises_minus_identity() {
                 1.0
             };
             // s is a combination of O(1) terms: tangency to round-off.
-            assert!((q_e * h).dot(&x.s).abs() < 1e-12);
+            assert!((q_e * h).dot(&s_of(x)).abs() < 1e-12);
         }
         let last = rec.last().unwrap();
         let q_e = qmul(&geosmc::s3::conj(&last.q_d), &last.q);
@@ -299,17 +300,11 @@ fn closed_loop_lagrange_plant_equals_euler_plant() {
     let euler = RigidBody::new(m);
     let lagrange = LagrangeBody::new(Lagrangian::new(m, 6.0).unwrap());
     for which in 0..2 {
-        let (mut a, mut b): (Box<dyn Controller<f64>>, Box<dyn Controller<f64>>) = if which == 0 {
-            (
-                Box::new(gsmc(Matrix4::identity() * 3.0, SignMode::None)),
-                Box::new(gsmc(Matrix4::identity() * 3.0, SignMode::None)),
-            )
-        } else {
-            let model = Lagrangian::new(m, 6.0).unwrap();
-            let e = EuclideanSmc::new(model, Matrix4::identity() * 0.1, Matrix4::identity() * 3.0)
-                .unwrap();
-            (Box::new(e), Box::new(e))
-        };
+        // Through `dyn Controller` on purpose: the loop takes any controller.
+        let name = AnyController::<f64>::NAMES[which];
+        let law = AnyController::table1(name, m).unwrap();
+        let (mut a, mut b): (Box<dyn Controller<f64>>, Box<dyn Controller<f64>>) =
+            (Box::new(law), Box::new(law));
         let ra = sampled(
             &euler,
             a.as_mut(),
@@ -340,8 +335,7 @@ fn closed_loop_lagrange_plant_equals_euler_plant() {
 fn noisy_run(seed: u64) -> Vec<Sample<f64>> {
     let m = common::paper_inertia();
     let mut c = gsmc(Matrix4::identity() * 3.0, SignMode::None);
-    let mut opts = options(1e-3, 5.0);
-    opts.noise = Some(Noise::new(NoiseLevel::PAPER, seed, 0));
+    let opts = options(1e-3, 5.0).with_noise(NoiseLevel::PAPER, seed);
     sampled(
         &RigidBody::new(m),
         &mut c,
@@ -357,4 +351,38 @@ fn noise_is_reproducible_per_seed() {
     let (a, b, c) = (noisy_run(7), noisy_run(7), noisy_run(8));
     assert_eq!(a, b);
     assert_ne!(a[1].tau, c[1].tau);
+}
+
+/// A run is a pure function of its arguments: running the same controller, reference and
+/// options twice gives the same record (the loop resets the controller, restarts the
+/// reference and draws its noise from a fresh generator).
+#[test]
+fn a_second_run_repeats_the_first() {
+    let m = common::paper_inertia();
+    let body = RigidBody::new(m);
+    let reference = Reference::new(identity(), Profile::constant(OMEGA_D).unwrap()).unwrap();
+    let options = options(1e-3, 2.0).with_noise(NoiseLevel::PAPER, 3);
+    let mut c = gsmc(Matrix4::identity() * 3.0, SignMode::Hysteresis);
+    let (mut first, mut second) = (Keep(Vec::new()), Keep(Vec::new()));
+    run(
+        &body,
+        &mut c,
+        &reference,
+        &table1_q0(),
+        &Vector3::zeros(),
+        &options,
+        &mut first,
+    )
+    .unwrap();
+    run(
+        &body,
+        &mut c,
+        &reference,
+        &table1_q0(),
+        &Vector3::zeros(),
+        &options,
+        &mut second,
+    )
+    .unwrap();
+    assert_eq!(first.0, second.0);
 }

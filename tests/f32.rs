@@ -1,21 +1,22 @@
-//! The core in `f32`: the 100 s Table 1 runs (ideal, dt = 1 ms) of the GSMC and of the
-//! baseline in `f32` follow the `f64` runs to 1e-4 in `‖q_e − 1̄‖` at every recorded sample
-//! (every 100th step).
+//! The core in `f32`, a contract of every law of the registry: the 100 s Table 1 run (ideal,
+//! dt = 1 ms) of each law in `f32` follows its `f64` run to 1e-4 in `‖q_e − 1̄‖` at every
+//! recorded sample (every 100th step).
+//!
+//! Why 1e-4: f32 rounds at ε ≈ 1.2e-7 per operation; the loop is contracting, so the error
+//! does not grow with the number of steps but settles at the rounding of one step amplified
+//! by the loop's sensitivity (the transient, where ‖q_e − 1̄‖ ~ 1, is where it peaks). The
+//! measured worst case is ~2e-5 (printed with `--nocapture`); a law with a wrong f32 path
+//! (a constant rounded to zero, an overflow) misses by orders of magnitude.
 
 mod common;
 
-use geosmc::closed_loop::{recorded_samples, run, Options, Recorder, Sample};
+use geosmc::closed_loop::{run, Options, Recorder, Sample};
 use geosmc::s3::identity;
 use geosmc::*;
-use nalgebra::{convert, Matrix4, RealField, Vector3, Vector4};
+use nalgebra::{convert, RealField, Vector3, Vector4};
 
 fn c<T: RealField + Copy>(x: f64) -> T {
     convert::<f64, T>(x)
-}
-
-fn model<T: RealField + Copy>() -> (Inertia<T>, Lagrangian<T>) {
-    let inertia = common::paper_inertia_in::<T>();
-    (inertia, Lagrangian::new(inertia, c(6.0)).expect("m0 = 6"))
 }
 
 /// `(t, ‖q_e − 1̄‖)` of every recorded sample, in `f64`.
@@ -30,64 +31,38 @@ impl<T: RealField + Copy + Into<f64>> Recorder<T> for QErr {
 const STEPS: usize = 100_000;
 const EVERY: usize = 100;
 
-/// The ideal Table 1 run of `controller` in `T`: 100 s at 1 ms, every 100th sample.
-fn table1<T, C>(controller: &mut C) -> Vec<(f64, f64)>
+/// The ideal Table 1 run of the law `name` in `T`: 100 s at 1 ms, every 100th sample.
+fn table1<T>(name: &str) -> Vec<(f64, f64)>
 where
     T: RealField + Copy + Into<f64>,
-    C: Controller<T>,
 {
-    let (inertia, _) = model::<T>();
+    let inertia = common::paper_inertia_in::<T>();
+    let mut controller = AnyController::table1(name, inertia).expect("a registry name");
     let u = Vector3::new(1.0, 2.0, 3.0).normalize();
     let q0 = Vector4::new(0.0, u[0], u[1], u[2]).map(c::<T>);
-    let mut reference = Reference::new(
-        identity(),
-        Profile::Constant(Vector3::new(0.0, 0.0, 0.1).map(c::<T>)),
-    );
-    let mut options = Options {
-        dt: c(1e-3),
-        steps: STEPS,
-        record_every: EVERY,
-        noise: None,
-        disturbance: Vector3::zeros(),
-        tau_max: None,
-    };
-    let mut rec = QErr(Vec::with_capacity(recorded_samples(STEPS, EVERY)));
+    let omega_d = Vector3::new(0.0, 0.0, 0.1).map(c::<T>);
+    let reference = Reference::new(identity(), Profile::constant(omega_d).unwrap()).unwrap();
+    let options = Options::new(c(1e-3), STEPS)
+        .and_then(|o| o.with_record_every(EVERY))
+        .unwrap();
+    let mut rec = QErr(Vec::with_capacity(options.recorded_samples()));
     run(
         &RigidBody::new(inertia),
-        controller,
-        &mut reference,
+        &mut controller,
+        &reference,
         &q0,
         &Vector3::zeros(),
-        &mut options,
+        &options,
         &mut rec,
     )
     .expect("finite run");
     rec.0
 }
 
-fn gsmc<T: RealField + Copy>() -> Gsmc<T> {
-    Gsmc::new(
-        model::<T>().1,
-        c(0.1),
-        Matrix4::identity() * c::<T>(3.0),
-        SignMode::None,
-    )
-    .unwrap()
-}
-
-fn baseline<T: RealField + Copy>() -> EuclideanSmc<T> {
-    EuclideanSmc::new(
-        model::<T>().1,
-        Matrix4::identity() * c::<T>(0.1),
-        Matrix4::identity() * c::<T>(3.0),
-    )
-    .unwrap()
-}
-
 /// Checks `|q_err_f32 − q_err_f64| ≤ 1e-4` at every sample; prints the largest difference
 /// and where it is (`cargo test --test f32 -- --nocapture`).
 fn agree(name: &str, single: &[(f64, f64)], double: &[(f64, f64)]) {
-    assert_eq!(single.len(), recorded_samples(STEPS, EVERY));
+    assert_eq!(single.len(), STEPS / EVERY + 1);
     assert_eq!(single.len(), double.len());
     let (mut worst, mut at) = (0.0f64, 0usize);
     for (k, (a, b)) in single.iter().zip(double).enumerate() {
@@ -128,15 +103,10 @@ fn agree(name: &str, single: &[(f64, f64)], double: &[(f64, f64)]) {
 }
 
 #[test]
-fn gsmc_in_f32_follows_f64() {
-    let double = table1::<f64, _>(&mut gsmc::<f64>());
-    let single = table1::<f32, _>(&mut gsmc::<f32>());
-    agree("gsmc", &single, &double);
-}
-
-#[test]
-fn baseline_in_f32_follows_f64() {
-    let double = table1::<f64, _>(&mut baseline::<f64>());
-    let single = table1::<f32, _>(&mut baseline::<f32>());
-    agree("baseline", &single, &double);
+fn every_law_in_f32_follows_f64() {
+    for name in AnyController::<f64>::NAMES {
+        let double = table1::<f64>(name);
+        let single = table1::<f32>(name);
+        agree(name, &single, &double);
+    }
 }

@@ -52,8 +52,9 @@ proptest! {
         let _ = s3::exp(&w);
         let _ = s3::log(&a);
         let _ = s3::normalize(&a);
-        let g = Ts3::new(0.1);
-        let _ = g.mul(&Tangent::new(a, b), &Tangent::new(b, a));
+        let g = Ts3::new(0.1).unwrap();
+        let _ = g.mul(&Ts3Element::new(a, b), &Ts3Element::new(b, a));
+        let _ = s3::unit(&a, "q");
         let _ = TrackingError::new(&a, &w, &b, &w);
     }
 
@@ -62,28 +63,43 @@ proptest! {
         let k = Matrix4::from_row_slice(&k);
         if let Ok(inertia) = Inertia::new(m) {
             prop_assert!(inertia.lambda_min() > 0.0);
+            let _ = inertia.scaled(lam);
+            let _ = Lagrangian::clamped(inertia, m0);
             if let Ok(model) = Lagrangian::new(inertia, m0) {
-                let _ = Gsmc::new(model, lam, k, SignMode::Hysteresis { delta: lam });
+                if let Ok(g) = Gsmc::new(model, lam, k) {
+                    let _ = g.with_sign_mode(SignMode::Hysteresis, lam);
+                }
                 let _ = EuclideanSmc::new(model, k, k);
                 let _ = model.qddot(&Vector4::new(1.0, 0.0, 0.0, 0.0), &Vector4::zeros(), &Vector3::zeros(), &Vector4::zeros());
+                for name in AnyController::<f64>::NAMES {
+                    let law = AnyController::table1(name, inertia).unwrap();
+                    let _ = law.with_inertia(inertia);
+                }
             }
         }
-        let _ = inertia::check_gain4(&k);
+        let _ = inertia::check_gain(&k, "k");
+        let _ = Options::from_duration(m0, lam);
+        let _ = Ts3::new(lam);
     }
 
     #[test]
     fn controllers_and_loop_never_panic(q in v4(), w in v3(), qd in v4(), wd in v3(), dt in any_f64()) {
-        let model = Lagrangian::new(common::paper_inertia(), 6.0).unwrap();
-        let mut g = Gsmc::new(model, 0.1, Matrix4::identity() * 3.0, SignMode::Memoryless).unwrap();
-        let mut e = EuclideanSmc::new(model, Matrix4::identity() * 0.1, Matrix4::identity() * 3.0).unwrap();
         let d = Desired { q_d: qd, omega_d: wd, omega_d_dot: w };
-        let _ = g.command(&q, &w, &d);
-        let _ = e.command(&q, &w, &d);
         let body = RigidBody::new(common::paper_inertia());
         let _ = body.step(&q, &w, &wd, dt);
-        let mut reference = Reference::new(qd, Profile::Sinusoid { offset: wd, amplitude: w, frequency: dt });
-        let mut opts = Options { dt, steps: 5, record_every: 1, noise: Some(Noise::new(NoiseLevel::PAPER, 1, 2)), disturbance: wd, tau_max: Some(dt) };
-        // Ok or a SimulationError: both are fine; a panic fails the test.
-        let _ = run(&body, &mut g, &mut reference, &q, &w, &mut opts, &mut Nothing);
+        for (_, mut law) in common::every_law(common::paper_inertia()) {
+            let _ = law.command(&q, &w, &d);
+            let _ = law.diagnostics(&q, &w, &d);
+            // The loop refuses bad options and references up front; with good ones it
+            // returns Ok or a SimulationError. A panic fails the test.
+            let reference = Profile::sinusoid(wd, w, dt).and_then(|p| Reference::new(qd, p));
+            let options = Options::new(dt, 5)
+                .map(|o| o.with_noise(NoiseLevel::PAPER, 1).with_noise_stream(2))
+                .and_then(|o| o.with_disturbance(wd))
+                .and_then(|o| o.with_tau_max(dt));
+            if let (Ok(reference), Ok(options)) = (reference, options) {
+                let _ = run(&body, &mut law, &reference, &q, &w, &options, &mut Nothing);
+            }
+        }
     }
 }

@@ -26,10 +26,10 @@ fn fro(a: &Matrix4<f64>) -> f64 {
 /// Ḋ along q̇, exactly: D is quadratic in q and J is linear, so
 /// `Ḋ = J(q̇) M Jᵀ(q) + J(q) M Jᵀ(q̇) + m0 (q̇ qᵀ + q q̇ᵀ)`.
 fn d_dot(model: &Lagrangian<f64>, q: &Vector4<f64>, qd: &Vector4<f64>) -> Matrix4<f64> {
-    let m = model.inertia.matrix();
+    let m = model.inertia().matrix();
     jmap(qd) * m * jmap(q).transpose()
         + jmap(q) * m * jmap(qd).transpose()
-        + (qd * q.transpose() + q * qd.transpose()) * model.m0
+        + (qd * q.transpose() + q * qd.transpose()) * model.m0()
 }
 
 proptest! {

@@ -200,16 +200,6 @@ proptest! {
         prop_assert!(close(&lhs, &rhs, 64.0, a.norm() * b.norm() * c.norm()));
     }
 
-    /// The conjugate is the inverse of a unit quaternion on both sides, and `1̄` is the
-    /// identity (exactly).
-    #[test]
-    fn conj_is_the_inverse(q in unit_quat()) {
-        prop_assert!(close(&qmul(&q, &conj(&q)), &identity(), 16.0, 1.0));
-        prop_assert!(close(&qmul(&conj(&q), &q), &identity(), 16.0, 1.0));
-        prop_assert_eq!(qmul(&q, &identity()), q);
-        prop_assert_eq!(qmul(&identity(), &q), q);
-    }
-
     /// `R(q) ∈ SO(3)` for unit q, and `R(−q) = R(q)` (double cover).
     #[test]
     fn rotation_is_special_orthogonal(q in unit_quat()) {

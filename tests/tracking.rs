@@ -13,7 +13,7 @@ use geosmc::plant::{euler_dynamics, kinematics, pack};
 use geosmc::rk4::rk4_step;
 use geosmc::s3::{conj, identity, jmap, qmat, wmat};
 use geosmc::tracking::group_error;
-use geosmc::{Inertia, System, Tangent, TrackingError, Ts3};
+use geosmc::{Inertia, System, TrackingError, Ts3, Ts3Element};
 use nalgebra::{Matrix3, SVector, Vector3, Vector4};
 use proptest::prelude::*;
 
@@ -147,8 +147,8 @@ proptest! {
         let te = TrackingError::new(&c.q, &c.w, &c.q_d, &c.w_d);
         let qdot = kinematics(&c.q, &c.w);
         let qdot_d = kinematics(&c.q_d, &c.w_d);
-        let ts3 = Ts3::new(l);
-        let ge = group_error(&ts3, &Tangent::new(c.q, qdot), &Tangent::new(c.q_d, qdot_d));
+        let ts3 = Ts3::new(l).unwrap();
+        let ge = group_error(&ts3, &Ts3Element::new(c.q, qdot), &Ts3Element::new(c.q_d, qdot_d));
         prop_assert!(max_abs(&(ge.q - te.q_e)) <= 8.0 * EPS);
         // eq:gErr written out.
         let qdi = conj(&c.q_d);

@@ -6,15 +6,20 @@ A Rust core with numpy bindings. Public API:
   ``qexp``, ``qlog``, ``tangent_mul``, ``tangent_inv``, ``sliding_variable``;
 - :mod:`geosmc.dynamics` — the Lagrangian model, Euler's equations, the tracking error;
 - :class:`RigidBody` — one RK4 step of the rigid body under a held torque;
-- :class:`GSMC` (eq:CtrlS1) and :class:`EuclideanSMC` (eq:s0, a reconstruction) — ``.torque``;
-- :func:`simulate` — the paper's sampled-data closed loop, scenarios of Table 1;
-- :func:`monte_carlo` — batch studies in parallel (rayon, or any executor / dask).
+- :mod:`geosmc.controllers` — :class:`Controller`, the base class, and the compiled laws
+  :class:`GSMC` (eq:CtrlS1) and :class:`EuclideanSMC` (eq:s0, a reconstruction), all with
+  ``torque``, ``diagnostics``, ``reset``, ``with_inertia``, ``params``; ``REGISTRY`` by name;
+- :func:`simulate` — the paper's sampled-data closed loop, scenarios of Table 1, for a
+  controller object, a name, or a controller written in Python;
+- :func:`monte_carlo` — batch studies in parallel (rayon, or any executor / dask);
+- :mod:`geosmc.metrics` — the metrics of a run and the claims of §5.
 
 Quaternions are Hamilton, scalar first.
 """
 
 from geosmc import dynamics, lie
-from geosmc._core import GSMC, EuclideanSMC, RigidBody, SimulationError, __version__
+from geosmc._core import RigidBody, SimulationError, __version__
+from geosmc.controllers import GSMC, REGISTRY, Controller, EuclideanSMC
 from geosmc.monte_carlo import MonteCarloResult, monte_carlo
 from geosmc.simulation import (
     PAPER_INERTIA,
@@ -27,8 +32,10 @@ from geosmc.simulation import (
 __all__ = [
     "GSMC",
     "PAPER_INERTIA",
+    "REGISTRY",
     "SCENARIOS",
     "TABLE1",
+    "Controller",
     "EuclideanSMC",
     "MonteCarloResult",
     "RigidBody",

@@ -1,12 +1,17 @@
 # Type stubs of the compiled module geosmc._core (checked with mypy.stubtest in the tests).
 from collections.abc import Sequence
-from typing import Any, final
+from typing import Any, ClassVar, Literal, final
+
+from typing_extensions import Self
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __version__: str
 __all__ = [
+    "MONTE_CARLO_METRICS",
+    "RECORD_COLUMNS",
+    "Controller",
     "EuclideanSMC",
     "GSMC",
     "J",
@@ -23,6 +28,7 @@ __all__ = [
     "generalized_torque",
     "inertia_matrix",
     "lagrange_qddot",
+    "model_inertia",
     "monte_carlo",
     "qexp",
     "qinv",
@@ -100,45 +106,12 @@ class RigidBody:
     def step(self, q: ArrayLike, omega: ArrayLike, tau: ArrayLike, dt: float) -> _Pair: ...
 
 # controllers
-@final
-class GSMC:
-    def __new__(
-        cls,
-        inertia: ArrayLike,
-        *,
-        m0: float = 6.0,
-        lam: float = 0.1,
-        k_r: ArrayLike | None = None,
-        sign_mode: str = "none",
-        hysteresis: float = 0.1,
-    ) -> GSMC: ...
-    def torque(
-        self,
-        q: ArrayLike,
-        omega: ArrayLike,
-        q_d: ArrayLike,
-        omega_d: ArrayLike,
-        omega_d_dot: ArrayLike | None = None,
-    ) -> _F: ...
-    def sliding_variable(
-        self, q: ArrayLike, omega: ArrayLike, q_d: ArrayLike, omega_d: ArrayLike
-    ) -> _F: ...
-    @property
-    def h(self) -> float: ...
-    @property
-    def inertia(self) -> _F: ...
-    def reset(self) -> None: ...
+_SignMode = Literal["none", "memoryless", "hysteresis"]
+_Plant = Literal["euler", "lagrange"]
+_Gain = float | ArrayLike
 
-@final
-class EuclideanSMC:
-    def __new__(
-        cls,
-        inertia: ArrayLike,
-        *,
-        m0: float = 6.0,
-        lambda_: ArrayLike | None = None,
-        k_s: ArrayLike | None = None,
-    ) -> EuclideanSMC: ...
+class Controller:
+    def __new__(cls, *_args: Any, **_kwargs: Any) -> Self: ...
     def torque(
         self,
         q: ArrayLike,
@@ -147,27 +120,60 @@ class EuclideanSMC:
         omega_d: ArrayLike,
         omega_d_dot: ArrayLike | None = None,
     ) -> _F: ...
-    def sliding_variable(
+    def diagnostics(
         self, q: ArrayLike, omega: ArrayLike, q_d: ArrayLike, omega_d: ArrayLike
-    ) -> _F: ...
+    ) -> dict[str, Any]: ...
+    def reset(self) -> None: ...
+    @property
+    def state(self) -> dict[str, Any]: ...
     @property
     def inertia(self) -> _F: ...
-    def reset(self) -> None: ...
+    @property
+    def params(self) -> dict[str, Any]: ...
+    def with_inertia(self, inertia: ArrayLike) -> Self: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[Any, ...], dict[str, Any]]: ...
+    def __getstate__(self) -> dict[str, Any]: ...
+    def __setstate__(self, state: dict[str, Any]) -> None: ...
+
+class GSMC(Controller):
+    name: ClassVar[str]
+    label: ClassVar[str]
+    def __new__(
+        cls,
+        inertia: ArrayLike,
+        *,
+        m0: float | None = None,
+        lam: float = 0.1,
+        k_r: _Gain | None = None,
+        sign_mode: _SignMode = "none",
+        hysteresis: float = 0.1,
+    ) -> Self: ...
+
+class EuclideanSMC(Controller):
+    name: ClassVar[str]
+    label: ClassVar[str]
+    def __new__(
+        cls,
+        inertia: ArrayLike,
+        *,
+        m0: float | None = None,
+        lam: _Gain | None = None,
+        k_s: _Gain | None = None,
+    ) -> Self: ...
 
 # closed loop
 class SimulationError(RuntimeError): ...
 
+RECORD_COLUMNS: list[str]
+MONTE_CARLO_METRICS: list[str]
+
+def model_inertia(
+    inertia: ArrayLike, inertia_model: ArrayLike | None = None, inertia_scale: float | None = None
+) -> _F: ...
 def simulate(
-    controller: str,
+    controller: Any,
     *,
     inertia: ArrayLike,
-    inertia_model: ArrayLike | None = None,
-    inertia_scale: float = 1.0,
-    m0: float = 6.0,
-    lam: float = 0.1,
-    k_r: ArrayLike | None = None,
-    lambda_: ArrayLike | None = None,
-    k_s: ArrayLike | None = None,
     q0: ArrayLike,
     omega0: ArrayLike,
     q_d0: ArrayLike,
@@ -176,32 +182,21 @@ def simulate(
     omega_d_frequency: float = 0.0,
     noise: tuple[float, float] | None = None,
     seed: int = 0,
-    sign_mode: str = "none",
-    hysteresis: float = 0.1,
     tau_max: float | None = None,
     disturbance: ArrayLike | None = None,
     t_final: float = 100.0,
     dt: float = 1e-3,
     record_every: int = 1,
-    plant: str = "euler",
+    plant: _Plant = "euler",
 ) -> dict[str, Any]: ...
 def monte_carlo(
-    controller: str,
+    controller: Controller,
     *,
     start: int,
     stop: int,
     threads: int | None = None,
     inertia: ArrayLike,
-    inertia_model: ArrayLike | None = None,
-    inertia_scale: float = 1.0,
     inertia_spread: float = 0.0,
-    m0: float = 6.0,
-    lam: float = 0.1,
-    k_r: ArrayLike | None = None,
-    lambda_: ArrayLike | None = None,
-    k_s: ArrayLike | None = None,
-    sign_mode: str = "none",
-    hysteresis: float = 0.1,
     q0: ArrayLike | None = None,
     omega0: ArrayLike | None = None,
     omega0_max: float = 0.0,

@@ -20,31 +20,27 @@ import numpy as np
 from numpy.typing import NDArray
 
 from geosmc import _core
-from geosmc.simulation import CONTROLLERS, check_seed, scenario_parameters
+from geosmc.controllers import name as controller_name
+from geosmc.simulation import TABLE1, _noise_pair, check_seed, resolve
 
-#: The per-run metric arrays a study returns.
-METRICS = (
-    "q_err_final",
-    "attitude_err_final",
-    "t_q_err_above_0.05",
-    "t_q_err_above_0.01",
-    "t_s_above_0.01",
-    "peak_tau",
-    "energy",
-    "travel",
-    "switches",
-    "tau_variation",
-)
+#: The per-run metric arrays a study returns (the core's names; the same names as in
+#: :func:`geosmc.metrics.run_metrics` and the summaries of ``reproduce``).
+METRICS = tuple(_core.MONTE_CARLO_METRICS)
 
 #: The per-run parameters a study returns.
-PARAMETERS = ("index", "q0", "omega0", "q_d0", "inertia_model", "m0")
+PARAMETERS = ("index", "q0", "omega0", "q_d0", "inertia_model")
+
+#: The plant and scenario keys a study accepts as overrides (Euler's equations only; ``q0``,
+#: ``q_d0`` and ``noise`` are arguments of :func:`monte_carlo`).
+_PLANT_KEYS = tuple(k for k in TABLE1 if k not in ("plant", "q0", "q_d0", "noise"))
 
 
 @dataclass(frozen=True)
 class MonteCarloResult:
     """One row per run. ``data`` holds the metric arrays (:data:`METRICS`), the parameters
     used (:data:`PARAMETERS`) and ``failed_step`` (−1 for a finite run, else the step at which
-    the state became non-finite; its metrics are NaN).
+    the state became non-finite; its metrics are NaN). ``t_last_s_above_0.01`` is NaN for a
+    controller without a sliding variable.
 
     ``converged`` is the paper's criterion on S³, final ``‖q_e − 1̄‖ < tol``;
     ``attitude_converged`` ignores the sign of q_e (final ``min ‖q_e ∓ 1̄‖ < tol``), which is
@@ -80,7 +76,7 @@ class MonteCarloResult:
 
 
 def _run_chunk(
-    controller: str, params: dict[str, Any], start: int, stop: int, threads: int | None
+    controller: Any, params: dict[str, Any], start: int, stop: int, threads: int | None
 ) -> dict[str, NDArray[Any]]:
     """Runs ``start..stop`` of a study (module level so that executors can pickle it)."""
     return dict(_core.monte_carlo(controller, start=start, stop=stop, threads=threads, **params))
@@ -98,7 +94,7 @@ def _concat(parts: Iterable[dict[str, NDArray[Any]]]) -> dict[str, NDArray[Any]]
 def monte_carlo(
     runs: int,
     *,
-    controller: str = "gsmc",
+    controller: Any = "gsmc",
     scenario: str = "ideal",
     inertia_spread: float = 0.3,
     noise: Any = "scenario",
@@ -119,11 +115,14 @@ def monte_carlo(
 
     Args:
         runs: the number of runs (≥ 0).
-        controller: ``"gsmc"`` or ``"euclidean_smc"``.
+        controller: a compiled controller object (its gains and its model M̂, the nominal one)
+            or a registry name (Table 1's gains); see :func:`geosmc.simulate`. Python
+            controllers run in :func:`geosmc.simulate` only.
         scenario: the Table 1 scenario the runs start from (see :func:`geosmc.simulate`).
-        inertia_spread: each run's M̂ is the scenario's with every entry scaled by
+        inertia_spread: each run's M̂ is the nominal one with every entry scaled by
             ``1 + spread·u``, ``u ~ U(−1, 1)`` (symmetric, redrawn until positive definite);
-            ``m0`` is clipped into ``[λmin(M̂), λmax(M̂)]`` per run. 0 keeps M̂.
+            the controller is rebuilt with it (``with_inertia``, m0 clamped into
+            ``[λmin(M̂), λmax(M̂)]``). 0 keeps M̂.
         noise: ``"scenario"`` (the scenario's), None, a number or ``(n1_max, n2_max)``.
         q0: ``"random"`` (uniform on S³) or one quaternion for every run.
         omega0_max: ω(0) uniform in the ball of this radius (rad/s), around ``omega0``.
@@ -137,22 +136,30 @@ def monte_carlo(
         chunk_size: runs per chunk (default: about 20 chunks, at least 8 runs each).
         t_final, dt: the length and sample time of each run (s).
         tol: the convergence threshold of ``converged`` / ``attitude_converged``.
-        **overrides: any key of :data:`geosmc.TABLE1` except ``plant`` (``q0``, ``q_d0``,
-            ``noise`` are the arguments above).
+        **overrides: the keys of :data:`geosmc.TABLE1` except ``plant``, ``q0``, ``q_d0`` and
+            ``noise`` (arguments above); the model (``inertia_model`` or ``inertia_scale``);
+            with a controller name, that law's gains.
+
+    Raises:
+        TypeError: a keyword that does not apply (as for :func:`geosmc.simulate`).
+        ValueError: a parameter breaks its rule (the message names it).
     """
     if isinstance(runs, bool) or not isinstance(runs, int | np.integer) or runs < 0:
         raise ValueError(f"runs: must be a non-negative integer, got {runs!r}")
-    if controller not in CONTROLLERS:
-        raise ValueError(f"controller: must be one of {list(CONTROLLERS)}, got {controller!r}")
     check_seed(seed)
     if not (isinstance(tol, int | float) and math.isfinite(tol) and tol > 0):
         raise ValueError(f"tol: must be a positive number, got {tol!r}")
-    for key in ("q0", "q_d0", "noise", "plant"):
+    for key in ("q0", "q_d0", "noise"):
         if key in overrides:
             raise TypeError(f"monte_carlo() takes {key!r} as its own argument, not an override")
-    params = scenario_parameters(scenario, overrides)
-    params.pop("plant")
-    params.pop("record_every", None)
+    if "plant" in overrides:
+        raise TypeError(
+            "monte_carlo() integrates Euler's equations only (there is no plant= argument); "
+            "use simulate(..., plant='lagrange') for the Lagrangian form"
+        )
+    ctrl, params = resolve(
+        controller, scenario, overrides, caller="monte_carlo", plant_keys=_PLANT_KEYS
+    )
     if isinstance(q0, str):
         if q0 != "random":
             raise ValueError(f"q0: must be 'random' or a quaternion, got {q0!r}")
@@ -162,11 +169,13 @@ def monte_carlo(
     if isinstance(q_d0, str):
         if q_d0 not in ("scenario", "random"):
             raise ValueError(f"q_d0: must be 'scenario', 'random' or a quaternion, got {q_d0!r}")
-        params["q_d0"] = None if q_d0 == "random" else params["q_d0"]
+        params["q_d0"] = None if q_d0 == "random" else TABLE1["q_d0"]
     else:
         params["q_d0"] = q_d0
-    if not (isinstance(noise, str) and noise == "scenario"):
-        params["noise"] = scenario_parameters("ideal", {"noise": noise})["noise"]
+    if isinstance(noise, str) and noise == "scenario":
+        params["noise"] = params.get("noise")  # the scenario's, as resolve() read it
+    else:
+        params["noise"] = _noise_pair(noise)
     params.update(
         inertia_spread=inertia_spread,
         omega0_max=omega0_max,
@@ -174,7 +183,9 @@ def monte_carlo(
         t_final=t_final,
         dt=dt,
     )
-    if threads is not None and (not isinstance(threads, int) or threads < 1):
+    if threads is not None and (
+        isinstance(threads, bool) or not isinstance(threads, int | np.integer) or threads < 1
+    ):
         raise ValueError(f"threads: must be None or an integer >= 1, got {threads!r}")
     runs = int(runs)
     workers = threads or os.cpu_count() or 1
@@ -185,22 +196,23 @@ def monte_carlo(
     else:
         size = chunk_size
     chunks = _chunks(runs, size) or [(0, 0)]
+    name = controller_name(ctrl)
     bar = None
     if progress and len(chunks) > 1:
         from tqdm.auto import tqdm
 
-        bar = tqdm(total=runs, unit="run", desc=f"monte_carlo {controller}/{scenario}")
+        bar = tqdm(total=runs, unit="run", desc=f"monte_carlo {name}/{scenario}")
     try:
         if executor is None:
             parts = []
             for a, b in chunks:
-                parts.append(_run_chunk(controller, params, a, b, threads))
+                parts.append(_run_chunk(ctrl, params, a, b, threads))
                 if bar is not None:
                     bar.update(b - a)
         else:
             per_chunk = threads if threads is not None else 1
             futures = [
-                executor.submit(_run_chunk, controller, params, a, b, per_chunk) for a, b in chunks
+                executor.submit(_run_chunk, ctrl, params, a, b, per_chunk) for a, b in chunks
             ]
             parts = []
             for (a, b), fut in zip(chunks, futures, strict=True):
@@ -210,4 +222,5 @@ def monte_carlo(
     finally:
         if bar is not None:
             bar.close()
-    return MonteCarloResult(controller=controller, scenario=scenario, tol=tol, data=_concat(parts))
+    return MonteCarloResult(controller=name, scenario=scenario, tol=tol, data=_concat(parts))
+

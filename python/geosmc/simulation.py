@@ -2,7 +2,8 @@
 
 Each step of length ``dt``: measure (with the paper's noise if enabled), compute τ once, hold
 it over the step (zero-order hold), advance the plant with RK4, renormalize q. The energy is
-``E(t_k) = (Σ_{j<k} τ_jᵀ τ_j dt)^½``. Everything runs in the Rust core with the GIL released.
+``E(t_k) = (Σ_{j<k} τ_jᵀ τ_j dt)^½``. A compiled controller runs in the Rust core with the
+GIL released; a Python controller is called back every sample.
 
 The scenarios are the paper's Table 1 setup (see :data:`TABLE1`):
 
@@ -10,6 +11,10 @@ The scenarios are the paper's Table 1 setup (see :data:`TABLE1`):
 - ``"uncertain_plus"`` / ``"uncertain_minus"``: the controller uses M̂ = 1.3 M / 0.7 M;
 - ``"noisy"``: measurement noise ``q_m = (q + n1 ν)/‖q + n1 ν‖``, ``ω_m = ω + n2 u`` with
   ``n1, n2 ~ U(0, 0.1)``, ``ν ~ N(0, I4)``, ``u ~ N(0, I3)`` drawn every sample (seeded).
+
+Every keyword is checked against what it applies to: a gain that the chosen controller does
+not have, a gain given beside a controller object, or two ways of setting the model raise
+``TypeError`` naming the keyword and where it belongs. Nothing is silently ignored.
 """
 
 from __future__ import annotations
@@ -23,6 +28,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from geosmc import _core
+from geosmc.controllers import REGISTRY, gain_names
+from geosmc.controllers import name as controller_name
 
 #: The inertia of the paper's simulations, eq:M (kg m²).
 PAPER_INERTIA = np.array(
@@ -31,16 +38,11 @@ PAPER_INERTIA = np.array(
 
 _U = np.array([1.0, 2.0, 3.0]) / np.sqrt(14.0)
 
-#: Table 1 of the paper, with the decisions of NOTES where it is silent.
+#: Table 1 of the paper, with the decisions of NOTES where it is silent: the plant, the
+#: start, the reference and the disturbances. The controllers' gains are their constructors'
+#: defaults (e.g. ``GSMC(M)`` is Table 1's GSMC); the model M̂ is set by the scenario.
 TABLE1: dict[str, Any] = {
     "inertia": PAPER_INERTIA,
-    "inertia_model": None,  # None: inertia_scale * inertia
-    "inertia_scale": 1.0,
-    "m0": 6.0,
-    "lam": 0.1,
-    "k_r": 3.0 * np.eye(4),
-    "lambda_": 0.1 * np.eye(4),
-    "k_s": 3.0 * np.eye(4),
     "q0": np.concatenate([[0.0], _U]),
     "omega0": np.zeros(3),
     "q_d0": np.array([1.0, 0.0, 0.0, 0.0]),
@@ -48,14 +50,16 @@ TABLE1: dict[str, Any] = {
     "omega_d_amplitude": None,
     "omega_d_frequency": 0.0,
     "noise": None,
-    "sign_mode": "none",
-    "hysteresis": 0.1,
     "tau_max": None,
     "disturbance": None,
     "plant": "euler",
 }
 
-#: The paper's four cases, as overrides of :data:`TABLE1`.
+#: The keywords that set the controller's model M̂: ``inertia_model`` (M̂ itself) or
+#: ``inertia_scale`` (M̂ = k M), never both. Without either, M̂ = M.
+MODEL_KEYS = ("inertia_model", "inertia_scale")
+
+#: The paper's four cases, as overrides of :data:`TABLE1` and of the model.
 SCENARIOS: dict[str, dict[str, Any]] = {
     "ideal": {},
     "uncertain_plus": {"inertia_scale": 1.3},
@@ -63,23 +67,18 @@ SCENARIOS: dict[str, dict[str, Any]] = {
     "noisy": {"noise": (0.1, 0.1)},
 }
 
-#: The controllers :func:`simulate` knows.
-CONTROLLERS = ("gsmc", "euclidean_smc")
-
-#: Human-readable names, used in plots and summaries.
-CONTROLLER_LABELS = {
-    "gsmc": "GSMC (eq:CtrlS1)",
-    "euclidean_smc": "Euclidean SMC (eq:s0, reconstruction)",
-}
+#: The controllers known by name (the core's registry).
+CONTROLLERS = tuple(REGISTRY)
 
 
 @dataclass(frozen=True)
 class SimulationResult:
     """The record of one closed-loop run; every array has one row per recorded sample.
 
-    ``q_err[k] = ‖q_e − 1̄‖`` and ``s`` are evaluated at the true state; ``q_err_measured``
-    and ``s_measured`` at the measurement the controller saw (equal without noise).
-    ``s`` is the GSMC's eq:s1, or the baseline's eq:s0.
+    ``q_err[k] = ‖q_e − 1̄‖``, ``s`` and ``h`` are evaluated at the true state;
+    ``q_err_measured`` and ``s_measured`` at the measurement the controller saw (equal
+    without noise). ``s`` is the controller's sliding variable (the GSMC's eq:s1, the
+    baseline's eq:s0) and ``h`` its sign; each is ``None`` for a controller without one.
     """
 
     controller: str
@@ -90,34 +89,27 @@ class SimulationResult:
     q_d: NDArray[np.float64]
     omega_d: NDArray[np.float64]
     tau: NDArray[np.float64]
-    s: NDArray[np.float64]
-    s_measured: NDArray[np.float64]
+    s: NDArray[np.float64] | None
+    s_measured: NDArray[np.float64] | None
+    h: NDArray[np.float64] | None
     q_err: NDArray[np.float64]
     q_err_measured: NDArray[np.float64]
     energy: NDArray[np.float64]
 
-    _ARRAYS = (
-        "t",
-        "q",
-        "omega",
-        "q_d",
-        "omega_d",
-        "tau",
-        "s",
-        "s_measured",
-        "q_err",
-        "q_err_measured",
-        "energy",
-    )
+    @classmethod
+    def columns(cls) -> tuple[str, ...]:
+        """The names of the record's arrays (the core's columns, in order)."""
+        return tuple(f.name for f in fields(cls))[2:]
 
     def to_dict(self) -> dict[str, Any]:
         """A plain dict of the arrays (and the two names), e.g. for ``pandas.DataFrame``."""
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
     def save(self, path: str | Path) -> Path:
-        """Writes the result to an ``.npz`` file; returns its path."""
+        """Writes the result to an ``.npz`` file (absent columns are left out); returns the
+        path written."""
         path = Path(path)
-        arrays = {name: getattr(self, name) for name in self._ARRAYS}
+        arrays = {n: getattr(self, n) for n in self.columns() if getattr(self, n) is not None}
         np.savez(path, controller=self.controller, scenario=self.scenario, **arrays)
         return path if path.suffix == ".npz" else path.with_name(path.name + ".npz")
 
@@ -125,46 +117,35 @@ class SimulationResult:
     def load(cls, path: str | Path) -> SimulationResult:
         """Reads a result written by :meth:`save`."""
         with np.load(Path(path), allow_pickle=False) as data:
-            arrays = {name: np.array(data[name]) for name in cls._ARRAYS}
+            arrays = {n: np.array(data[n]) if n in data else None for n in cls.columns()}
             return cls(controller=str(data["controller"]), scenario=str(data["scenario"]), **arrays)
 
     def norms(self) -> dict[str, NDArray[np.float64]]:
-        """‖s‖, ‖s_measured‖ and ‖τ‖ per sample."""
-        return {
-            "s": np.linalg.norm(self.s, axis=1),
-            "s_measured": np.linalg.norm(self.s_measured, axis=1),
-            "tau": np.linalg.norm(self.tau, axis=1),
-        }
+        """‖τ‖ per sample, and ‖s‖, ‖s_measured‖ where the controller has s."""
+        out = {"tau": np.linalg.norm(self.tau, axis=1)}
+        if self.s is not None and self.s_measured is not None:
+            out["s"] = np.linalg.norm(self.s, axis=1)
+            out["s_measured"] = np.linalg.norm(self.s_measured, axis=1)
+        return out
 
 
-def scenario_parameters(scenario: str, overrides: Mapping[str, Any] | None = None) -> dict:
-    """The full parameter set of a scenario of Table 1 with ``overrides`` applied."""
-    if scenario not in SCENARIOS:
-        raise ValueError(f"scenario: must be one of {sorted(SCENARIOS)}, got {scenario!r}")
-    params = {**TABLE1, **SCENARIOS[scenario]}
-    for key, value in (overrides or {}).items():
-        if key not in TABLE1:
-            raise TypeError(
-                f"simulate() got an unknown override {key!r}; known: {', '.join(sorted(TABLE1))}"
-            )
-        params[key] = value
-    if params["noise"] is not None:
-        params["noise"] = _noise_pair(params["noise"])
-    return params
-
-
-def _noise_pair(noise: Any) -> tuple[float, float]:
-    """``noise`` as ``(n1_max, n2_max)``: a pair, or one number for both."""
+def _noise_pair(noise: Any) -> tuple[float, float] | None:
+    """``noise`` as ``(n1_max, n2_max)``: None, one number for both, or a pair of numbers
+    (never a string or a bool)."""
+    if noise is None:
+        return None
     rule = f"noise: must be None, a number or a pair (n1_max, n2_max), got {noise!r}"
-    try:
-        values = np.asarray(noise, dtype=float).ravel()
-    except (TypeError, ValueError):
-        raise ValueError(rule) from None
-    if values.size == 1 and np.ndim(noise) == 0:
-        return (float(values[0]), float(values[0]))
-    if values.size != 2:
+    items = noise if isinstance(noise, tuple | list | np.ndarray) else [noise]
+    values = []
+    for v in np.asarray(items, dtype=object).ravel():
+        if isinstance(v, bool | np.bool_ | str | bytes) or not isinstance(v, int | float | np.number):
+            raise ValueError(rule)
+        values.append(float(v))
+    if len(values) == 1 and not isinstance(noise, tuple | list | np.ndarray):
+        return (values[0], values[0])
+    if len(values) != 2:
         raise ValueError(rule)
-    return (float(values[0]), float(values[1]))
+    return (values[0], values[1])
 
 
 def check_seed(seed: Any) -> int:
@@ -174,8 +155,121 @@ def check_seed(seed: Any) -> int:
     return int(seed)
 
 
+def _unknown(caller: str, key: str, law: str | None) -> TypeError:
+    """The TypeError of a keyword that applies to nothing of this call, saying where it
+    belongs."""
+    owners = [n for n in REGISTRY if key in gain_names(n)]
+    if law is not None and owners:
+        return TypeError(
+            f"{caller}() got the keyword {key!r}, a gain of {', '.join(map(repr, owners))}, "
+            f"not of {law!r}"
+        )
+    if law is None and owners:
+        return TypeError(
+            f"{caller}() got the gain {key!r} beside a controller object: set gains on the "
+            f"controller (e.g. {REGISTRY[owners[0]].__name__}(M, {key}=...)), not here"
+        )
+    gains = f"; gains of {law!r}: {', '.join(gain_names(law))}" if law is not None else ""
+    return TypeError(
+        f"{caller}() got an unexpected keyword argument {key!r}; plant and scenario: "
+        f"{', '.join(TABLE1)}; model: {', '.join(MODEL_KEYS)}{gains}"
+    )
+
+
+def resolve(
+    controller: Any,
+    scenario: str,
+    overrides: Mapping[str, Any],
+    *,
+    caller: str = "simulate",
+    plant_keys: tuple[str, ...] = tuple(TABLE1),
+) -> tuple[Any, dict[str, Any]]:
+    """The controller object and the plant/scenario parameters of a run.
+
+    ``controller`` is a name of :data:`geosmc.controllers.REGISTRY` (its default gains, which
+    are Table 1's, with any gain keywords of ``overrides``) or a controller object (used as it
+    is, or rebuilt with ``with_inertia`` when the scenario or ``inertia_scale`` sets the
+    model). The model M̂ is ``inertia_model``, or ``inertia_scale · inertia`` (M̂ = M by
+    default). Raises ``TypeError`` for a keyword that does not apply, ``ValueError`` for an
+    unknown name or scenario.
+    """
+    if not isinstance(scenario, str) or scenario not in SCENARIOS:
+        raise ValueError(f"scenario: must be one of {sorted(SCENARIOS)}, got {scenario!r}")
+    plant = {k: TABLE1[k] for k in plant_keys}
+    model: dict[str, Any] = {}
+    for key, value in SCENARIOS[scenario].items():
+        (model if key in MODEL_KEYS else plant)[key] = value
+    gains: dict[str, Any] = {}
+    for key, value in overrides.items():
+        if key in plant_keys:
+            plant[key] = value
+        elif key in MODEL_KEYS:
+            if key == "inertia_model" and "inertia_scale" in model:
+                if "inertia_scale" in overrides:
+                    raise TypeError(
+                        f"{caller}(): inertia_model and inertia_scale both set the "
+                        "controller's model; give one"
+                    )
+                raise TypeError(
+                    f"{caller}(): scenario {scenario!r} sets the model (inertia_scale = "
+                    f"{model['inertia_scale']}); give inertia_model with scenario='ideal'"
+                )
+            if key == "inertia_scale" and "inertia_model" in model:
+                raise TypeError(
+                    f"{caller}(): inertia_model and inertia_scale both set the controller's "
+                    "model; give one"
+                )
+            model[key] = value
+        else:
+            gains[key] = value
+    if "noise" in plant:
+        plant["noise"] = _noise_pair(plant["noise"])
+    if isinstance(controller, str):
+        if controller not in REGISTRY:
+            raise ValueError(
+                f"controller: must be one of {list(REGISTRY)} or a controller object, "
+                f"got {controller!r}"
+            )
+        for key in gains:
+            if key not in gain_names(controller):
+                raise _unknown(caller, key, controller)
+        m_hat = _core.model_inertia(
+            plant.get("inertia", TABLE1["inertia"]),
+            model.get("inertia_model"),
+            model.get("inertia_scale"),
+        )
+        return REGISTRY[controller](m_hat, **gains), plant
+    for key in gains:
+        raise _unknown(caller, key, None)
+    if "inertia_model" in model:
+        raise TypeError(
+            f"{caller}(): inertia_model with a controller object: the object carries its own "
+            "model; pass controller.with_inertia(M_hat) instead"
+        )
+    if "inertia_scale" in model:
+        m_hat = _core.model_inertia(
+            plant.get("inertia", TABLE1["inertia"]), None, model["inertia_scale"]
+        )
+        with_inertia = getattr(controller, "with_inertia", None)
+        if with_inertia is None:
+            raise TypeError(
+                f"{caller}(): scenario {scenario!r} rebuilds the controller with M̂ = "
+                f"{model['inertia_scale']} M, and {type(controller).__name__} has no "
+                "with_inertia(M_hat)"
+            )
+        try:
+            controller = with_inertia(m_hat)
+        except NotImplementedError:
+            raise TypeError(
+                f"{caller}(): scenario {scenario!r} rebuilds the controller with M̂ = "
+                f"{model['inertia_scale']} M, and {type(controller).__name__} does not "
+                "define with_inertia(M_hat)"
+            ) from None
+    return controller, plant
+
+
 def simulate(
-    controller: str = "gsmc",
+    controller: Any = "gsmc",
     scenario: str = "ideal",
     *,
     t_final: float = 100.0,
@@ -187,38 +281,40 @@ def simulate(
     """Runs the sampled-data closed loop of a Table 1 scenario.
 
     Args:
-        controller: ``"gsmc"`` (eq:CtrlS1) or ``"euclidean_smc"`` (eq:s0, a reconstruction).
+        controller: a controller object (a :class:`geosmc.Controller`: its gains and model
+            are used; or any object with a ``torque(q, omega, q_d, omega_d, omega_d_dot)``
+            method, called back every sample), or a registry name (``"gsmc"``,
+            ``"euclidean_smc"``, …): shorthand for that law with Table 1's gains.
         scenario: ``"ideal"``, ``"uncertain_plus"``, ``"uncertain_minus"`` or ``"noisy"``.
+            The uncertain ones build the controller with, or rebuild a controller object with
+            (``with_inertia``), M̂ = 1.3 M / 0.7 M.
         t_final: the run covers ``[0, N dt]`` with ``N = round(t_final / dt)`` (s).
         dt: the sample time (s), > 0.
         record_every: record every k-th sample (k ≥ 1).
         seed: the seed of the measurement noise.
-        **overrides: any key of :data:`TABLE1`: ``inertia`` (plant M), ``inertia_model``
-            (controller M̂, default ``inertia_scale * inertia``), ``m0``, ``lam``, ``k_r``,
-            ``lambda_``, ``k_s``, ``q0``, ``omega0``, ``q_d0``, ``omega_d`` (constant, or the
-            offset of a sinusoid ``omega_d + omega_d_amplitude * sin(omega_d_frequency t)``),
-            ``noise`` (None, a number or ``(n1_max, n2_max)``), ``sign_mode`` (``"none"``,
-            ``"memoryless"``, ``"hysteresis"``), ``hysteresis`` (δ), ``tau_max`` (|τ_i| limit,
-            N m), ``disturbance`` (constant torque, N m), ``plant`` (``"euler"`` or
-            ``"lagrange"``).
+        **overrides: any key of :data:`TABLE1` (``inertia`` is the plant's M; ``omega_d`` is
+            constant, or the offset of ``omega_d + omega_d_amplitude * sin(omega_d_frequency
+            t)``; ``noise`` is None, a number or ``(n1_max, n2_max)``; ``tau_max`` the |τ_i|
+            limit, N m; ``disturbance`` a constant torque, N m; ``plant`` ``"euler"`` or
+            ``"lagrange"``); the model, ``inertia_model`` (M̂) or ``inertia_scale`` (M̂ = k M);
+            and, with a controller name only, that law's gains (``lam``, ``k_r``, …).
 
     Raises:
+        TypeError: a keyword that does not apply to this controller, scenario or plant.
         ValueError: a parameter breaks its rule (the message names it).
         SimulationError: the state became non-finite (with the step and time).
     """
-    if controller not in CONTROLLERS:
-        raise ValueError(f"controller: must be one of {list(CONTROLLERS)}, got {controller!r}")
-    params = scenario_parameters(scenario, overrides)
+    ctrl, plant = resolve(controller, scenario, overrides)
     check_seed(seed)
     if isinstance(record_every, bool) or not isinstance(record_every, int | np.integer):
         raise ValueError(f"record_every: must be an integer >= 1, got {record_every!r}")
     out = _core.simulate(
-        controller,
+        ctrl,
         t_final=t_final,
         dt=dt,
         # Any value above the step count records only t = 0; 2**62 exceeds every valid count.
         record_every=int(min(record_every, 2**62)),
         seed=int(seed),
-        **params,
+        **plant,
     )
-    return SimulationResult(controller=controller, scenario=scenario, **out)
+    return SimulationResult(controller=controller_name(ctrl), scenario=scenario, **out)

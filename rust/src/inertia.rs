@@ -1,14 +1,21 @@
 //! The inertia tensor `M = Mᵀ > 0` of the rigid body (eq:DynB), validated once.
 
-use nalgebra::{convert, Matrix3, Matrix4, RealField, SymmetricEigen};
+use nalgebra::{convert, Matrix3, RealField, SMatrix, SymmetricEigen};
 
-use crate::error::ParamError;
+use crate::error::{finite, ParamError, Rule};
 
 /// The eigenvalues of a symmetric 3×3 matrix in ascending order, by nalgebra's symmetric
 /// QR iteration with a bounded number of sweeps (`try_new`: it returns `None` instead of
 /// looping or panicking). The matrix is scaled by its largest entry first so that huge or
 /// tiny entries do not overflow. A closed-form (trigonometric) solution was tried first and
 /// dropped: `acos` is ill-conditioned for nearly equal eigenvalues (5e-8 relative error).
+///
+/// # Examples
+/// ```
+/// use geosmc::inertia::symmetric_eigenvalues;
+/// let a = nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(3.0, 1.0, 2.0));
+/// assert_eq!(symmetric_eigenvalues(&a), Some([1.0, 2.0, 3.0]));
+/// ```
 #[must_use]
 pub fn symmetric_eigenvalues<T: RealField + Copy>(a: &Matrix3<T>) -> Option<[T; 3]> {
     let big = a.iter().fold(T::zero(), |m, v| m.max(v.abs()));
@@ -29,7 +36,26 @@ pub fn symmetric_eigenvalues<T: RealField + Copy>(a: &Matrix3<T>) -> Option<[T; 
     Some(e.map(|x| x * big))
 }
 
+/// `(A + Aᵀ)/2`, without overflow for entries near the largest float, and `A` itself
+/// (bit for bit) when it is already symmetric.
+fn symmetrized<T: RealField + Copy, const N: usize>(a: &SMatrix<T, N, N>) -> SMatrix<T, N, N> {
+    let at = a.transpose();
+    if *a == at {
+        return *a;
+    }
+    let half: T = convert(0.5);
+    a * half + at * half
+}
+
 /// The validated inertia tensor `M`, with `M⁻¹`, `λmin(M)` and `λmax(M)` computed once.
+///
+/// # Examples
+/// ```
+/// use geosmc::Inertia;
+/// let m = Inertia::new(nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(1.0, 2.0, 3.0)))?;
+/// assert_eq!((m.lambda_min(), m.lambda_max()), (1.0, 3.0));
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inertia<T: RealField + Copy> {
     m: Matrix3<T>,
@@ -41,25 +67,39 @@ pub struct Inertia<T: RealField + Copy> {
 impl<T: RealField + Copy> Inertia<T> {
     /// Validates `M`: every entry finite, symmetric to within `√ε · max|Mij|` (then
     /// symmetrized exactly), and positive definite (`λmin(M) > 0`).
+    ///
+    /// # Errors
+    /// A [`ParamError`] naming `inertia`: not finite, not symmetric, or not positive
+    /// definite (which includes a condition number beyond `1/(16ε)`).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{error::Rule, Inertia};
+    /// use nalgebra::Matrix3;
+    /// assert!(Inertia::new(Matrix3::<f64>::identity()).is_ok());
+    /// let e = Inertia::new(-Matrix3::<f64>::identity()).unwrap_err();
+    /// assert_eq!((e.param, e.rule), ("inertia", Rule::NotPositiveDefinite));
+    /// ```
     pub fn new(m: Matrix3<T>) -> Result<Self, ParamError> {
+        const P: &str = "inertia";
+        let pd = ParamError::new(P, Rule::NotPositiveDefinite);
         if m.iter().any(|v| !v.is_finite()) {
-            return Err(ParamError::NotFinite);
+            return Err(ParamError::new(P, Rule::NotFinite));
         }
         let big = m.iter().fold(T::zero(), |a, v| a.max(v.abs()));
         let tol = T::default_epsilon().sqrt() * big;
         if (m - m.transpose()).iter().any(|v| v.abs() > tol) {
-            return Err(ParamError::NotSymmetric);
+            return Err(ParamError::new(P, Rule::NotSymmetric));
         }
-        let m = (m + m.transpose()) * convert::<f64, T>(0.5);
-        let [lambda_min, _, lambda_max] =
-            symmetric_eigenvalues(&m).ok_or(ParamError::NotPositiveDefinite)?;
+        let m = symmetrized(&m);
+        let [lambda_min, _, lambda_max] = symmetric_eigenvalues(&m).ok_or(pd)?;
         // Positive definite, and well enough conditioned that M⁻¹ exists in this precision.
         // Written as a negated `>` so that a NaN eigenvalue is refused too.
         let floor = lambda_max * T::default_epsilon() * convert(16.0);
         if lambda_min.partial_cmp(&floor) != Some(core::cmp::Ordering::Greater) {
-            return Err(ParamError::NotPositiveDefinite);
+            return Err(pd);
         }
-        let m_inv = m.try_inverse().ok_or(ParamError::NotPositiveDefinite)?;
+        let m_inv = m.try_inverse().ok_or(pd)?;
         Ok(Self {
             m,
             m_inv,
@@ -69,61 +109,168 @@ impl<T: RealField + Copy> Inertia<T> {
     }
 
     /// `M`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::Inertia;
+    /// use nalgebra::Matrix3;
+    /// assert_eq!(*Inertia::new(Matrix3::<f64>::identity())?.matrix(), Matrix3::identity());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn matrix(&self) -> &Matrix3<T> {
         &self.m
     }
 
     /// `M⁻¹`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::Inertia;
+    /// use nalgebra::Matrix3;
+    /// let m = Inertia::new(Matrix3::<f64>::identity() * 2.0)?;
+    /// assert_eq!(*m.inverse(), Matrix3::identity() * 0.5);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn inverse(&self) -> &Matrix3<T> {
         &self.m_inv
     }
 
     /// `λmin(M)`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::Inertia;
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let m = Inertia::new(Matrix3::from_diagonal(&Vector3::new(4.0, 2.0, 3.0)))?;
+    /// assert_eq!(m.lambda_min(), 2.0);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn lambda_min(&self) -> T {
         self.lambda_min
     }
 
     /// `λmax(M)`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::Inertia;
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let m = Inertia::new(Matrix3::from_diagonal(&Vector3::new(4.0, 2.0, 3.0)))?;
+    /// assert_eq!(m.lambda_max(), 4.0);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn lambda_max(&self) -> T {
         self.lambda_max
     }
 
     /// `M` scaled by a positive factor `k` (the uncertain model `M̂ = k M`).
+    ///
+    /// # Errors
+    /// `inertia_scale` must be positive and finite, and `k M` a valid inertia (it can
+    /// overflow).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::Inertia;
+    /// use nalgebra::Matrix3;
+    /// let m = Inertia::new(Matrix3::<f64>::identity())?;
+    /// assert_eq!(m.scaled(1.3)?.lambda_max(), 1.3);
+    /// assert_eq!(m.scaled(0.0).unwrap_err().param, "inertia_scale");
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     pub fn scaled(&self, k: T) -> Result<Self, ParamError> {
-        Self::new(self.m * k)
+        let k = crate::error::positive(k, "inertia_scale")?;
+        Self::new(self.m * k).map_err(|e| e.named("inertia_scale"))
     }
 
     /// Checks `λmin(M) ≤ m0 ≤ λmax(M)` (lem2), to within round-off of the eigenvalues.
+    ///
+    /// # Errors
+    /// `m0` must be finite and in the range; the error carries the range.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::Inertia;
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let m = Inertia::new(Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0)))?;
+    /// assert_eq!(m.check_m0(2.5), Ok(2.5));
+    /// assert_eq!(
+    ///     m.check_m0(6.0).unwrap_err().to_string(),
+    ///     "m0: must lie in [lambda_min(M), lambda_max(M)] = [1.000000, 3.000000] (lem2), got 6"
+    /// );
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     pub fn check_m0(&self, m0: T) -> Result<T, ParamError> {
-        if !m0.is_finite() {
-            return Err(ParamError::NotFinite);
-        }
+        let m0 = finite(m0, "m0")?;
         let slack = T::default_epsilon() * convert(1e3);
         if m0 < self.lambda_min * (T::one() - slack) || m0 > self.lambda_max * (T::one() + slack) {
-            return Err(ParamError::M0OutOfRange);
+            let bound = |x: T| x.to_subset().unwrap_or(f64::NAN);
+            let rule = Rule::M0OutOfRange {
+                lo: bound(self.lambda_min),
+                hi: bound(self.lambda_max),
+            };
+            return Err(ParamError::new("m0", rule).got(bound(m0)));
         }
         Ok(m0)
     }
+
+    /// `m0` clamped into `[λmin(M), λmax(M)]`: the virtual inertia kept valid when a
+    /// controller is rebuilt with another model `M̂` (m0 does not act on the torque, see
+    /// [`Lagrangian`](crate::Lagrangian)). A NaN `m0` gives `λmin`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::Inertia;
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let m = Inertia::new(Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0)))?;
+    /// assert_eq!((m.clamp_m0(6.0), m.clamp_m0(2.0), m.clamp_m0(0.5)), (3.0, 2.0, 1.0));
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn clamp_m0(&self, m0: T) -> T {
+        if m0 >= self.lambda_max {
+            self.lambda_max
+        } else if m0 >= self.lambda_min {
+            m0
+        } else {
+            self.lambda_min
+        }
+    }
 }
 
-/// Checks that a 4×4 gain (`K_r`, `K_s`, `Λ`) is finite, symmetric and positive definite
-/// (by Cholesky, which needs no allocation for a fixed size); returns it symmetrized.
-pub fn check_gain4<T: RealField + Copy>(k: &Matrix4<T>) -> Result<Matrix4<T>, ParamError> {
+/// Checks that a square gain (`K_r`, `K_s`, `Λ` in 4×4; 3×3 gains of other laws) is finite,
+/// symmetric to within `√ε · max|Kij|` and positive definite (by Cholesky, which needs no
+/// allocation for a fixed size); returns it symmetrized.
+///
+/// # Errors
+/// A [`ParamError`] naming `param`.
+///
+/// # Examples
+/// ```
+/// use geosmc::inertia::check_gain;
+/// use nalgebra::Matrix4;
+/// assert!(check_gain(&(Matrix4::<f64>::identity() * 3.0), "k_r").is_ok());
+/// assert_eq!(check_gain(&Matrix4::<f64>::zeros(), "k_r").unwrap_err().param, "k_r");
+/// ```
+pub fn check_gain<T: RealField + Copy, const N: usize>(
+    k: &SMatrix<T, N, N>,
+    param: &'static str,
+) -> Result<SMatrix<T, N, N>, ParamError> {
     if k.iter().any(|v| !v.is_finite()) {
-        return Err(ParamError::NotFinite);
+        return Err(ParamError::new(param, Rule::NotFinite));
     }
     let big = k.iter().fold(T::zero(), |a, v| a.max(v.abs()));
     let tol = T::default_epsilon().sqrt() * big;
     if (k - k.transpose()).iter().any(|v| v.abs() > tol) {
-        return Err(ParamError::NotSymmetric);
+        return Err(ParamError::new(param, Rule::NotSymmetric));
     }
-    let k = (k + k.transpose()) * convert::<f64, T>(0.5);
+    let k = symmetrized(k);
     if big == T::zero() || k.cholesky().is_none() {
-        return Err(ParamError::NotPositiveDefinite);
+        return Err(ParamError::new(param, Rule::NotPositiveDefinite));
     }
     Ok(k)
 }

@@ -13,14 +13,37 @@
 //! | [`plant`] | the rigid body: Euler form (eq:KinQ, eq:DynB) and Lagrangian form |
 //! | [`tracking`] | the intrinsic tracking error (eq:gErr … eq:Tff) |
 //! | [`rk4`] | the fixed-step RK4 integrator over a small `System` trait |
-//! | [`controller`] | the controller interface |
-//! | [`gsmc`] | the geometric sliding-mode controller (eq:s1, eq:CtrlS1) |
-//! | [`euclidean_smc`] | the Euclidean baseline (eq:s0), a reconstruction |
+//! | [`controllers`] | the controller interface and the registry of laws: the GSMC (eq:s1, eq:CtrlS1), the Euclidean baseline (eq:s0, a reconstruction), the shared sign rule of Remark 1 |
 //! | [`reference`] | desired trajectories `q_d(t)`, `ω_d(t)` |
 //! | [`noise`] | the paper's measurement noise, seeded |
 //! | [`closed_loop`] | the sampled-data closed loop |
 //! | [`monte_carlo`] | per-run parameters and metrics for batch studies |
+//! | [`error`] | the one error type: a named parameter and the rule it broke |
 //! | `parallel` | the parallel map over runs (feature `parallel`, rayon) |
+//!
+//! # Example: the paper's Table 1 run
+//! ```
+//! use geosmc::{closed_loop::run, AnyController, Inertia, Options, Profile, Recorder, Reference, RigidBody, Sample};
+//! use nalgebra::{Matrix3, Vector3, Vector4};
+//!
+//! /// Keeps the last `‖q_e − 1̄‖`.
+//! struct Last(f64);
+//! impl Recorder<f64> for Last {
+//!     fn record(&mut self, s: &Sample<f64>) { self.0 = s.q_err; }
+//! }
+//!
+//! // eq:M, and the controller of Table 1 built from its registry name.
+//! let m = Inertia::new(Matrix3::new(3.6046, -0.0706, 0.1491, -0.0706, 8.6868, 0.0449, 0.1491, 0.0449, 9.3484))?;
+//! let mut gsmc = AnyController::table1("gsmc", m).unwrap();
+//! let u = Vector3::new(1.0, 2.0, 3.0).normalize();
+//! let reference = Reference::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Profile::constant(Vector3::new(0.0, 0.0, 0.1))?)?;
+//! let options = Options::from_duration(100.0, 1e-3)?.with_record_every(1000)?;
+//! let mut last = Last(f64::NAN);
+//! run(&RigidBody::new(m), &mut gsmc, &reference, &Vector4::new(0.0, u[0], u[1], u[2]),
+//!     &Vector3::zeros(), &options, &mut last).expect("a finite run");
+//! assert!(last.0 < 1e-3); // thm1, §5: converged by 100 s
+//! # Ok::<(), geosmc::ParamError>(())
+//! ```
 //!
 //! Conventions: Hamilton quaternions, scalar first; ω in the body frame; `R(q)` maps body to
 //! inertial coordinates. The core is `no_std` without the default `std` feature, never
@@ -28,12 +51,11 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+#![warn(clippy::missing_errors_doc)]
 
 pub mod closed_loop;
-pub mod controller;
+pub mod controllers;
 pub mod error;
-pub mod euclidean_smc;
-pub mod gsmc;
 pub mod inertia;
 pub mod lagrange;
 pub mod monte_carlo;
@@ -51,10 +73,11 @@ pub mod ts3;
 mod python;
 
 pub use closed_loop::{Options, Recorder, Sample, SimulationError};
-pub use controller::{Command, Controller, Desired};
-pub use error::ParamError;
-pub use euclidean_smc::EuclideanSmc;
-pub use gsmc::{Gsmc, SignMode};
+pub use controllers::sign::SignMode;
+pub use controllers::{
+    AnyController, Command, ControlLaw, Controller, Desired, Diagnostics, EuclideanSmc, Gsmc, Value,
+};
+pub use error::{ParamError, Rule};
 pub use inertia::Inertia;
 pub use lagrange::Lagrangian;
 pub use noise::{Noise, NoiseLevel};
@@ -62,4 +85,4 @@ pub use plant::{LagrangeBody, Plant, RigidBody};
 pub use reference::{Profile, Reference};
 pub use rk4::{Rk4, System};
 pub use tracking::TrackingError;
-pub use ts3::{Tangent, Ts3};
+pub use ts3::{Ts3, Ts3Element};

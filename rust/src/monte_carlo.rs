@@ -2,53 +2,71 @@
 //! per-run metrics gathered without storing the trajectory.
 //!
 //! Everything here is `no_std` and allocation-free; the parallel map over runs lives in
-//! [`crate::parallel`] (feature `parallel`). A run's parameters and noise depend only on the
-//! seed and its index, so results are identical whatever the thread count or chunking.
+//! `parallel` (feature `parallel`). A run's parameters and noise depend only on the seed and
+//! its index, so results are identical whatever the thread count or chunking. A study runs
+//! any law of the registry: each run rebuilds the nominal controller with that run's model
+//! `M̂` ([`AnyController::with_inertia`]).
 
-use nalgebra::{convert, Matrix3, Matrix4, RealField, Vector3, Vector4};
+use nalgebra::{convert, Matrix3, RealField, Vector3, Vector4};
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal, StandardUniform};
 
 use crate::closed_loop::{run, Options, Recorder, Sample, SimulationError};
-use crate::error::ParamError;
-use crate::euclidean_smc::EuclideanSmc;
-use crate::gsmc::{Gsmc, SignMode};
+use crate::controllers::AnyController;
+use crate::error::{finite_all, in_unit_interval, non_negative, ParamError};
 use crate::inertia::Inertia;
-use crate::lagrange::Lagrangian;
-use crate::noise::{Noise, NoiseLevel};
 use crate::plant::RigidBody;
 use crate::reference::{Profile, Reference};
-use crate::s3::{identity, normalize};
+use crate::s3::{identity, normalize, unit};
 
 /// How a run's start (or reference start) quaternion is chosen.
+///
+/// # Examples
+/// ```
+/// use geosmc::monte_carlo::Draw;
+/// let d: Draw<f64> = Draw::Uniform;
+/// assert_eq!(d, Draw::Uniform);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Draw<T: RealField + Copy> {
-    /// The same quaternion for every run.
+    /// The same quaternion for every run (normalized by [`Spread::new`]).
     Fixed(Vector4<T>),
     /// Uniform on S³ (a normalized standard normal 4-vector).
     Uniform,
 }
 
 /// The distribution of the per-run parameters.
+///
+/// # Examples
+/// ```
+/// use geosmc::monte_carlo::{Draw, Spread};
+/// use nalgebra::Vector3;
+/// let spread = Spread::<f64>::new(Draw::Uniform, Draw::Uniform)?
+///     .with_inertia_spread(0.3)?
+///     .with_omega0(Vector3::zeros(), 1.0)?;
+/// assert_eq!(spread.inertia_spread(), 0.3);
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Spread<T: RealField + Copy> {
-    /// The controller's nominal inertia model `M̂`.
-    pub inertia_model: Inertia<T>,
-    /// Relative spread `σ ≥ 0`: `M̂_ij ← M̂_ij (1 + σ u_ij)`, `u_ij = u_ji ~ U(−1, 1)`, redrawn
-    /// (up to 64 times, then `M̂` unperturbed) until positive definite.
-    pub inertia_spread: T,
-    /// The initial attitude.
-    pub q0: Draw<T>,
-    /// `ω(0)` uniform in the ball of this radius (rad/s); 0 for `ω(0) = 0`.
-    pub omega0_max: T,
-    /// The offset added to every `ω(0)` (rad/s).
-    pub omega0: Vector3<T>,
-    /// The reference's initial attitude.
-    pub q_d0: Draw<T>,
+    inertia_spread: T,
+    q0: Draw<T>,
+    omega0_max: T,
+    omega0: Vector3<T>,
+    q_d0: Draw<T>,
 }
 
 /// The parameters of one run.
+///
+/// # Examples
+/// ```
+/// use geosmc::{monte_carlo::{Draw, Spread}, Inertia};
+/// let m = Inertia::new(nalgebra::Matrix3::identity())?;
+/// let spec = Spread::<f64>::new(Draw::Uniform, Draw::Uniform)?.draw(&m, 0, 0);
+/// assert!((spec.q0.norm() - 1.0).abs() < 1e-15);
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RunSpec<T: RealField + Copy> {
     /// `q(0)`.
@@ -93,10 +111,101 @@ fn draw_quaternion<T: RealField + Copy>(d: &Draw<T>, r: &mut ChaCha8Rng) -> Vect
     }
 }
 
+fn checked_draw<T: RealField + Copy>(
+    d: Draw<T>,
+    param: &'static str,
+) -> Result<Draw<T>, ParamError> {
+    Ok(match d {
+        Draw::Fixed(q) => Draw::Fixed(unit(&q, param)?),
+        Draw::Uniform => Draw::Uniform,
+    })
+}
+
 impl<T: RealField + Copy> Spread<T> {
-    /// The parameters of run `index` of `seed`.
+    /// Starts `q(0)` and `q_d(0)` as drawn, with `ω(0) = 0` and the nominal model `M̂`.
+    ///
+    /// # Errors
+    /// A fixed `q0` or `q_d0` must be a finite, nonzero quaternion.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::monte_carlo::{Draw, Spread};
+    /// use nalgebra::Vector4;
+    /// assert!(Spread::<f64>::new(Draw::Fixed(Vector4::zeros()), Draw::Uniform).is_err());
+    /// ```
+    pub fn new(q0: Draw<T>, q_d0: Draw<T>) -> Result<Self, ParamError> {
+        Ok(Self {
+            inertia_spread: T::zero(),
+            q0: checked_draw(q0, "q0")?,
+            omega0_max: T::zero(),
+            omega0: Vector3::zeros(),
+            q_d0: checked_draw(q_d0, "q_d0")?,
+        })
+    }
+
+    /// A relative spread `σ ∈ [0, 1)` of the model: `M̂_ij ← M̂_ij (1 + σ u_ij)`,
+    /// `u_ij = u_ji ~ U(−1, 1)`, redrawn (up to 64 times, then `M̂` unperturbed) until
+    /// positive definite.
+    ///
+    /// # Errors
+    /// `inertia_spread` must lie in [0, 1).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::monte_carlo::{Draw, Spread};
+    /// assert!(Spread::<f64>::new(Draw::Uniform, Draw::Uniform)?.with_inertia_spread(1.0).is_err());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn with_inertia_spread(mut self, sigma: T) -> Result<Self, ParamError> {
+        self.inertia_spread = in_unit_interval(sigma, "inertia_spread")?;
+        Ok(self)
+    }
+
+    /// `ω(0) = offset + radius · u` with `u` uniform in the unit ball (rad/s).
+    ///
+    /// # Errors
+    /// `omega0` must be finite, `omega0_max` finite and non-negative.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::monte_carlo::{Draw, Spread};
+    /// use nalgebra::Vector3;
+    /// let s = Spread::<f64>::new(Draw::Uniform, Draw::Uniform)?;
+    /// assert_eq!(s.with_omega0(Vector3::zeros(), -1.0).unwrap_err().param, "omega0_max");
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn with_omega0(mut self, offset: Vector3<T>, radius: T) -> Result<Self, ParamError> {
+        self.omega0 = finite_all(&offset, "omega0")?;
+        self.omega0_max = non_negative(radius, "omega0_max")?;
+        Ok(self)
+    }
+
+    /// The relative spread `σ` of the model.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::monte_carlo::{Draw, Spread};
+    /// assert_eq!(Spread::<f64>::new(Draw::Uniform, Draw::Uniform)?.inertia_spread(), 0.0);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
-    pub fn draw(&self, seed: u64, index: u64) -> RunSpec<T> {
+    pub fn inertia_spread(&self) -> T {
+        self.inertia_spread
+    }
+
+    /// The parameters of run `index` of `seed`, with the model drawn about `nominal`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{monte_carlo::{Draw, Spread}, Inertia};
+    /// let m = Inertia::new(nalgebra::Matrix3::identity())?;
+    /// let s = Spread::<f64>::new(Draw::Uniform, Draw::Uniform)?.with_inertia_spread(0.3)?;
+    /// assert_eq!(s.draw(&m, 1, 4), s.draw(&m, 1, 4));
+    /// assert_ne!(s.draw(&m, 1, 4), s.draw(&m, 1, 5));
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn draw(&self, nominal: &Inertia<T>, seed: u64, index: u64) -> RunSpec<T> {
         let mut r = rng(seed, index);
         let q0 = draw_quaternion(&self.q0, &mut r);
         let q_d0 = draw_quaternion(&self.q_d0, &mut r);
@@ -110,9 +219,9 @@ impl<T: RealField + Copy> Spread<T> {
             Vector3::zeros()
         };
         let omega0 = self.omega0 + ball.map(convert::<f64, T>) * self.omega0_max;
-        let mut inertia_model = self.inertia_model;
+        let mut inertia_model = *nominal;
         if self.inertia_spread > T::zero() {
-            let m = self.inertia_model.matrix();
+            let m = nominal.matrix();
             for _ in 0..64 {
                 let mut p = Matrix3::zeros();
                 for i in 0..3 {
@@ -138,37 +247,67 @@ impl<T: RealField + Copy> Spread<T> {
     }
 }
 
-/// What one run is summarized by.
+/// What one run is summarized by (the names of `geosmc.monte_carlo`'s metrics).
+///
+/// # Examples
+/// ```
+/// use geosmc::monte_carlo::MetricsRecorder;
+/// let m = MetricsRecorder::<f64>::default().metrics();
+/// assert_eq!((m.switches, m.t_last_s_above_001), (0, None));
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Metrics<T: RealField + Copy> {
-    /// `‖q_e − 1̄‖` at the end.
+    /// `q_err_final`: `‖q_e − 1̄‖` at the end.
     pub q_err_final: T,
-    /// `min(‖q_e − 1̄‖, ‖q_e + 1̄‖)` at the end: the attitude error whatever the sign.
+    /// `attitude_err_final`: `min(‖q_e − 1̄‖, ‖q_e + 1̄‖)` at the end, whatever the sign.
     pub attitude_err_final: T,
-    /// The last time `‖q_e − 1̄‖ > 0.05` (0 if never), s.
-    pub t_q_err_above_005: T,
-    /// The last time `‖q_e − 1̄‖ > 0.01` (0 if never), s.
-    pub t_q_err_above_001: T,
-    /// The last time `‖s‖ > 0.01` (true state; 0 if never), s.
-    pub t_s_above_001: T,
-    /// The largest `‖τ‖` (N m).
+    /// `t_last_q_err_above_0.05`: the last time `‖q_e − 1̄‖ > 0.05` (0 if never), s.
+    pub t_last_q_err_above_005: T,
+    /// `t_last_q_err_above_0.01`: the last time `‖q_e − 1̄‖ > 0.01` (0 if never), s.
+    pub t_last_q_err_above_001: T,
+    /// `t_last_s_above_0.01`: the last time `‖s‖ > 0.01` (true state; 0 if never), s;
+    /// `None` for a law without a sliding variable.
+    pub t_last_s_above_001: Option<T>,
+    /// `peak_tau`: the largest `‖τ‖` (N m).
     pub peak_tau: T,
-    /// `E(t_final)`.
-    pub energy: T,
-    /// The angle travelled relative to the reference, `∫‖ω_e‖ dt` (rad).
+    /// `energy_final`: `E(t_final)`.
+    pub energy_final: T,
+    /// `travel`: the angle travelled relative to the reference, `∫‖ω_e‖ dt` (rad).
     pub travel: T,
-    /// The number of changes of the controller's sign `h`.
+    /// `switches`: the number of changes of the controller's sign `h` (0 without one).
     pub switches: u64,
-    /// The total variation of the torque, `Σ ‖τ_k − τ_{k−1}‖` (N m).
+    /// `tau_variation`: the total variation of the torque, `Σ ‖τ_k − τ_{k−1}‖` (N m).
     pub tau_variation: T,
+}
+
+/// The previous sample, for the differences and integrals.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Previous<T: RealField + Copy> {
+    t: T,
+    tau: Vector3<T>,
+    h: Option<T>,
+    rate: T,
 }
 
 /// A [`Recorder`] that keeps only the running [`Metrics`] (record every step for exact
 /// times; with `record_every = k` the times and integrals are sampled every k steps).
+///
+/// # Examples
+/// ```
+/// use geosmc::{closed_loop::run, monte_carlo::MetricsRecorder, AnyController, Inertia, Options, Profile, Reference, RigidBody};
+/// use nalgebra::{Matrix3, Vector3, Vector4};
+/// let m = Inertia::new(Matrix3::identity() * 6.0)?;
+/// let r = Reference::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Profile::constant(Vector3::zeros())?)?;
+/// let mut rec = MetricsRecorder::default();
+/// run(&RigidBody::new(m), &mut AnyController::table1("gsmc", m).unwrap(), &r,
+///     &Vector4::new(0.8, 0.6, 0.0, 0.0), &Vector3::zeros(), &Options::from_duration(5.0, 1e-2)?, &mut rec).unwrap();
+/// assert!(rec.metrics().peak_tau > 0.0);
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MetricsRecorder<T: RealField + Copy> {
     m: Metrics<T>,
-    last: Option<(T, Vector3<T>, T, T)>,
+    last: Option<Previous<T>>,
     /// The largest ‖τ‖², the last q_e: their square root and norm are taken once, at the end.
     peak_tau_sq: T,
     last_q_e: Vector4<T>,
@@ -180,11 +319,11 @@ impl<T: RealField + Copy> Default for MetricsRecorder<T> {
             m: Metrics {
                 q_err_final: T::zero(),
                 attitude_err_final: T::zero(),
-                t_q_err_above_005: T::zero(),
-                t_q_err_above_001: T::zero(),
-                t_s_above_001: T::zero(),
+                t_last_q_err_above_005: T::zero(),
+                t_last_q_err_above_001: T::zero(),
+                t_last_s_above_001: None,
                 peak_tau: T::zero(),
-                energy: T::zero(),
+                energy_final: T::zero(),
                 travel: T::zero(),
                 switches: 0,
                 tau_variation: T::zero(),
@@ -198,6 +337,12 @@ impl<T: RealField + Copy> Default for MetricsRecorder<T> {
 
 impl<T: RealField + Copy> MetricsRecorder<T> {
     /// The metrics of the samples seen so far.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::monte_carlo::MetricsRecorder;
+    /// assert_eq!(MetricsRecorder::<f64>::default().metrics().peak_tau, 0.0);
+    /// ```
     #[must_use]
     pub fn metrics(&self) -> Metrics<T> {
         let mut m = self.m;
@@ -212,174 +357,194 @@ impl<T: RealField + Copy> Recorder<T> for MetricsRecorder<T> {
         let m = &mut self.m;
         let (c005, c001): (T, T) = (convert(0.05), convert(0.01));
         if x.q_err > c005 {
-            m.t_q_err_above_005 = x.t;
+            m.t_last_q_err_above_005 = x.t;
         }
         if x.q_err > c001 {
-            m.t_q_err_above_001 = x.t;
+            m.t_last_q_err_above_001 = x.t;
         }
-        // Squared norms against squared levels: no square root per sample.
-        if x.s.norm_squared() > c001 * c001 {
-            m.t_s_above_001 = x.t;
+        if let Some(s) = x.diagnostics.s {
+            let last = m.t_last_s_above_001.unwrap_or(T::zero());
+            // Squared norms against squared levels: no square root per sample.
+            m.t_last_s_above_001 = Some(if s.norm_squared() > c001 * c001 {
+                x.t
+            } else {
+                last
+            });
         }
         self.peak_tau_sq = self.peak_tau_sq.max(x.tau.norm_squared());
-        m.energy = x.energy;
+        m.energy_final = x.energy;
         m.q_err_final = x.q_err;
         self.last_q_e = x.q_e;
         let rate = x.omega_e.norm();
-        if let Some((t, tau, h, w)) = self.last {
+        let h = x.diagnostics.h;
+        if let Some(prev) = self.last {
             // Trapezoidal ∫‖ω_e‖ dt over the recorded samples.
-            m.travel += (rate + w) * (x.t - t) * convert::<f64, T>(0.5);
-            m.tau_variation += (x.tau - tau).norm();
-            if x.h != h {
+            m.travel += (rate + prev.rate) * (x.t - prev.t) * convert::<f64, T>(0.5);
+            m.tau_variation += (x.tau - prev.tau).norm();
+            if h != prev.h {
                 m.switches += 1;
             }
         }
-        self.last = Some((x.t, x.tau, x.h, rate));
+        self.last = Some(Previous {
+            t: x.t,
+            tau: x.tau,
+            h,
+            rate,
+        });
     }
 }
 
-/// Which controller a study runs, with its gains (the inertia model comes per run).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ControllerSpec<T: RealField + Copy> {
-    /// The GSMC (eq:CtrlS1).
-    Gsmc {
-        /// Virtual inertia `m0`, clipped per run into `[λmin(M̂), λmax(M̂)]`.
-        m0: T,
-        /// `λ > 0`.
-        lambda: T,
-        /// `K_r`, symmetric positive definite.
-        k_r: Matrix4<T>,
-        /// The sign rule.
-        sign_mode: SignMode<T>,
-    },
-    /// The Euclidean baseline (eq:s0, a reconstruction).
-    Baseline {
-        /// Virtual inertia `m0`, clipped per run into `[λmin(M̂), λmax(M̂)]`.
-        m0: T,
-        /// `Λ`, symmetric positive definite.
-        lambda: Matrix4<T>,
-        /// `K_s`, symmetric positive definite.
-        k_s: Matrix4<T>,
-    },
-}
-
-/// Why a run produced no metrics.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum RunError<T> {
-    /// The state became non-finite.
-    NonFinite(SimulationError<T>),
-    /// A per-run parameter broke a rule (cannot happen for validated studies).
-    Param(ParamError),
-}
-
-/// A batch study: one plant, one controller, the distribution of the per-run parameters.
+/// A batch study: one plant, one nominal controller, the distribution of the per-run
+/// parameters, the reference's rate profile and the loop's options (noise stream `i` for
+/// run `i`).
+///
+/// # Examples
+/// ```
+/// use geosmc::{monte_carlo::{Draw, Spread, Study}, AnyController, Inertia, Options, Profile};
+/// use nalgebra::{Matrix3, Vector3};
+/// let m = Inertia::new(Matrix3::identity() * 6.0)?;
+/// let study = Study::new(
+///     m,
+///     AnyController::table1("gsmc", m).unwrap(),
+///     Spread::new(Draw::Uniform, Draw::Uniform)?,
+///     Profile::constant(Vector3::zeros())?,
+///     Options::from_duration(1.0, 1e-2)?,
+///     0,
+/// );
+/// assert_eq!(study.run(3), study.run(3));
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Study<T: RealField + Copy> {
-    /// The plant's inertia `M`.
-    pub plant: Inertia<T>,
-    /// The controller and its gains.
-    pub controller: ControllerSpec<T>,
-    /// The per-run parameter distribution.
-    pub spread: Spread<T>,
-    /// The desired rate profile.
-    pub profile: Profile<T>,
-    /// The measurement noise, if any (stream = run index).
-    pub noise: Option<NoiseLevel>,
-    /// The seed of parameters and noise.
-    pub seed: u64,
-    /// The sample time (s).
-    pub dt: T,
-    /// The number of steps per run.
-    pub steps: usize,
-    /// The actuator limit, if any.
-    pub tau_max: Option<T>,
-    /// A constant disturbance torque (N m).
-    pub disturbance: Vector3<T>,
+    plant: Inertia<T>,
+    controller: AnyController<T>,
+    spread: Spread<T>,
+    profile: Profile<T>,
+    options: Options<T>,
+    seed: u64,
 }
 
-/// The result of one run: its parameters, the `m0` used, and its metrics.
+/// The result of one run: its parameters and its metrics.
+///
+/// # Examples
+/// ```
+/// use geosmc::{monte_carlo::{Draw, Spread, Study}, AnyController, Inertia, Options, Profile};
+/// use nalgebra::{Matrix3, Vector3};
+/// let m = Inertia::new(Matrix3::identity() * 6.0)?;
+/// let c = AnyController::table1("gsmc", m).unwrap();
+/// let spread = Spread::new(Draw::Uniform, Draw::Uniform)?;
+/// let study = Study::new(m, c, spread, Profile::constant(Vector3::zeros())?, Options::new(1e-2, 10)?, 0);
+/// let outcome = study.run(0);
+/// assert_eq!(outcome.index, 0);
+/// assert!(outcome.metrics.is_ok());
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Outcome<T: RealField + Copy> {
     /// The run index.
     pub index: u64,
     /// Its parameters.
     pub spec: RunSpec<T>,
-    /// The `m0` used (clipped into `[λmin(M̂), λmax(M̂)]`).
-    pub m0: T,
-    /// Its metrics, or why there are none.
-    pub metrics: Result<Metrics<T>, RunError<T>>,
+    /// Its metrics, or where the state became non-finite.
+    pub metrics: Result<Metrics<T>, SimulationError<T>>,
 }
 
 impl<T: RealField + Copy> Study<T> {
-    /// Runs number `index`: draws its parameters, runs the closed loop, summarizes it.
-    /// No allocation.
+    /// The study of `controller` (its model `M̂` is the nominal one) on the body `plant`.
+    /// `seed` keys the per-run parameters; the noise, if `options` has one, uses its own
+    /// seed and stream `i` for run `i`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{monte_carlo::{Draw, Spread, Study}, AnyController, Inertia, Options, Profile};
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let m = Inertia::new(Matrix3::identity() * 6.0)?;
+    /// let c = AnyController::table1("euclidean_smc", m).unwrap();
+    /// let spread = Spread::new(Draw::Uniform, Draw::Uniform)?;
+    /// let s = Study::new(m, c, spread, Profile::constant(Vector3::zeros())?, Options::new(1e-2, 10)?, 9);
+    /// assert_eq!(s.controller().name(), "euclidean_smc");
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
-    pub fn run(&self, index: u64) -> Outcome<T> {
-        let spec = self.spread.draw(self.seed, index);
-        let (lo, hi) = (
-            spec.inertia_model.lambda_min(),
-            spec.inertia_model.lambda_max(),
-        );
-        let m0 = match self.controller {
-            ControllerSpec::Gsmc { m0, .. } | ControllerSpec::Baseline { m0, .. } => {
-                m0.clamp(lo, hi)
-            }
-        };
-        let metrics = self.metrics(index, &spec, m0);
-        Outcome {
-            index,
-            spec,
-            m0,
-            metrics,
+    pub fn new(
+        plant: Inertia<T>,
+        controller: AnyController<T>,
+        spread: Spread<T>,
+        profile: Profile<T>,
+        options: Options<T>,
+        seed: u64,
+    ) -> Self {
+        Self {
+            plant,
+            controller,
+            spread,
+            profile,
+            options,
+            seed,
         }
     }
 
-    /// The closed loop of one run; its noise stream is the run index.
-    fn metrics(&self, index: u64, spec: &RunSpec<T>, m0: T) -> Result<Metrics<T>, RunError<T>> {
-        let model = Lagrangian::new(spec.inertia_model, m0).map_err(RunError::Param)?;
-        let mut reference = Reference::new(spec.q_d0, self.profile);
-        let mut options = Options {
-            dt: self.dt,
-            steps: self.steps,
-            record_every: 1,
-            noise: self.noise.map(|l| Noise::new(l, self.seed, index)),
-            disturbance: self.disturbance,
-            tau_max: self.tau_max,
-        };
-        let body = RigidBody::new(self.plant);
-        let mut rec = MetricsRecorder::default();
-        let result = match self.controller {
-            ControllerSpec::Gsmc {
-                lambda,
-                k_r,
-                sign_mode,
-                ..
-            } => {
-                let mut c = Gsmc::new(model, lambda, k_r, sign_mode).map_err(RunError::Param)?;
+    /// The nominal controller.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{monte_carlo::{Draw, Spread, Study}, AnyController, Inertia, Options, Profile};
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let m = Inertia::new(Matrix3::identity() * 6.0)?;
+    /// let c = AnyController::table1("gsmc", m).unwrap();
+    /// let s = Study::new(m, c, Spread::new(Draw::Uniform, Draw::Uniform)?,
+    ///                    Profile::constant(Vector3::zeros())?, Options::new(1e-2, 10)?, 0);
+    /// assert_eq!(*s.controller(), c);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn controller(&self) -> &AnyController<T> {
+        &self.controller
+    }
+
+    /// Runs number `index`: draws its parameters, rebuilds the controller with the run's
+    /// `M̂`, runs the closed loop, summarizes it. No allocation.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{monte_carlo::{Draw, Spread, Study}, AnyController, Inertia, Options, Profile};
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let m = Inertia::new(Matrix3::identity() * 6.0)?;
+    /// let spread = Spread::new(Draw::Uniform, Draw::Uniform)?.with_inertia_spread(0.3)?;
+    /// let s = Study::new(m, AnyController::table1("gsmc", m).unwrap(), spread,
+    ///                    Profile::constant(Vector3::zeros())?, Options::new(1e-2, 10)?, 0);
+    /// assert_ne!(s.run(0).spec.inertia_model, m); // a perturbed model per run
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn run(&self, index: u64) -> Outcome<T> {
+        let spec = self
+            .spread
+            .draw(self.controller.inertia(), self.seed, index);
+        let mut controller = self.controller.with_inertia(spec.inertia_model);
+        let metrics = Reference::new(spec.q_d0, self.profile)
+            .map_err(|_| SimulationError {
+                step: 0,
+                t: T::zero(),
+            })
+            .and_then(|reference| {
+                let options = self.options.with_noise_stream(index);
+                let mut rec = MetricsRecorder::default();
                 run(
-                    &body,
-                    &mut c,
-                    &mut reference,
+                    &RigidBody::new(self.plant),
+                    &mut controller,
+                    &reference,
                     &spec.q0,
                     &spec.omega0,
-                    &mut options,
+                    &options,
                     &mut rec,
                 )
-            }
-            ControllerSpec::Baseline { lambda, k_s, .. } => {
-                let mut c = EuclideanSmc::new(model, lambda, k_s).map_err(RunError::Param)?;
-                run(
-                    &body,
-                    &mut c,
-                    &mut reference,
-                    &spec.q0,
-                    &spec.omega0,
-                    &mut options,
-                    &mut rec,
-                )
-            }
-        };
-        result.map_err(RunError::NonFinite)?;
-        Ok(rec.metrics())
+                .map(|_| rec.metrics())
+            });
+        Outcome {
+            index,
+            spec,
+            metrics,
+        }
     }
 }

@@ -10,16 +10,21 @@ use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal, StandardUniform};
 
-use crate::error::ParamError;
+use crate::error::{non_negative, ParamError};
 use crate::s3::normalize;
 
 /// The amplitudes of the noise: `n1 ~ U(0, quaternion)`, `n2 ~ U(0, rate)`.
+///
+/// # Examples
+/// ```
+/// use geosmc::NoiseLevel;
+/// assert_eq!(NoiseLevel::PAPER, NoiseLevel::new(0.1, 0.1)?);
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NoiseLevel {
-    /// Upper bound of the uniform amplitude `n1` of the quaternion noise.
-    pub quaternion: f64,
-    /// Upper bound of the uniform amplitude `n2` of the rate noise (rad/s).
-    pub rate: f64,
+    quaternion: f64,
+    rate: f64,
 }
 
 impl NoiseLevel {
@@ -29,21 +34,58 @@ impl NoiseLevel {
         rate: 0.1,
     };
 
-    /// Checks that both amplitudes are finite and non-negative.
+    /// The amplitudes `(n1_max, n2_max)`.
+    ///
+    /// # Errors
+    /// `noise`: both amplitudes must be finite and non-negative.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::NoiseLevel;
+    /// assert!(NoiseLevel::new(0.0, 0.05).is_ok());
+    /// assert_eq!(NoiseLevel::new(-0.1, 0.1).unwrap_err().param, "noise");
+    /// ```
     pub fn new(quaternion: f64, rate: f64) -> Result<Self, ParamError> {
-        for a in [quaternion, rate] {
-            if !a.is_finite() {
-                return Err(ParamError::NotFinite);
-            }
-            if a < 0.0 {
-                return Err(ParamError::Negative);
-            }
-        }
-        Ok(Self { quaternion, rate })
+        Ok(Self {
+            quaternion: non_negative(quaternion, "noise")?,
+            rate: non_negative(rate, "noise")?,
+        })
+    }
+
+    /// The upper bound of the quaternion noise amplitude `n1`.
+    ///
+    /// # Examples
+    /// ```
+    /// assert_eq!(geosmc::NoiseLevel::PAPER.quaternion(), 0.1);
+    /// ```
+    #[must_use]
+    pub fn quaternion(&self) -> f64 {
+        self.quaternion
+    }
+
+    /// The upper bound of the rate noise amplitude `n2` (rad/s).
+    ///
+    /// # Examples
+    /// ```
+    /// assert_eq!(geosmc::NoiseLevel::PAPER.rate(), 0.1);
+    /// ```
+    #[must_use]
+    pub fn rate(&self) -> f64 {
+        self.rate
     }
 }
 
 /// A seeded noise source for one run.
+///
+/// # Examples
+/// ```
+/// use geosmc::{Noise, NoiseLevel};
+/// use nalgebra::{Vector3, Vector4};
+/// let (q, w) = (Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::zeros());
+/// let a = Noise::new(NoiseLevel::PAPER, 7, 0).measure(&q, &w);
+/// let b = Noise::new(NoiseLevel::PAPER, 7, 0).measure(&q, &w);
+/// assert_eq!(a, b); // reproducible per (seed, stream)
+/// ```
 #[derive(Clone, Debug)]
 pub struct Noise {
     level: NoiseLevel,
@@ -52,6 +94,16 @@ pub struct Noise {
 
 impl Noise {
     /// The noise of run `stream` of the seed `seed`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{Noise, NoiseLevel};
+    /// use nalgebra::{Vector3, Vector4};
+    /// let (q, w) = (Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::zeros());
+    /// let a = Noise::new(NoiseLevel::PAPER, 7, 0).measure(&q, &w);
+    /// let b = Noise::new(NoiseLevel::PAPER, 7, 1).measure(&q, &w);
+    /// assert_ne!(a, b); // streams are independent
+    /// ```
     #[must_use]
     pub fn new(level: NoiseLevel, seed: u64, stream: u64) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -69,6 +121,15 @@ impl Noise {
     }
 
     /// One noisy measurement `(q_m, ω_m)` of the true `(q, ω)`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{Noise, NoiseLevel};
+    /// use nalgebra::{Vector3, Vector4};
+    /// let mut noise = Noise::new(NoiseLevel::PAPER, 0, 0);
+    /// let (q_m, _) = noise.measure(&Vector4::new(1.0_f64, 0.0, 0.0, 0.0), &Vector3::zeros());
+    /// assert!((q_m.norm() - 1.0).abs() < 1e-15);
+    /// ```
     pub fn measure<T: RealField + Copy>(
         &mut self,
         q: &Vector4<T>,

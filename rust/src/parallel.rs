@@ -8,6 +8,23 @@ use rayon::prelude::*;
 use crate::monte_carlo::{Outcome, Study};
 
 /// Runs `study` for the indices `start..stop` on `threads` threads (`None`: all cores).
+///
+/// # Errors
+/// The thread pool could not be built.
+///
+/// # Examples
+/// ```
+/// use geosmc::{monte_carlo::{Draw, Spread, Study}, parallel::run_batch, AnyController, Inertia, Options, Profile};
+/// use nalgebra::{Matrix3, Vector3};
+/// let m = Inertia::new(Matrix3::identity() * 6.0)?;
+/// let study = Study::new(m, AnyController::table1("gsmc", m).unwrap(),
+///     Spread::new(Draw::Uniform, Draw::Uniform)?, Profile::constant(Vector3::zeros())?,
+///     Options::new(1e-2, 10)?, 0);
+/// let one = run_batch(&study, 0, 4, Some(1)).unwrap();
+/// let two = run_batch(&study, 0, 4, Some(2)).unwrap();
+/// assert_eq!(one, two); // the thread count never changes a result
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 pub fn run_batch<T>(
     study: &Study<T>,
     start: u64,

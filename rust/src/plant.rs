@@ -11,6 +11,14 @@ use crate::s3::normalize;
 use crate::ts3::tangent_part;
 
 /// eq:KinQ — `q̇ = ½ J(q) ω = ½ [−q⃗·ω, q0 ω + q⃗ × ω]` (eq:J written out: 12 products).
+///
+/// # Examples
+/// ```
+/// use geosmc::plant::kinematics;
+/// use nalgebra::{Vector3, Vector4};
+/// let q = Vector4::new(1.0, 0.0, 0.0, 0.0);
+/// assert_eq!(kinematics(&q, &Vector3::new(0.2, 0.0, 0.0)), Vector4::new(0.0, 0.1, 0.0, 0.0));
+/// ```
 #[must_use]
 pub fn kinematics<T: RealField + Copy>(q: &Vector4<T>, omega: &Vector3<T>) -> Vector4<T> {
     let half: T = convert(0.5);
@@ -25,6 +33,16 @@ pub fn kinematics<T: RealField + Copy>(q: &Vector4<T>, omega: &Vector3<T>) -> Ve
 }
 
 /// eq:DynB — `ω̇ = M⁻¹ ((M ω)^ ω + τ)`.
+///
+/// # Examples
+/// ```
+/// use geosmc::{plant::euler_dynamics, Inertia};
+/// use nalgebra::{Matrix3, Vector3};
+/// let m = Inertia::new(Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 4.0)))?;
+/// // Spinning about a principal axis with no torque: no angular acceleration.
+/// assert_eq!(euler_dynamics(&m, &Vector3::new(0.0, 0.0, 1.0), &Vector3::zeros()), Vector3::zeros());
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 #[must_use]
 pub fn euler_dynamics<T: RealField + Copy>(
     inertia: &Inertia<T>,
@@ -36,6 +54,14 @@ pub fn euler_dynamics<T: RealField + Copy>(
 }
 
 /// Packs `(a, b)` into one state vector.
+///
+/// # Examples
+/// ```
+/// use geosmc::plant::pack;
+/// use nalgebra::{SVector, Vector3, Vector4};
+/// let x: SVector<f64, 7> = pack(&Vector4::new(1.0, 0.0, 0.0, 0.0), &Vector3::new(0.1, 0.2, 0.3));
+/// assert_eq!(x[4], 0.1);
+/// ```
 #[must_use]
 pub fn pack<T: RealField + Copy, const A: usize, const B: usize, const N: usize>(
     a: &SVector<T, A>,
@@ -62,6 +88,16 @@ fn renormalize_q<T: RealField + Copy, const N: usize>(x: &mut SVector<T, N>) {
 }
 
 /// Euler's equations (eq:KinQ, eq:DynB) with the state `x = [q, ω] ∈ ℝ⁷` and a held torque.
+///
+/// # Examples
+/// ```
+/// use geosmc::{plant::{pack, EulerPlant}, Inertia, System};
+/// use nalgebra::{Matrix3, SVector, Vector3, Vector4};
+/// let plant = EulerPlant { inertia: Inertia::new(Matrix3::identity())?, tau: Vector3::zeros() };
+/// let x: SVector<f64, 7> = pack(&Vector4::new(1.0, 0.0, 0.0, 0.0), &Vector3::zeros());
+/// assert_eq!(plant.rhs(0.0, &x), SVector::<f64, 7>::zeros());
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EulerPlant<T: RealField + Copy> {
     /// The body's inertia `M`.
@@ -88,6 +124,17 @@ impl<T: RealField + Copy> System<T, 7> for EulerPlant<T> {
 
 /// The Lagrangian plant (eq:EL-model) with the state `x = [q, q̇] ∈ ℝ⁸` and a held body
 /// torque `τ`, applied as `τ̄ = ½ J(q) τ` (eq:bTau).
+///
+/// # Examples
+/// ```
+/// use geosmc::{plant::{pack, LagrangePlant}, Inertia, Lagrangian, System};
+/// use nalgebra::{Matrix3, SVector, Vector3, Vector4};
+/// let model = Lagrangian::new(Inertia::new(Matrix3::identity())?, 1.0)?;
+/// let plant = LagrangePlant { model, tau: Vector3::new(0.2, 0.0, 0.0) };
+/// let x: SVector<f64, 8> = pack(&Vector4::new(1.0, 0.0, 0.0, 0.0), &Vector4::zeros());
+/// assert!((plant.rhs(0.0, &x)[5] - 0.1).abs() < 1e-15); // q̈ = [0, τ/2]
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LagrangePlant<T: RealField + Copy> {
     /// The model `D`, `C` of the body.
@@ -115,6 +162,16 @@ impl<T: RealField + Copy> System<T, 8> for LagrangePlant<T> {
 }
 
 /// A rigid body with inertia `M`, stepped with RK4 under a held torque.
+///
+/// # Examples
+/// ```
+/// use geosmc::{Inertia, RigidBody};
+/// use nalgebra::{Matrix3, Vector3, Vector4};
+/// let body = RigidBody::new(Inertia::new(Matrix3::<f64>::identity())?);
+/// let (q, w) = body.step(&Vector4::new(1.0, 0.0, 0.0, 0.0), &Vector3::zeros(), &Vector3::new(0.1, 0.0, 0.0), 1e-3);
+/// assert!((w[0] - 1e-4).abs() < 1e-18 && (q.norm() - 1.0).abs() < 1e-15);
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RigidBody<T: RealField + Copy> {
     /// The body's inertia `M`.
@@ -125,6 +182,13 @@ pub struct RigidBody<T: RealField + Copy> {
 
 impl<T: RealField + Copy> RigidBody<T> {
     /// A body with inertia `M`, renormalizing `q` after each step.
+    /// # Examples
+    /// ```
+    /// use geosmc::{Inertia, RigidBody};
+    /// let body = RigidBody::new(Inertia::new(nalgebra::Matrix3::<f64>::identity())?);
+    /// assert!(body.rk4.renormalize);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn new(inertia: Inertia<T>) -> Self {
         Self {
@@ -135,6 +199,16 @@ impl<T: RealField + Copy> RigidBody<T> {
 
     /// eq:KinQ, eq:DynB — one RK4 step of length `dt` of Euler's equations with `τ` held
     /// over the step, then `q` renormalized: `(q, ω) ↦ (q⁺, ω⁺)`.
+    /// # Examples
+    /// ```
+    /// use geosmc::{Inertia, RigidBody};
+    /// use nalgebra::{Matrix3, Vector3, Vector4};
+    /// let body = RigidBody::new(Inertia::new(Matrix3::<f64>::identity())?);
+    /// let q0 = Vector4::new(1.0, 0.0, 0.0, 0.0);
+    /// let (q, w) = body.step(&q0, &Vector3::zeros(), &Vector3::zeros(), 1e-3);
+    /// assert_eq!((q, w), (q0, Vector3::zeros()));
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn step(
         &self,
@@ -156,6 +230,16 @@ impl<T: RealField + Copy> RigidBody<T> {
 }
 
 /// A plant the closed loop can advance by one sample with a held torque.
+///
+/// # Examples
+/// ```
+/// use geosmc::{Inertia, Plant, RigidBody};
+/// use nalgebra::{Matrix3, Vector3, Vector4};
+/// let plant: &dyn Plant<f64> = &RigidBody::new(Inertia::new(Matrix3::identity())?);
+/// let (_, w) = plant.advance(&Vector4::new(1.0, 0.0, 0.0, 0.0), &Vector3::zeros(), &Vector3::x(), 1e-3);
+/// assert!((w[0] - 1e-3).abs() < 1e-15);
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 pub trait Plant<T: RealField + Copy> {
     /// One step of length `dt` from `(q, ω)` under the held body torque `τ`.
     fn advance(
@@ -180,6 +264,18 @@ impl<T: RealField + Copy> Plant<T> for RigidBody<T> {
 }
 
 /// The same rigid body integrated in its Lagrangian form (eq:EL-model) with state `(q, q̇)`.
+///
+/// # Examples
+/// ```
+/// use geosmc::{Inertia, LagrangeBody, Lagrangian, Plant, RigidBody};
+/// use nalgebra::{Matrix3, Vector3, Vector4};
+/// let m = Inertia::new(Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0)))?;
+/// let (q, w, tau) = (Vector4::new(0.5, 0.5, -0.5, 0.5), Vector3::new(0.1, 0.2, 0.3), Vector3::x());
+/// let a = RigidBody::new(m).advance(&q, &w, &tau, 1e-3);
+/// let b = LagrangeBody::new(Lagrangian::new(m, 2.0)?).advance(&q, &w, &tau, 1e-3);
+/// assert!((a.1 - b.1).norm() < 1e-12); // the same ODE in two coordinates
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LagrangeBody<T: RealField + Copy> {
     /// The body's model `D`, `C` (its true inertia and a valid `m0`).
@@ -190,6 +286,13 @@ pub struct LagrangeBody<T: RealField + Copy> {
 
 impl<T: RealField + Copy> LagrangeBody<T> {
     /// The body of `model`, renormalizing after each step.
+    /// # Examples
+    /// ```
+    /// use geosmc::{Inertia, LagrangeBody, Lagrangian};
+    /// let m = Inertia::new(nalgebra::Matrix3::<f64>::identity())?;
+    /// assert!(LagrangeBody::new(Lagrangian::new(m, 1.0)?).rk4.renormalize);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn new(model: Lagrangian<T>) -> Self {
         Self {

@@ -2,36 +2,108 @@
 
 use nalgebra::{convert, RealField, SVector, Vector3, Vector4};
 
-use crate::controller::Desired;
+use crate::controllers::Desired;
+use crate::error::{finite, finite_all, ParamError};
 use crate::plant::kinematics;
 use crate::rk4::{Rk4, System};
-use crate::s3::{exp, identity, normalize, qmul};
+use crate::s3::{exp, identity, normalize, qmul, unit};
 
-/// A desired body rate `ω_d(t)`.
+/// A desired body rate `ω_d(t)`: constant, or a sinusoid about a constant.
+///
+/// # Examples
+/// ```
+/// use geosmc::Profile;
+/// use nalgebra::Vector3;
+/// let p = Profile::constant(Vector3::new(0.0, 0.0, 0.1))?; // the paper's §5
+/// assert_eq!(p.rate(3.0), (Vector3::new(0.0, 0.0, 0.1), Vector3::zeros()));
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Profile<T: RealField + Copy> {
-    /// Constant `ω_d` (the paper's §5: `[0, 0, 0.1]` rad/s); then
-    /// `q_d(t) = q_d(0) ⊗ exp(t ω_d)` in closed form.
+pub struct Profile<T: RealField + Copy> {
+    kind: Kind<T>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Kind<T: RealField + Copy> {
     Constant(Vector3<T>),
-    /// `ω_d(t) = offset + amplitude ⊙ sin(frequency t)` componentwise (rad/s, rad/s);
-    /// `q_d(t)` is integrated with the plant's RK4.
     Sinusoid {
-        /// The constant part (rad/s).
         offset: Vector3<T>,
-        /// The amplitude of each component (rad/s).
         amplitude: Vector3<T>,
-        /// The angular frequency (rad/s).
         frequency: T,
     },
 }
 
 impl<T: RealField + Copy> Profile<T> {
+    /// A constant `ω_d` (rad/s); then `q_d(t) = q_d(0) ⊗ exp(t ω_d)` in closed form.
+    ///
+    /// # Errors
+    /// `omega_d` must be finite.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::Profile;
+    /// use nalgebra::Vector3;
+    /// assert!(Profile::constant(Vector3::new(0.0, 0.0, 0.1)).is_ok());
+    /// assert_eq!(Profile::constant(Vector3::new(f64::NAN, 0.0, 0.0)).unwrap_err().param, "omega_d");
+    /// ```
+    pub fn constant(omega_d: Vector3<T>) -> Result<Self, ParamError> {
+        Ok(Self {
+            kind: Kind::Constant(finite_all(&omega_d, "omega_d")?),
+        })
+    }
+
+    /// `ω_d(t) = offset + amplitude ⊙ sin(frequency t)` componentwise (rad/s, rad/s);
+    /// `q_d(t)` is integrated with the plant's RK4. A zero amplitude is the constant
+    /// profile.
+    ///
+    /// # Errors
+    /// `omega_d`, `omega_d_amplitude` and `omega_d_frequency` must be finite.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::Profile;
+    /// use nalgebra::Vector3;
+    /// let p = Profile::sinusoid(Vector3::zeros(), Vector3::new(0.1, 0.0, 0.0), 2.0)?;
+    /// let (w, w_dot) = p.rate(0.0);
+    /// assert_eq!((w[0], w_dot[0]), (0.0, 0.2));
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn sinusoid(
+        offset: Vector3<T>,
+        amplitude: Vector3<T>,
+        frequency: T,
+    ) -> Result<Self, ParamError> {
+        let offset = finite_all(&offset, "omega_d")?;
+        let amplitude = finite_all(&amplitude, "omega_d_amplitude")?;
+        let frequency = finite(frequency, "omega_d_frequency")?;
+        if amplitude == Vector3::zeros() {
+            return Self::constant(offset);
+        }
+        Ok(Self {
+            kind: Kind::Sinusoid {
+                offset,
+                amplitude,
+                frequency,
+            },
+        })
+    }
+
     /// `(ω_d(t), ω̇_d(t))`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::Profile;
+    /// use nalgebra::Vector3;
+    /// let p = Profile::sinusoid(Vector3::new(0.0, 0.0, 0.1), Vector3::new(0.0, 0.0, 0.05), 1.0)?;
+    /// let (w, _) = p.rate(core::f64::consts::FRAC_PI_2);
+    /// assert!((w[2] - 0.15).abs() < 1e-15);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn rate(&self, t: T) -> (Vector3<T>, Vector3<T>) {
-        match *self {
-            Self::Constant(w) => (w, Vector3::zeros()),
-            Self::Sinusoid {
+        match self.kind {
+            Kind::Constant(w) => (w, Vector3::zeros()),
+            Kind::Sinusoid {
                 offset,
                 amplitude,
                 frequency,
@@ -39,6 +111,24 @@ impl<T: RealField + Copy> Profile<T> {
                 let (s, c) = (frequency * t).sin_cos();
                 (offset + amplitude * s, amplitude * (c * frequency))
             }
+        }
+    }
+
+    /// The constant rate, if the profile is constant.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::Profile;
+    /// use nalgebra::Vector3;
+    /// let w = Vector3::new(0.0, 0.0, 0.1);
+    /// assert_eq!(Profile::constant(w)?.constant_rate(), Some(w));
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn constant_rate(&self) -> Option<Vector3<T>> {
+        match self.kind {
+            Kind::Constant(w) => Some(w),
+            Kind::Sinusoid { .. } => None,
         }
     }
 }
@@ -57,12 +147,21 @@ impl<T: RealField + Copy> System<T, 4> for Profile<T> {
 }
 
 /// A reference trajectory from `q_d(0)`, advanced in lockstep with the plant.
+///
+/// # Examples
+/// ```
+/// use geosmc::{Profile, Reference};
+/// use nalgebra::{Vector3, Vector4};
+/// let w = Vector3::new(0.0, 0.0, core::f64::consts::PI); // half a turn per second about z
+/// let mut r = Reference::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Profile::constant(w)?)?;
+/// r.advance(1.0);
+/// assert!((r.desired().q_d - Vector4::new(0.0, 0.0, 0.0, 1.0)).norm() < 1e-15);
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Reference<T: RealField + Copy> {
-    /// `q_d(0)`.
-    pub q_d0: Vector4<T>,
-    /// The rate profile.
-    pub profile: Profile<T>,
+    q_d0: Vector4<T>,
+    profile: Profile<T>,
     q_d: Vector4<T>,
     t: T,
     /// The increment `exp(ω_d Δt)` of a constant rate, the `Δt` it is for, and the steps
@@ -78,10 +177,24 @@ pub struct Reference<T: RealField + Copy> {
 const ANCHOR_EVERY: u32 = 1000;
 
 impl<T: RealField + Copy> Reference<T> {
-    /// The trajectory from the unit quaternion `q_d0` with the rate profile `profile`.
-    #[must_use]
-    pub fn new(q_d0: Vector4<T>, profile: Profile<T>) -> Self {
-        Self {
+    /// The trajectory from `q_d0` with the rate profile `profile`.
+    ///
+    /// # Errors
+    /// `q_d0` must be a finite, nonzero quaternion; it is normalized unless unit to
+    /// round-off (see [`unit`]).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{Profile, Reference};
+    /// use nalgebra::{Vector3, Vector4};
+    /// let p = Profile::constant(Vector3::zeros())?;
+    /// assert!(Reference::new(Vector4::new(2.0, 0.0, 0.0, 0.0), p).is_ok());
+    /// assert_eq!(Reference::new(Vector4::zeros(), p).unwrap_err().param, "q_d0");
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn new(q_d0: Vector4<T>, profile: Profile<T>) -> Result<Self, ParamError> {
+        let q_d0 = unit(&q_d0, "q_d0")?;
+        Ok(Self {
             q_d0,
             profile,
             q_d: q_d0,
@@ -89,10 +202,50 @@ impl<T: RealField + Copy> Reference<T> {
             delta: identity(),
             delta_t: T::zero(),
             since_anchor: ANCHOR_EVERY,
-        }
+        })
+    }
+
+    /// `q_d(0)`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{Profile, Reference};
+    /// use nalgebra::{Vector3, Vector4};
+    /// let q = Vector4::new(0.5, 0.5, -0.5, 0.5);
+    /// assert_eq!(Reference::new(q, Profile::constant(Vector3::zeros())?)?.q_d0(), q);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn q_d0(&self) -> Vector4<T> {
+        self.q_d0
+    }
+
+    /// The rate profile.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{Profile, Reference};
+    /// use nalgebra::{Vector3, Vector4};
+    /// let p = Profile::constant(Vector3::new(0.0, 0.0, 0.1))?;
+    /// assert_eq!(*Reference::new(Vector4::new(1.0, 0.0, 0.0, 0.0), p)?.profile(), p);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn profile(&self) -> &Profile<T> {
+        &self.profile
     }
 
     /// The desired motion at the current time.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{Profile, Reference};
+    /// use nalgebra::{Vector3, Vector4};
+    /// let w = Vector3::new(0.0, 0.0, 0.1);
+    /// let r = Reference::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Profile::constant(w)?)?;
+    /// assert_eq!(r.desired().omega_d, w);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn desired(&self) -> Desired<T> {
         let (omega_d, omega_d_dot) = self.profile.rate(self.t);
@@ -104,6 +257,16 @@ impl<T: RealField + Copy> Reference<T> {
     }
 
     /// The current time.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{Profile, Reference};
+    /// use nalgebra::{Vector3, Vector4};
+    /// let mut r = Reference::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Profile::constant(Vector3::zeros())?)?;
+    /// r.advance(0.25);
+    /// assert_eq!(r.time(), 0.25);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn time(&self) -> T {
         self.t
@@ -114,9 +277,22 @@ impl<T: RealField + Copy> Reference<T> {
     /// closed form, and so `q_d(t + Δt) = q_d(t) ⊗ exp(Δt ω_d)`: steps of one length use that
     /// increment, with the closed form every [`ANCHOR_EVERY`] steps. A time-varying rate takes
     /// one RK4 step of eq:KinQ.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{Profile, Reference};
+    /// use nalgebra::{Vector3, Vector4};
+    /// let p = Profile::sinusoid(Vector3::zeros(), Vector3::new(0.1, 0.0, 0.0), 1.0)?;
+    /// let mut r = Reference::new(Vector4::new(1.0, 0.0, 0.0, 0.0), p)?;
+    /// for k in 1..=1000 { r.advance(k as f64 * 1e-3); }
+    /// // ∫₀¹ 0.1 sin t dt = 0.1 (1 − cos 1) about x.
+    /// let angle = 0.1 * (1.0 - 1f64.cos());
+    /// assert!((r.desired().q_d[1] - (angle / 2.0).sin()).abs() < 1e-12);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     pub fn advance(&mut self, t1: T) {
-        self.q_d = match self.profile {
-            Profile::Constant(w) => {
+        self.q_d = match self.profile.kind {
+            Kind::Constant(w) => {
                 let dt = t1 - self.t;
                 let same = (dt - self.delta_t).abs() <= self.delta_t * convert::<f64, T>(1e-9);
                 if same && self.since_anchor < ANCHOR_EVERY {
@@ -130,7 +306,7 @@ impl<T: RealField + Copy> Reference<T> {
                     qmul(&self.q_d0, &exp(&(w * t1)))
                 }
             }
-            Profile::Sinusoid { .. } => {
+            Kind::Sinusoid { .. } => {
                 Rk4::default().step(&self.profile, self.t, &self.q_d, t1 - self.t)
             }
         };
@@ -138,6 +314,18 @@ impl<T: RealField + Copy> Reference<T> {
     }
 
     /// Back to `t = 0`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{Profile, Reference};
+    /// use nalgebra::{Vector3, Vector4};
+    /// let mut r = Reference::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Profile::constant(Vector3::z())?)?;
+    /// let start = r.desired();
+    /// r.advance(1.0);
+    /// r.reset();
+    /// assert_eq!(r.desired(), start);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     pub fn reset(&mut self) {
         self.q_d = self.q_d0;
         self.t = T::zero();

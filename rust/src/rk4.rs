@@ -3,6 +3,19 @@
 use nalgebra::{convert, RealField, SVector};
 
 /// An ODE `ẋ = f(t, x)` on `ℝᴺ`, with an optional projection back onto its manifold.
+///
+/// # Examples
+/// ```
+/// use geosmc::{Rk4, System};
+/// use nalgebra::SVector;
+/// /// ẋ = −x.
+/// struct Decay;
+/// impl System<f64, 1> for Decay {
+///     fn rhs(&self, _t: f64, x: &SVector<f64, 1>) -> SVector<f64, 1> { -x }
+/// }
+/// let x = Rk4::default().step(&Decay, 0.0, &SVector::<f64, 1>::new(1.0), 0.1);
+/// assert!((x[0] - (-0.1f64).exp()).abs() < 1e-6);
+/// ```
 pub trait System<T: RealField + Copy, const N: usize> {
     /// The right-hand side `f(t, x)`.
     fn rhs(&self, t: T, x: &SVector<T, N>) -> SVector<T, N>;
@@ -13,6 +26,18 @@ pub trait System<T: RealField + Copy, const N: usize> {
 }
 
 /// One RK4 step of length `dt` from `(t, x)`; no allocation.
+///
+/// # Examples
+/// ```
+/// use geosmc::{rk4::rk4_step, System};
+/// use nalgebra::SVector;
+/// /// ẋ = 1: RK4 is exact.
+/// struct Drift;
+/// impl System<f64, 1> for Drift {
+///     fn rhs(&self, _t: f64, _x: &SVector<f64, 1>) -> SVector<f64, 1> { SVector::repeat(1.0) }
+/// }
+/// assert_eq!(rk4_step(&Drift, 0.0, &SVector::<f64, 1>::zeros(), 0.5)[0], 0.5);
+/// ```
 #[must_use]
 pub fn rk4_step<T, S, const N: usize>(sys: &S, t: T, x: &SVector<T, N>, dt: T) -> SVector<T, N>
 where
@@ -29,6 +54,12 @@ where
 }
 
 /// The RK4 integrator, optionally renormalizing the state after each step.
+///
+/// # Examples
+/// ```
+/// use geosmc::Rk4;
+/// assert!(Rk4::default().renormalize);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Rk4 {
     /// Call [`System::renormalize`] after each step.
@@ -43,6 +74,17 @@ impl Default for Rk4 {
 
 impl Rk4 {
     /// One step of length `dt` from `(t, x)`, then the projection if enabled.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{plant::{pack, EulerPlant}, Inertia, Rk4};
+    /// use nalgebra::{Matrix3, SVector, Vector3, Vector4};
+    /// let plant = EulerPlant { inertia: Inertia::new(Matrix3::identity())?, tau: Vector3::zeros() };
+    /// let x: SVector<f64, 7> = pack(&Vector4::new(1.0, 0.0, 0.0, 0.0), &Vector3::new(1.0, 0.0, 0.0));
+    /// let y = Rk4::default().step(&plant, 0.0, &x, 0.1);
+    /// assert!((y.fixed_rows::<4>(0).norm() - 1.0).abs() < 1e-15);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn step<T, S, const N: usize>(
         &self,

@@ -153,3 +153,26 @@ pub fn max_abs<R: nalgebra::Dim, C: nalgebra::Dim, S: nalgebra::RawStorage<f64, 
 ) -> f64 {
     a.iter().fold(0.0f64, |m, v| m.max(v.abs()))
 }
+
+/// Every law of the registry with its Table 1 gains and model `inertia`, plus the sign modes
+/// of the GSMC: the cases every contract test runs over. A new law of the registry is in
+/// this list without any edit.
+pub fn every_law<T: nalgebra::RealField + Copy>(
+    inertia: Inertia<T>,
+) -> Vec<(String, geosmc::AnyController<T>)> {
+    use geosmc::{AnyController, ControlLaw, Gsmc, SignMode};
+    let mut out: Vec<(String, AnyController<T>)> = AnyController::<T>::NAMES
+        .iter()
+        .map(|name| {
+            let law = AnyController::table1(name, inertia).expect("a registry name");
+            ((*name).to_string(), law)
+        })
+        .collect();
+    for mode in [SignMode::Memoryless, SignMode::Hysteresis] {
+        let g = Gsmc::table1(inertia)
+            .with_sign_mode(mode, nalgebra::convert(0.1))
+            .expect("δ = 0.1 is valid");
+        out.push((format!("gsmc/{}", mode.name()), g.into()));
+    }
+    out
+}

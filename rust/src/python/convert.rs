@@ -1,12 +1,13 @@
 //! Conversion and validation between Python objects and the core's fixed-size types.
 //!
 //! Every argument goes through here: it is converted to a float64 array (any real numeric
-//! array-like is accepted; complex, boolean, object and string data are refused), its shape
-//! is checked, every entry must be finite, and the rule of the argument (unit quaternion,
-//! valid inertia, positive scalar, …) is checked. Every failure is a `ValueError` that
-//! starts with the argument's name.
+//! array-like is accepted; complex, boolean, object and string data are refused) and its
+//! shape is checked, and every entry must be finite (the one rule of this layer, for the
+//! plain maps of `lie` and `dynamics` that have no rule of their own). The rule of the argument (finite, unit quaternion, valid inertia, SPD
+//! gain, …) is the core's: a core [`ParamError`] becomes a `ValueError` whose message starts
+//! with the argument's name ([`value_error`]). Nothing is checked twice.
 
-use nalgebra::{Matrix4, SMatrix, Vector3, Vector4};
+use nalgebra::{SMatrix, Vector3, Vector4};
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
@@ -14,9 +15,8 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 
 use crate::error::ParamError;
-use crate::inertia::{check_gain4, Inertia};
-use crate::lagrange::Lagrangian;
-use crate::s3::normalize;
+use crate::inertia::{check_gain, Inertia};
+use crate::s3::unit;
 use crate::ts3::tangent_part;
 
 /// A `ValueError` whose message starts with the argument's name.
@@ -24,9 +24,22 @@ pub fn bad(name: &str, rule: impl core::fmt::Display) -> PyErr {
     PyValueError::new_err(format!("{name}: {rule}"))
 }
 
-/// Maps a core [`ParamError`] to a `ValueError` naming `name`.
-pub fn param(name: &str) -> impl Fn(ParamError) -> PyErr + '_ {
-    move |e| bad(name, e)
+/// The core's [`ParamError`] as a `ValueError("<param>: <rule>[, got <value>]")`.
+#[allow(clippy::needless_pass_by_value)]
+pub fn value_error(e: ParamError) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// The core's [`ParamError`] for an argument whose name is only known at run time (the
+/// items of a TS³ pair, `g1[0]`): the same message under `name`.
+pub fn value_error_as(name: &str) -> impl Fn(ParamError) -> PyErr + '_ {
+    move |e| {
+        let mut text = format!("{name}: {}", e.rule);
+        if let Some(v) = e.value {
+            text.push_str(&format!(", got {v}"));
+        }
+        PyValueError::new_err(text)
+    }
 }
 
 fn shape_text(shape: &[usize]) -> String {
@@ -133,10 +146,11 @@ pub fn vec4(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vector4<f64>> {
     matrix::<4, 1>(obj, name)
 }
 
-/// A unit quaternion: finite, nonzero, and normalized if it is off unit norm.
+/// A unit quaternion: finite, nonzero, used as given when unit to round-off and normalized
+/// otherwise ([`unit`]), so a quaternion the core returned comes back bit for bit.
 pub fn quat(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vector4<f64>> {
     let x = vec4(obj, name)?;
-    normalize(&x).ok_or_else(|| bad(name, ParamError::ZeroQuaternion))
+    unit(&x, "q").map_err(value_error_as(name))
 }
 
 /// A tangent vector `p ∈ T_qS³` at the unit `q`: `|qᵀp|` may differ from 0 only by
@@ -153,49 +167,54 @@ pub fn tangent(obj: &Bound<'_, PyAny>, name: &str, q: &Vector4<f64>) -> PyResult
     Ok(tangent_part(q, &p))
 }
 
-/// A finite scalar.
-pub fn finite(x: f64, name: &str) -> PyResult<f64> {
-    if x.is_finite() {
-        Ok(x)
-    } else {
-        Err(bad(name, ParamError::NotFinite))
-    }
-}
-
-/// A finite scalar `> 0`.
-pub fn positive(x: f64, name: &str) -> PyResult<f64> {
-    if finite(x, name)? > 0.0 {
-        Ok(x)
-    } else {
-        Err(bad(name, format!("must be positive, got {x}")))
-    }
-}
-
-/// A validated inertia tensor (3×3, finite, symmetric, positive definite).
+/// A validated inertia tensor (3×3, finite, symmetric, positive definite), named `name` in
+/// errors (the plant's `inertia` or a controller's `inertia_model`).
 pub fn inertia(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Inertia<f64>> {
     let m = matrix::<3, 3>(obj, name)?;
-    Inertia::new(m).map_err(param(name))
+    Inertia::new(m).map_err(value_error_as(name))
 }
 
-/// The Lagrangian model of `inertia` with the virtual inertia `m0 ∈ [λmin, λmax]`.
-pub fn lagrangian(inertia: Inertia<f64>, m0: f64) -> PyResult<Lagrangian<f64>> {
-    Lagrangian::new(inertia, m0).map_err(|e| match e {
-        ParamError::M0OutOfRange => bad(
-            "m0",
-            format!(
-                "must lie in [lambda_min(M), lambda_max(M)] = [{:.6}, {:.6}] (lem2), got {m0}",
-                inertia.lambda_min(),
-                inertia.lambda_max()
-            ),
-        ),
-        other => bad("m0", other),
-    })
+/// A symmetric positive-definite `N×N` gain: a positive scalar `k` (meaning `k I`) or an
+/// `N×N` array. `None` gives `default · I`.
+pub fn gain<const N: usize>(
+    obj: Option<&Bound<'_, PyAny>>,
+    name: &'static str,
+    default: f64,
+) -> PyResult<SMatrix<f64, N, N>> {
+    let k = match obj {
+        None => SMatrix::<f64, N, N>::identity() * default,
+        Some(o) => match scalar(o) {
+            Some(k) => SMatrix::<f64, N, N>::identity() * k,
+            None => matrix::<N, N>(o, name).map_err(|_| {
+                bad(
+                    name,
+                    format!(
+                        "must be a positive scalar or a real numeric array of shape ({N}, {N})"
+                    ),
+                )
+            })?,
+        },
+    };
+    check_gain(&k, name).map_err(value_error)
 }
 
-/// A symmetric positive-definite 4×4 gain.
-pub fn gain4(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Matrix4<f64>> {
-    let k = matrix::<4, 4>(obj, name)?;
-    check_gain4(&k).map_err(param(name))
+/// A real number given as a Python `int`/`float`, a numpy number or a 0-d array (never a
+/// `bool`, a string or a complex number); `None` for anything else.
+pub fn scalar(obj: &Bound<'_, PyAny>) -> Option<f64> {
+    let py = obj.py();
+    let arr = asarray(py).ok()?.call1((obj,)).ok()?;
+    let ndim: usize = arr.getattr("ndim").ok()?.extract().ok()?;
+    let kind: char = arr
+        .getattr("dtype")
+        .ok()?
+        .getattr("kind")
+        .ok()?
+        .extract()
+        .ok()?;
+    if ndim != 0 || !matches!(kind, 'i' | 'u' | 'f') {
+        return None;
+    }
+    arr.call_method0("item").ok()?.extract::<f64>().ok()
 }
 
 /// A group element `g = (q, p)` of TS³ from any pair (tuple, list, or a 2×4 array).

@@ -5,8 +5,10 @@ use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
-use super::convert::{inertia, lagrangian, out_mat, out_vec, positive, quat, vec3, vec4};
+use super::convert::{inertia, out_mat, out_vec, quat, value_error, vec3, vec4};
+use crate::error::positive;
 use crate::lagrange::tau_bar;
+use crate::lagrange::Lagrangian;
 use crate::plant::{euler_dynamics, kinematics};
 use crate::tracking::TrackingError as CoreError;
 use crate::ts3::Ts3;
@@ -24,7 +26,7 @@ fn inertia_matrix<'py>(
     m0: f64,
 ) -> PyResult<Arr2<'py>> {
     let q = quat(q, "q")?;
-    let model = lagrangian(self::inertia(inertia, "inertia")?, m0)?;
+    let model = Lagrangian::new(self::inertia(inertia, "inertia")?, m0).map_err(value_error)?;
     out_mat(inertia.py(), &model.d(&q))
 }
 
@@ -41,7 +43,7 @@ fn coriolis_matrix<'py>(
 ) -> PyResult<Arr2<'py>> {
     let q = quat(q, "q")?;
     let qd = vec4(qdot, "qdot")?;
-    let model = lagrangian(self::inertia(inertia, "inertia")?, m0)?;
+    let model = Lagrangian::new(self::inertia(inertia, "inertia")?, m0).map_err(value_error)?;
     let c = match h {
         Some(h) => model.c(&q, &qd, &vec3(h, "h")?),
         None => model.c_plant(&q, &qd),
@@ -82,7 +84,7 @@ fn lagrange_qddot<'py>(
     let q = quat(q, "q")?;
     let qd = vec4(qdot, "qdot")?;
     let tau = vec3(tau, "tau")?;
-    let model = lagrangian(self::inertia(inertia, "inertia")?, m0)?;
+    let model = Lagrangian::new(self::inertia(inertia, "inertia")?, m0).map_err(value_error)?;
     out_vec(inertia.py(), &model.plant_qddot(&q, &qd, &tau))
 }
 
@@ -174,7 +176,7 @@ fn tracking_error<'py>(
     let q_d = quat(q_d, "q_d")?;
     let w_d = vec3(omega_d, "omega_d")?;
     let m = self::inertia(inertia, "inertia")?;
-    let group = Ts3::new(positive(lam, "lam")?);
+    let group = Ts3::new(lam).map_err(value_error)?;
     let tau = tau.map(|t| vec3(t, "tau")).transpose()?.unwrap_or_default();
     let wd_dot = omega_d_dot
         .map(|t| vec3(t, "omega_d_dot"))
@@ -231,7 +233,7 @@ impl RigidBody {
         let q = quat(q, "q")?;
         let w = vec3(omega, "omega")?;
         let tau = vec3(tau, "tau")?;
-        let dt = positive(dt, "dt")?;
+        let dt = positive(dt, "dt").map_err(value_error)?;
         let (q1, w1) = self.body.step(&q, &w, &tau, dt);
         Ok((out_vec(py, &q1)?, out_vec(py, &w1)?))
     }

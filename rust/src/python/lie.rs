@@ -3,9 +3,9 @@
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
-use super::convert::{bad, element, out_mat, out_vec, positive, quat, vec3, vec4};
+use super::convert::{bad, element, out_mat, out_vec, quat, value_error, vec3, vec4};
 use crate::s3;
-use crate::ts3::{Tangent, Ts3};
+use crate::ts3::{Ts3, Ts3Element};
 
 type Arr1<'py> = Bound<'py, PyArray1<f64>>;
 type Arr2<'py> = Bound<'py, PyArray2<f64>>;
@@ -82,7 +82,7 @@ fn qlog<'py>(q: &Bound<'py, PyAny>) -> PyResult<Arr1<'py>> {
     out_vec(q.py(), &s3::log(&u))
 }
 
-fn pair<'py>(py: Python<'py>, g: &Tangent<f64>) -> PyResult<Pair<'py>> {
+fn pair<'py>(py: Python<'py>, g: &Ts3Element<f64>) -> PyResult<Pair<'py>> {
     Ok((out_vec(py, &g.q)?, out_vec(py, &g.p)?))
 }
 
@@ -96,8 +96,8 @@ fn tangent_mul<'py>(
 ) -> PyResult<Pair<'py>> {
     let (q1, p1) = element(g1, "g1")?;
     let (q2, p2) = element(g2, "g2")?;
-    let group = Ts3::new(positive(lam, "lam")?);
-    let g = group.mul(&Tangent::new(q1, p1), &Tangent::new(q2, p2));
+    let group = Ts3::new(lam).map_err(value_error)?;
+    let g = group.mul(&Ts3Element::new(q1, p1), &Ts3Element::new(q2, p2));
     pair(g1.py(), &g)
 }
 
@@ -106,7 +106,9 @@ fn tangent_mul<'py>(
 fn tangent_inv<'py>(g: &Bound<'py, PyAny>) -> PyResult<Pair<'py>> {
     let (q, p) = element(g, "g")?;
     // λ does not enter the inverse (lem3); any positive value gives the same result.
-    let inv = Ts3::new(1.0).inv(&Tangent::new(q, p));
+    let inv = Ts3::new(1.0)
+        .map_err(value_error)?
+        .inv(&Ts3Element::new(q, p));
     pair(g.py(), &inv)
 }
 
@@ -114,7 +116,9 @@ fn tangent_inv<'py>(g: &Bound<'py, PyAny>) -> PyResult<Pair<'py>> {
 #[pyfunction]
 fn sliding_variable<'py>(g: &Bound<'py, PyAny>, lam: f64) -> PyResult<Arr1<'py>> {
     let (q, p) = element(g, "g")?;
-    let s = Ts3::new(positive(lam, "lam")?).sliding_variable(&Tangent::new(q, p));
+    let s = Ts3::new(lam)
+        .map_err(value_error)?
+        .sliding_variable(&Ts3Element::new(q, p));
     out_vec(g.py(), &s)
 }
 

@@ -1,12 +1,24 @@
 //! The PyO3 bindings (`geosmc._core`), behind the `python` feature. This layer only converts
-//! arguments, validates them into `ValueError`s and releases the GIL for long work; every
-//! number is computed by the core.
+//! arguments, turns the core's [`ParamError`](crate::ParamError)s into `ValueError`s and
+//! releases the GIL for long work; every number is computed, and every rule checked, by the
+//! core.
+//!
+//! | file | what it binds |
+//! |---|---|
+//! | `convert` | Python objects ↔ the core's fixed-size types; errors |
+//! | `args` | the arguments `simulate` and `monte_carlo` share |
+//! | `record` | the record columns of `simulate` |
+//! | `controllers` | `Controller` and one class per law of the registry |
+//! | `simulate`, `monte_carlo` | the two runners |
+//! | `lie`, `dynamics` | S³, TS³, the Lagrangian model, the plant, the tracking error |
 
-mod batch;
-mod control;
+mod args;
+mod controllers;
 mod convert;
 mod dynamics;
 mod lie;
+mod monte_carlo;
+mod record;
 mod simulate;
 
 use pyo3::prelude::*;
@@ -17,8 +29,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     lie::register(m)?;
     dynamics::register(m)?;
-    control::register(m)?;
+    controllers::register(m)?;
     simulate::register(m)?;
-    batch::register(m)?;
+    monte_carlo::register(m)?;
+    m.add_function(wrap_pyfunction!(args::model_inertia, m)?)?;
     Ok(())
 }

@@ -1,0 +1,74 @@
+"""Controllers as objects: the base class :class:`Controller`, the compiled laws of the core's
+registry, and the lookup of a law by its name.
+
+A controller maps a measurement ``(q, ω)`` and a reference ``(q_d, ω_d, ω̇_d)`` to a body
+torque. Every compiled law has the same methods, defined once on :class:`Controller`:
+
+- ``torque(q, omega, q_d, omega_d, omega_d_dot=None)``: the torque (3,); updates the internal
+  state (the sign ``h`` of the sign-switching laws);
+- ``diagnostics(q, omega, q_d, omega_d)``: a dict with ``"s"`` (the sliding variable, where
+  the law has one) and ``"h"`` (the sign, where it has one), without changing the state;
+- ``reset()``; ``state`` (a dict, e.g. ``{"h": 1.0}``); ``inertia`` (the model M̂);
+  ``with_inertia(M̂)`` (the same law, gains and state with another model);
+- ``params`` (the gains: the constructor's keyword arguments), ``repr``, ``==`` (same class,
+  model, gains and state), and ``pickle`` / ``copy`` / ``deepcopy`` that keep the state.
+
+The classes are thread-safe: concurrent calls on one object are serialized around the
+arithmetic, never refused.
+
+**A controller of your own.** Subclass :class:`Controller` in Python and define ``torque``
+(and, if it has them, ``diagnostics``, ``reset`` and ``with_inertia``), or pass any object
+with such a ``torque`` method: :func:`geosmc.simulate` calls it back every sample in the same
+closed loop, so a law prototyped in Python is compared with the compiled ones in the same
+harness. It costs a Python call per sample (about 8 µs, so about 0.8 s for the paper's 100 s
+run at 1 ms, against 27 ms compiled; ``benches/bench_python.py`` measures it). A controller
+without a sliding variable records ``s = None``.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+from typing import Any
+
+import numpy as np
+
+from geosmc._core import Controller, EuclideanSMC, GSMC
+
+__all__ = ["GSMC", "REGISTRY", "Controller", "EuclideanSMC", "gain_names", "label", "name"]
+
+
+def _compiled_laws() -> dict[str, type[Controller]]:
+    """The compiled laws: the classes of geosmc._core that derive from Controller."""
+    out: dict[str, type[Controller]] = {}
+    stack = list(Controller.__subclasses__())
+    while stack:
+        cls = stack.pop(0)
+        if cls.__module__ == "geosmc._core":
+            out[cls.name] = cls  # type: ignore[attr-defined]
+        stack.extend(cls.__subclasses__())
+    return out
+
+
+#: Every compiled law, by its registry name (``"gsmc"``, ``"euclidean_smc"``, …). A name
+#: stands for the law with its default gains, which are the paper's Table 1.
+REGISTRY: dict[str, type[Controller]] = _compiled_laws()
+
+
+@cache
+def gain_names(law: str) -> tuple[str, ...]:
+    """The keyword arguments (gains) of the law named ``law``, in constructor order."""
+    return tuple(REGISTRY[law](np.eye(3)).params)
+
+
+def name(controller: Any) -> str:
+    """The registry name of a controller (or of its class), else its class name."""
+    cls = controller if isinstance(controller, type) else type(controller)
+    return str(getattr(cls, "name", cls.__name__))
+
+
+def label(controller: Any) -> str:
+    """A label for plots and tables: the law's own, else its name."""
+    if isinstance(controller, str) and controller in REGISTRY:
+        controller = REGISTRY[controller]
+    cls = controller if isinstance(controller, type) else type(controller)
+    return str(getattr(cls, "label", name(cls)))

@@ -1,0 +1,204 @@
+//! The Euclidean sliding-mode baseline of §5 (eq:s0) — a RECONSTRUCTION.
+//!
+//! The paper compares against "controller (37)" of Espindola & Tang's earlier four-DOF
+//! Lagrangian paper, whose text is not available here. This is the Slotine–Li form that
+//! matches eq:s0, as fixed in NOTES:
+//! `q̇_r = q̇_d − Λ(q − q_d)`, `s0 = q̇ − q̇_r`,
+//! `τ̄ = D(q) q̈_r + C(q, q̇) q̇_r − K_s s0`, `τ = 2 Jᵀ(q) τ̄`,
+//! with `q̇_d = ½ J(q_d) ω_d` and `q̈_d = ½ J(q̇_d) ω_d + ½ J(q_d) ω̇_d`.
+//!
+//! The API spells `Λ` as `lam`, like the GSMC's `λ`: it is the matrix form of the same gain
+//! (a scalar `lam` means `lam I4`).
+
+use nalgebra::{convert, Matrix4, RealField, Vector3, Vector4};
+
+use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value};
+use crate::error::ParamError;
+use crate::inertia::{check_gain, Inertia};
+use crate::lagrange::{tau_from_bar, Lagrangian};
+use crate::s3::jmap;
+
+/// The Euclidean sliding-mode controller (reconstruction) with its model (`M̂`, `m0`), `Λ`
+/// and `K_s`.
+///
+/// # Examples
+/// ```
+/// use geosmc::{Controller, Desired, EuclideanSmc, Inertia, Lagrangian};
+/// use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
+/// let model = Lagrangian::new(Inertia::new(Matrix3::identity() * 6.0)?, 6.0)?;
+/// let mut c = EuclideanSmc::new(model, Matrix4::identity() * 0.1, Matrix4::identity() * 3.0)?;
+/// let q = Vector4::new(1.0, 0.0, 0.0, 0.0);
+/// let d = Desired { q_d: q, omega_d: Vector3::zeros(), omega_d_dot: Vector3::zeros() };
+/// assert_eq!(c.command(&q, &Vector3::zeros(), &d).tau, Vector3::zeros());
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EuclideanSmc<T: RealField + Copy> {
+    model: Lagrangian<T>,
+    lambda: Matrix4<T>,
+    k_s: Matrix4<T>,
+}
+
+/// `(q̇, q̇_d, q̈_d)` from the measurement and the reference (eq:KinQ and its derivative).
+fn rates<T: RealField + Copy>(
+    q: &Vector4<T>,
+    omega: &Vector3<T>,
+    d: &Desired<T>,
+) -> (Vector4<T>, Vector4<T>, Vector4<T>) {
+    let half: T = convert(0.5);
+    let qdot = jmap(q) * omega * half;
+    let qdot_d = jmap(&d.q_d) * d.omega_d * half;
+    let qddot_d = (jmap(&qdot_d) * d.omega_d + jmap(&d.q_d) * d.omega_d_dot) * half;
+    (qdot, qdot_d, qddot_d)
+}
+
+impl<T: RealField + Copy> EuclideanSmc<T> {
+    /// The baseline; `Λ` (`lam`) and `K_s` (`k_s`) must be symmetric positive definite (then
+    /// symmetrized).
+    ///
+    /// # Errors
+    /// `lam` or `k_s` not finite, not symmetric or not positive definite.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{EuclideanSmc, Inertia, Lagrangian};
+    /// use nalgebra::{Matrix3, Matrix4};
+    /// let model = Lagrangian::new(Inertia::new(Matrix3::identity() * 6.0)?, 6.0)?;
+    /// let e = EuclideanSmc::new(model, Matrix4::identity() * 1e308 * 10.0, Matrix4::identity()).unwrap_err();
+    /// assert_eq!(e.param, "lam");
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn new(
+        model: Lagrangian<T>,
+        lambda: Matrix4<T>,
+        k_s: Matrix4<T>,
+    ) -> Result<Self, ParamError> {
+        Ok(Self {
+            model,
+            lambda: check_gain(&lambda, "lam")?,
+            k_s: check_gain(&k_s, "k_s")?,
+        })
+    }
+
+    /// The controller's Lagrangian model (`M̂` and `m0`).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{ControlLaw, EuclideanSmc, Inertia};
+    /// let c = EuclideanSmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity() * 6.0)?);
+    /// assert_eq!(c.model().m0(), 6.0);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn model(&self) -> &Lagrangian<T> {
+        &self.model
+    }
+
+    /// `Λ` of eq:s0.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{ControlLaw, EuclideanSmc, Inertia};
+    /// let c = EuclideanSmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
+    /// assert_eq!(*c.lambda(), nalgebra::Matrix4::identity() * 0.1);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn lambda(&self) -> &Matrix4<T> {
+        &self.lambda
+    }
+
+    /// `K_s`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{ControlLaw, EuclideanSmc, Inertia};
+    /// let c = EuclideanSmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
+    /// assert_eq!(*c.k_s(), nalgebra::Matrix4::identity() * 3.0);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn k_s(&self) -> &Matrix4<T> {
+        &self.k_s
+    }
+
+    /// eq:s0 — `s0 = q̇ − q̇_d + Λ(q − q_d)`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{ControlLaw, Desired, EuclideanSmc, Inertia};
+    /// use nalgebra::{Vector3, Vector4};
+    /// let c = EuclideanSmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
+    /// let q = Vector4::new(1.0, 0.0, 0.0, 0.0);
+    /// let d = Desired { q_d: q, omega_d: Vector3::z(), omega_d_dot: Vector3::zeros() };
+    /// assert_eq!(c.s0(&q, &Vector3::z(), &d), Vector4::zeros());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn s0(&self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Vector4<T> {
+        let (qdot, qdot_d, _) = rates(q, omega, d);
+        qdot - qdot_d + self.lambda * (q - d.q_d)
+    }
+}
+
+impl<T: RealField + Copy> Controller<T> for EuclideanSmc<T> {
+    /// eq:s0 and the Slotine–Li law `τ̄ = D q̈_r + C q̇_r − K_s s0`, `τ = 2 Jᵀ(q) τ̄` (eq:bTau).
+    fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Command<T> {
+        let (qdot, qdot_d, qddot_d) = rates(q, omega, d);
+        let qdot_r = qdot_d - self.lambda * (q - d.q_d);
+        let qddot_r = qddot_d - self.lambda * (qdot - qdot_d);
+        let s0 = qdot - qdot_r;
+        let h = self.model.inertia().matrix() * omega;
+        let tau_bar = self.model.d_mul_plus_c_mul(q, &qddot_r, &qdot, &h, &qdot_r) - self.k_s * s0;
+        Command {
+            tau: tau_from_bar(q, &tau_bar),
+            diagnostics: Some(Diagnostics {
+                s: Some(s0),
+                h: None,
+            }),
+            error: None,
+        }
+    }
+
+    /// eq:s0.
+    fn diagnostics(&self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Diagnostics<T> {
+        Diagnostics {
+            s: Some(self.s0(q, omega, d)),
+            h: None,
+        }
+    }
+
+    /// The baseline has no internal state.
+    fn reset(&mut self) {}
+}
+
+impl<T: RealField + Copy> ControlLaw<T> for EuclideanSmc<T> {
+    const NAME: &'static str = "euclidean_smc";
+    const LABEL: &'static str = "Euclidean SMC (eq:s0, reconstruction)";
+
+    /// Table 1: `m0 = 6` (clamped into `[λmin(M̂), λmax(M̂)]`), `Λ = 0.1 I4`, `K_s = 3 I4`.
+    fn table1(inertia: Inertia<T>) -> Self {
+        Self {
+            model: Lagrangian::clamped(inertia, convert(6.0)),
+            lambda: Matrix4::identity() * convert::<f64, T>(0.1),
+            k_s: Matrix4::identity() * convert::<f64, T>(3.0),
+        }
+    }
+
+    fn inertia(&self) -> &Inertia<T> {
+        self.model.inertia()
+    }
+
+    fn with_inertia(&self, inertia: Inertia<T>) -> Self {
+        Self {
+            model: self.model.with_inertia(inertia),
+            ..*self
+        }
+    }
+
+    fn visit_params(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
+        visit("m0", Value::Scalar(self.model.m0()));
+        visit("lam", Value::Matrix4(self.lambda));
+        visit("k_s", Value::Matrix4(self.k_s));
+    }
+}

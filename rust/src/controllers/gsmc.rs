@@ -1,0 +1,300 @@
+//! The geometric sliding-mode controller (GSMC) of §4.2, eq:s1 and eq:CtrlS1.
+//!
+//! On the error model eq:ER-model (with the controller's inertia model `M̂`):
+//! `s = q̇_e + λ(q0,e q_e − 1̄)`,
+//! `τ̄_c = −λ(D(q_e)(q0,e q̇_e + q̇0,e q_e) + C(q_e, q̇_e; w_r)(q0,e q_e − 1̄)) − K_r s`,
+//! `τ_c = 2 Jᵀ(q_e) τ̄_c`, and the applied torque from eq:Tff:
+//! `τ = τ_c − (M̂ v) × v + M̂ Rᵀ(q_e) ω̇_d`, `v = Rᵀ(q_e) ω_d`.
+//!
+//! With a [`SignMode`] other than `None` the law is applied to `h q_e` (Remark 1, corrected
+//! in NOTES; see [`sign`](super::sign)).
+
+use nalgebra::{convert, Matrix4, RealField, Vector3, Vector4};
+
+use super::sign::{Sign, SignMode};
+use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value};
+use crate::error::{positive, ParamError, Rule};
+use crate::inertia::{check_gain, Inertia};
+use crate::lagrange::{tau_from_bar, Lagrangian};
+use crate::s3::identity;
+use crate::tracking::TrackingError;
+
+/// The GSMC with its model (`M̂`, `m0`), `λ`, `K_r` and the sign state `h`.
+///
+/// # Examples
+/// ```
+/// use geosmc::{Controller, Desired, Gsmc, Inertia, Lagrangian};
+/// use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
+/// let model = Lagrangian::new(Inertia::new(Matrix3::identity() * 6.0)?, 6.0)?;
+/// let mut gsmc = Gsmc::new(model, 0.1, Matrix4::identity() * 3.0)?;
+/// let d = Desired { q_d: Vector4::new(1.0, 0.0, 0.0, 0.0), omega_d: Vector3::zeros(), omega_d_dot: Vector3::zeros() };
+/// let q = Vector4::new(0.0, 1.0, 0.0, 0.0); // half a turn about x
+/// let cmd = gsmc.command(&q, &Vector3::zeros(), &d);
+/// assert!(cmd.tau[0] < 0.0); // it turns back about x
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gsmc<T: RealField + Copy> {
+    model: Lagrangian<T>,
+    lambda: T,
+    k_r: Matrix4<T>,
+    sign: Sign<T>,
+}
+
+/// The error with `q_e` (and so `q̇_e`) multiplied by `h` (Remark 1, corrected): the paper's
+/// law applied to `h q_e`. `ω_e` and `Rᵀ(q_e)` do not change sign.
+fn signed<T: RealField + Copy>(mut e: TrackingError<T>, h: T) -> TrackingError<T> {
+    e.q_e *= h;
+    e.qdot_e *= h;
+    e
+}
+
+impl<T: RealField + Copy> Gsmc<T> {
+    /// The paper's GSMC (sign mode `None`): `λ` (`lam`) positive, `K_r` (`k_r`) symmetric
+    /// positive definite (symmetrized).
+    ///
+    /// # Errors
+    /// `lam` not finite or not positive; `k_r` not finite, symmetric or positive definite.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{Gsmc, Inertia, Lagrangian};
+    /// use nalgebra::{Matrix3, Matrix4};
+    /// let model = Lagrangian::new(Inertia::new(Matrix3::identity() * 6.0)?, 6.0)?;
+    /// assert!(Gsmc::new(model, 0.1, Matrix4::identity() * 3.0).is_ok());
+    /// assert_eq!(Gsmc::new(model, 0.0, Matrix4::identity()).unwrap_err().param, "lam");
+    /// assert_eq!(Gsmc::new(model, 0.1, -Matrix4::identity()).unwrap_err().param, "k_r");
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn new(model: Lagrangian<T>, lambda: T, k_r: Matrix4<T>) -> Result<Self, ParamError> {
+        Ok(Self {
+            model,
+            lambda: positive(lambda, "lam")?,
+            k_r: check_gain(&k_r, "k_r")?,
+            sign: Sign::paper(),
+        })
+    }
+
+    /// The same controller with another sign rule and hysteresis width δ (`hysteresis`),
+    /// starting at `h = +1`.
+    ///
+    /// # Errors
+    /// `hysteresis` must lie in (0, 1), whatever the mode.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{Gsmc, Inertia, Lagrangian, SignMode};
+    /// use nalgebra::{Matrix3, Matrix4};
+    /// let model = Lagrangian::new(Inertia::new(Matrix3::identity() * 6.0)?, 6.0)?;
+    /// let g = Gsmc::new(model, 0.1, Matrix4::identity() * 3.0)?.with_sign_mode(SignMode::Hysteresis, 0.2)?;
+    /// assert_eq!(g.sign_mode(), SignMode::Hysteresis);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn with_sign_mode(mut self, mode: SignMode, delta: T) -> Result<Self, ParamError> {
+        self.sign = Sign::new(mode, delta)?;
+        Ok(self)
+    }
+
+    /// The controller's Lagrangian model (`M̂` and `m0`).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{ControlLaw, Gsmc, Inertia};
+    /// let g = Gsmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity() * 6.0)?);
+    /// assert_eq!(g.model().m0(), 6.0);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn model(&self) -> &Lagrangian<T> {
+        &self.model
+    }
+
+    /// `λ` of eq:s1.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{ControlLaw, Gsmc, Inertia};
+    /// assert_eq!(Gsmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?).lambda(), 0.1);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn lambda(&self) -> T {
+        self.lambda
+    }
+
+    /// `K_r` of eq:CtrlS1.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{ControlLaw, Gsmc, Inertia};
+    /// use nalgebra::Matrix4;
+    /// let g = Gsmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
+    /// assert_eq!(*g.k_r(), Matrix4::identity() * 3.0);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn k_r(&self) -> &Matrix4<T> {
+        &self.k_r
+    }
+
+    /// The sign rule.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{ControlLaw, Gsmc, Inertia, SignMode};
+    /// let g = Gsmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
+    /// assert_eq!(g.sign_mode(), SignMode::None);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn sign_mode(&self) -> SignMode {
+        self.sign.mode()
+    }
+
+    /// The current sign `h`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{ControlLaw, Gsmc, Inertia};
+    /// assert_eq!(Gsmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?).h(), 1.0);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn h(&self) -> T {
+        self.sign.h()
+    }
+
+    /// eq:s1 — `s = q̇_e + λ(q0,e q_e − 1̄)` of an error (already multiplied by `h`).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{ControlLaw, Gsmc, Inertia, TrackingError};
+    /// use nalgebra::{Vector3, Vector4};
+    /// let g = Gsmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
+    /// let q = Vector4::new(1.0, 0.0, 0.0, 0.0);
+    /// let e = TrackingError::new(&q, &Vector3::zeros(), &q, &Vector3::zeros());
+    /// assert_eq!(g.s_of(&e), Vector4::zeros()); // the identity lies on H
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn s_of(&self, e: &TrackingError<T>) -> Vector4<T> {
+        e.qdot_e + (e.q_e * e.q_e[0] - identity::<T>()) * self.lambda
+    }
+
+    /// eq:CtrlS1 and eq:Tff — the applied torque for an error (already multiplied by `h`),
+    /// returned with `s`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{ControlLaw, Gsmc, Inertia, TrackingError};
+    /// use nalgebra::{Vector3, Vector4};
+    /// let g = Gsmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
+    /// let q = Vector4::new(1.0, 0.0, 0.0, 0.0);
+    /// let e = TrackingError::new(&q, &Vector3::zeros(), &q, &Vector3::zeros());
+    /// let (tau, s) = g.law(&e, &Vector3::zeros());
+    /// assert_eq!((tau, s), (Vector3::zeros(), Vector4::zeros()));
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn law(&self, e: &TrackingError<T>, omega_d_dot: &Vector3<T>) -> (Vector3<T>, Vector4<T>) {
+        let lam = self.lambda;
+        let (q_e, qd_e) = (e.q_e, e.qdot_e);
+        let s = self.s_of(e);
+        let w_r = e.w_r(self.model.inertia());
+        // D(q_e)(q0,e q̇_e + q̇0,e q_e) + C(q_e, q̇_e; w_r)(q0,e q_e − 1̄), matrix-free.
+        let sliding_rate = qd_e * q_e[0] + q_e * qd_e[0];
+        let offset = q_e * q_e[0] - identity::<T>();
+        let model_terms = self
+            .model
+            .d_mul_plus_c_mul(&q_e, &sliding_rate, &qd_e, &w_r, &offset);
+        let tau_bar_c = -model_terms * lam - self.k_r * s;
+        let tau_c = tau_from_bar(&q_e, &tau_bar_c);
+        (
+            e.applied_torque(self.model.inertia(), &tau_c, omega_d_dot),
+            s,
+        )
+    }
+}
+
+impl<T: RealField + Copy> Controller<T> for Gsmc<T> {
+    /// eq:CtrlS1 — updates `h` from the measured `q0,e`, then applies the law to `h q_e`.
+    fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, desired: &Desired<T>) -> Command<T> {
+        let e = TrackingError::new(q, omega, &desired.q_d, &desired.omega_d);
+        let h = self.sign.update(e.q_e[0]);
+        let (tau, s) = self.law(&signed(e, h), &desired.omega_d_dot);
+        Command {
+            tau,
+            diagnostics: Some(Diagnostics {
+                s: Some(s),
+                h: Some(h),
+            }),
+            error: Some(e),
+        }
+    }
+
+    /// eq:s1 with the current `h`.
+    fn diagnostics(
+        &self,
+        q: &Vector4<T>,
+        omega: &Vector3<T>,
+        desired: &Desired<T>,
+    ) -> Diagnostics<T> {
+        let e = TrackingError::new(q, omega, &desired.q_d, &desired.omega_d);
+        let h = self.sign.h();
+        Diagnostics {
+            s: Some(self.s_of(&signed(e, h))),
+            h: Some(h),
+        }
+    }
+
+    fn reset(&mut self) {
+        self.sign.reset();
+    }
+}
+
+impl<T: RealField + Copy> ControlLaw<T> for Gsmc<T> {
+    const NAME: &'static str = "gsmc";
+    const LABEL: &'static str = "GSMC (eq:CtrlS1)";
+
+    /// Table 1: `m0 = 6` (clamped into `[λmin(M̂), λmax(M̂)]`), `λ = 0.1`, `K_r = 3 I4`, the
+    /// paper's sign (`None`) with δ = 0.1.
+    fn table1(inertia: Inertia<T>) -> Self {
+        Self {
+            model: Lagrangian::clamped(inertia, convert(6.0)),
+            lambda: convert(0.1),
+            k_r: Matrix4::identity() * convert::<f64, T>(3.0),
+            sign: Sign::paper(),
+        }
+    }
+
+    fn inertia(&self) -> &Inertia<T> {
+        self.model.inertia()
+    }
+
+    fn with_inertia(&self, inertia: Inertia<T>) -> Self {
+        Self {
+            model: self.model.with_inertia(inertia),
+            ..*self
+        }
+    }
+
+    fn visit_params(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
+        visit("m0", Value::Scalar(self.model.m0()));
+        visit("lam", Value::Scalar(self.lambda));
+        visit("k_r", Value::Matrix4(self.k_r));
+        visit("sign_mode", Value::Text(self.sign.mode().name()));
+        visit("hysteresis", Value::Scalar(self.sign.delta()));
+    }
+
+    fn visit_state(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
+        visit("h", Value::Scalar(self.sign.h()));
+    }
+
+    fn set_state(&mut self, name: &str, value: Value<T>) -> Result<(), ParamError> {
+        match (name, value) {
+            ("h", Value::Scalar(h)) => self.sign.set_h(h),
+            ("h", _) => Err(ParamError::new("h", Rule::WrongKind)),
+            _ => Err(ParamError::new("state", Rule::Unknown)),
+        }
+    }
+}

@@ -1,0 +1,214 @@
+//! Attitude controllers: the interface the closed loop calls ([`Controller`]), what every law
+//! of the registry offers besides ([`ControlLaw`]), and the registry ([`AnyController`]).
+//!
+//! A controller holds its own model `M̂` of the inertia, which may differ from the plant's.
+//! A measurement `(q, ω)` and the reference `(q_d, ω_d, ω̇_d)` go in, a body torque comes
+//! out; a call never allocates and never panics.
+//!
+//! # Adding a controller
+//! 1. Its file `rust/src/controllers/<name>.rs`: a type that implements [`Controller`] and
+//!    [`ControlLaw`], with the equations and the paper cited in its doc comments.
+//! 2. One line `<name>::<Type>,` in the `registry!` below. That line declares the module
+//!    and adds the law to [`AnyController`], which the closed loop, Monte Carlo, the Python
+//!    bindings and the benches all dispatch through.
+//! 3. Its Python class (a constructor in `rust/src/python/controllers.rs`) and its stub.
+//! 4. Its tests. The contract suites (`tests/contract.rs`, `tests/test_contract.py`) already
+//!    run over every name of the registry.
+
+use core::fmt::Debug;
+
+use nalgebra::{Matrix3, Matrix4, RealField, Vector3, Vector4};
+
+use crate::error::ParamError;
+use crate::inertia::Inertia;
+use crate::tracking::TrackingError;
+
+#[macro_use]
+mod registry;
+pub mod sign;
+
+registry! {
+    /// The geometric sliding-mode controller (eq:CtrlS1).
+    gsmc::Gsmc,
+    /// The Euclidean sliding-mode baseline (eq:s0), a reconstruction.
+    euclidean_smc::EuclideanSmc,
+}
+
+/// The desired motion at one instant: `q_d`, `ω_d` and `ω̇_d` (§4.1).
+///
+/// # Examples
+/// ```
+/// use geosmc::Desired;
+/// use nalgebra::{Vector3, Vector4};
+/// let d = Desired { q_d: Vector4::new(1.0, 0.0, 0.0, 0.0), omega_d: Vector3::z(), omega_d_dot: Vector3::zeros() };
+/// assert_eq!(d.omega_d[2], 1.0);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Desired<T: RealField + Copy> {
+    /// Desired attitude `q_d ∈ S³`.
+    pub q_d: Vector4<T>,
+    /// Desired body rate `ω_d` (rad/s).
+    pub omega_d: Vector3<T>,
+    /// Its derivative `ω̇_d` (rad/s²).
+    pub omega_d_dot: Vector3<T>,
+}
+
+/// What a controller reports about a sample besides the torque. Each entry is present only
+/// for the laws that have it: a PD law has no sliding variable, a law without switching has
+/// no sign.
+///
+/// # Examples
+/// ```
+/// use geosmc::Diagnostics;
+/// let d = Diagnostics::<f64>::default();
+/// assert_eq!((d.s, d.h), (None, None));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Diagnostics<T: RealField + Copy> {
+    /// The sliding variable in ℝ⁴ (eq:s1 for the GSMC, eq:s0 for the baseline).
+    pub s: Option<Vector4<T>>,
+    /// The sign `h ∈ {+1, −1}` the law applies to `q_e` after this sample.
+    pub h: Option<T>,
+}
+
+impl<T: RealField + Copy> Default for Diagnostics<T> {
+    fn default() -> Self {
+        Self { s: None, h: None }
+    }
+}
+
+/// What a controller computes in one call.
+///
+/// # Examples
+/// ```
+/// use geosmc::{AnyController, Controller, Desired, Inertia};
+/// use nalgebra::{Matrix3, Vector3, Vector4};
+/// let mut c = AnyController::table1("gsmc", Inertia::new(Matrix3::identity() * 6.0)?).unwrap();
+/// let q = Vector4::new(1.0, 0.0, 0.0, 0.0);
+/// let d = Desired { q_d: q, omega_d: Vector3::zeros(), omega_d_dot: Vector3::zeros() };
+/// let cmd = c.command(&q, &Vector3::zeros(), &d);
+/// assert_eq!(cmd.tau, Vector3::zeros()); // at rest on the reference
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Command<T: RealField + Copy> {
+    /// The body torque `τ` to apply (N m).
+    pub tau: Vector3<T>,
+    /// The diagnostics of the measurement, if the law formed them on the way (then the
+    /// closed loop does not ask [`Controller::diagnostics`] again).
+    pub diagnostics: Option<Diagnostics<T>>,
+    /// The tracking error (eq:qErr, eq:qErrp) of the measurement, if the law formed it; the
+    /// closed loop reuses it when the measurement is the true state.
+    pub error: Option<TrackingError<T>>,
+}
+
+/// A tracking controller, as the closed loop sees it.
+///
+/// # Examples
+/// ```
+/// use geosmc::{Command, Controller, Desired, Diagnostics};
+/// use nalgebra::{Vector3, Vector4};
+/// /// A rate damper: τ = −k ω.
+/// struct Damper(f64);
+/// impl Controller<f64> for Damper {
+///     fn command(&mut self, _q: &Vector4<f64>, w: &Vector3<f64>, _d: &Desired<f64>) -> Command<f64> {
+///         Command { tau: -w * self.0, diagnostics: None, error: None }
+///     }
+///     fn diagnostics(&self, _q: &Vector4<f64>, _w: &Vector3<f64>, _d: &Desired<f64>) -> Diagnostics<f64> {
+///         Diagnostics::default()
+///     }
+///     fn reset(&mut self) {}
+/// }
+/// let d = Desired { q_d: Vector4::new(1.0, 0.0, 0.0, 0.0), omega_d: Vector3::zeros(), omega_d_dot: Vector3::zeros() };
+/// assert_eq!(Damper(2.0).command(&d.q_d, &Vector3::x(), &d).tau, Vector3::new(-2.0, 0.0, 0.0));
+/// ```
+pub trait Controller<T: RealField + Copy> {
+    /// The torque for the measurement `(q, ω)` and the reference. It may update the internal
+    /// state (a sign `h`), so it is called once per control sample.
+    fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, desired: &Desired<T>) -> Command<T>;
+
+    /// The diagnostics at `(q, ω)` with the current internal state, without changing it
+    /// (the closed loop evaluates the true state beside the measured one).
+    fn diagnostics(
+        &self,
+        q: &Vector4<T>,
+        omega: &Vector3<T>,
+        desired: &Desired<T>,
+    ) -> Diagnostics<T>;
+
+    /// Returns the controller to its initial internal state.
+    fn reset(&mut self);
+}
+
+/// A named value a law reports: a gain, or a variable of its internal state.
+///
+/// # Examples
+/// ```
+/// use geosmc::{AnyController, Inertia, Value};
+/// let c = AnyController::table1("gsmc", Inertia::new(nalgebra::Matrix3::identity() * 6.0)?).unwrap();
+/// let mut lam = None;
+/// c.visit_params(&mut |name, value| if name == "lam" { lam = Some(value) });
+/// assert_eq!(lam, Some(Value::Scalar(0.1)));
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Value<T: RealField + Copy> {
+    /// A scalar.
+    Scalar(T),
+    /// A 3-vector.
+    Vector3(Vector3<T>),
+    /// A 3×3 matrix.
+    Matrix3(Matrix3<T>),
+    /// A 4×4 matrix.
+    Matrix4(Matrix4<T>),
+    /// One of a fixed set of names (a mode).
+    Text(&'static str),
+}
+
+/// What every law of the registry offers besides the closed loop's [`Controller`]: its name,
+/// its standard gains, its model `M̂`, a rebuild with another model, and its parameters and
+/// state as named values (what Python's `params`, `repr` and pickling are built from).
+///
+/// # Examples
+/// ```
+/// use geosmc::{ControlLaw, Gsmc, Inertia};
+/// use nalgebra::Matrix3;
+/// let m_hat = Inertia::new(Matrix3::identity() * 6.0)?;
+/// let c = Gsmc::<f64>::table1(m_hat);
+/// assert_eq!(Gsmc::<f64>::NAME, "gsmc");
+/// let bigger = c.with_inertia(m_hat.scaled(1.3)?);
+/// assert!((bigger.inertia().lambda_max() - 7.8).abs() < 1e-12);
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+pub trait ControlLaw<T: RealField + Copy>: Controller<T> + Clone + PartialEq + Debug {
+    /// The name in the registry and in the API (`"gsmc"`).
+    const NAME: &'static str;
+    /// A label for plots and tables (`"GSMC (eq:CtrlS1)"`).
+    const LABEL: &'static str;
+
+    /// The law with model `inertia` and the gains its name stands for (the paper's Table 1).
+    fn table1(inertia: Inertia<T>) -> Self;
+
+    /// The controller's model `M̂`.
+    fn inertia(&self) -> &Inertia<T>;
+
+    /// The same law with another model `M̂` (the uncertain scenarios and Monte Carlo's
+    /// per-run models); the gains and the internal state are kept.
+    #[must_use]
+    fn with_inertia(&self, inertia: Inertia<T>) -> Self;
+
+    /// Calls `visit` with each parameter except the model, by its API name, in the order of
+    /// the API's constructor.
+    fn visit_params(&self, visit: &mut dyn FnMut(&'static str, Value<T>));
+
+    /// Calls `visit` with each internal state variable (none by default).
+    fn visit_state(&self, _visit: &mut dyn FnMut(&'static str, Value<T>)) {}
+
+    /// Restores one internal state variable, as [`ControlLaw::visit_state`] reported it.
+    ///
+    /// # Errors
+    /// The name must be one of the law's state variables and the value valid for it.
+    fn set_state(&mut self, _name: &str, _value: Value<T>) -> Result<(), ParamError> {
+        Err(ParamError::new("state", crate::error::Rule::Unknown))
+    }
+}

@@ -1,0 +1,118 @@
+//! The arguments `simulate` and `monte_carlo` share, converted and handed to the core's
+//! checked constructors: the model inertia, the reference profile, the noise, the loop
+//! options and the plant.
+
+use numpy::PyArray2;
+use pyo3::prelude::*;
+
+use super::convert::{bad, inertia, out_mat, value_error, vec3};
+use crate::closed_loop::Options;
+use crate::error::Rule;
+use crate::inertia::Inertia;
+use crate::lagrange::Lagrangian;
+use crate::noise::NoiseLevel;
+use crate::plant::{LagrangeBody, Plant, RigidBody};
+use crate::reference::Profile;
+
+/// The most samples one run may record (each is 31 float64 values, 248 bytes): 2 GiB.
+const MAX_RECORD_BYTES: usize = 2 << 30;
+const BYTES_PER_SAMPLE: usize = 31 * 8;
+
+/// The plants `simulate` can integrate.
+pub const PLANTS: &[&str] = &["euler", "lagrange"];
+
+/// The desired-rate profile: constant `omega_d`, or a sinusoid about it.
+pub fn profile(
+    omega_d: &Bound<'_, PyAny>,
+    amplitude: Option<&Bound<'_, PyAny>>,
+    frequency: f64,
+) -> PyResult<Profile<f64>> {
+    let offset = vec3(omega_d, "omega_d")?;
+    let amplitude = amplitude
+        .map(|a| vec3(a, "omega_d_amplitude"))
+        .transpose()?
+        .unwrap_or_default();
+    Profile::sinusoid(offset, amplitude, frequency).map_err(value_error)
+}
+
+/// The noise amplitudes `(n1_max, n2_max)` of a `noise` argument, or `None`.
+pub fn noise_level(noise: Option<(f64, f64)>) -> PyResult<Option<NoiseLevel>> {
+    noise
+        .map(|(a, b)| NoiseLevel::new(a, b).map_err(value_error))
+        .transpose()
+}
+
+/// The loop options of a run of `t_final` seconds at `dt`, recording every `record_every`
+/// samples (refused if the record would exceed 2 GiB), with the noise of `seed` (stream 0),
+/// the limit `tau_max` and a constant `disturbance`.
+#[allow(clippy::too_many_arguments)]
+pub fn options(
+    t_final: f64,
+    dt: f64,
+    record_every: i64,
+    noise: Option<(f64, f64)>,
+    seed: u64,
+    tau_max: Option<f64>,
+    disturbance: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Options<f64>> {
+    let every = usize::try_from(record_every).unwrap_or(0);
+    let mut options = Options::from_duration(t_final, dt)
+        .and_then(|o| o.with_record_every(every))
+        .map_err(value_error)?;
+    let samples = options.recorded_samples();
+    if samples.saturating_mul(BYTES_PER_SAMPLE) > MAX_RECORD_BYTES {
+        return Err(bad(
+            "record_every",
+            format!(
+                "recording {samples} samples needs {:.1} GiB (limit 2 GiB); raise record_every",
+                samples as f64 * BYTES_PER_SAMPLE as f64 / f64::from(1u32 << 30)
+            ),
+        ));
+    }
+    if let Some(level) = noise_level(noise)? {
+        options = options.with_noise(level, seed);
+    }
+    if let Some(limit) = tau_max {
+        options = options.with_tau_max(limit).map_err(value_error)?;
+    }
+    if let Some(d) = disturbance {
+        options = options
+            .with_disturbance(vec3(d, "disturbance")?)
+            .map_err(value_error)?;
+    }
+    Ok(options)
+}
+
+/// The plant named `plant` with the body's inertia `m`. The Lagrangian form uses Table 1's
+/// `m0 = 6` clamped into `[λmin(M), λmax(M)]`: its q̈ on S³ does not depend on m0 (NOTES,
+/// checked), so any value in the range is the same plant.
+pub fn plant(name: &str, m: Inertia<f64>) -> PyResult<Box<dyn Plant<f64> + Send + Sync>> {
+    match name {
+        "euler" => Ok(Box::new(RigidBody::new(m))),
+        "lagrange" => Ok(Box::new(LagrangeBody::new(Lagrangian::clamped(m, 6.0)))),
+        other => Err(bad(
+            "plant",
+            format!("{}, got {other:?}", Rule::NotOneOf(PLANTS)),
+        )),
+    }
+}
+
+/// The controller's model `M̂` of a run: `inertia_model` if given, else `inertia_scale · M`
+/// (default 1), validated by the core under the name of the argument that set it.
+#[pyfunction]
+#[pyo3(signature = (inertia, inertia_model=None, inertia_scale=None))]
+pub fn model_inertia<'py>(
+    inertia: &Bound<'py, PyAny>,
+    inertia_model: Option<&Bound<'py, PyAny>>,
+    inertia_scale: Option<f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let py = inertia.py();
+    let m = self::inertia(inertia, "inertia")?;
+    let m_hat = match inertia_model {
+        Some(model) => self::inertia(model, "inertia_model")?,
+        None => m
+            .scaled(inertia_scale.unwrap_or(1.0))
+            .map_err(value_error)?,
+    };
+    out_mat(py, m_hat.matrix())
+}

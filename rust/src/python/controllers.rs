@@ -1,0 +1,641 @@
+//! Bindings of the controllers: one base class `geosmc.Controller` with every shared method,
+//! written once over the core's registry ([`AnyController`]), and per law only its class
+//! with a constructor (the `laws!` list at the end). Conversion and validation only.
+//!
+//! Thread safety: the classes are `frozen`; the law lives behind a `Mutex` that is held only
+//! around the arithmetic, after every argument has been converted (an argument's
+//! `__array__` may run Python code and release the GIL). Concurrent calls on one object are
+//! serialized, never refused.
+//!
+//! A Python subclass of `geosmc.Controller` has no core law; it defines `torque` (and
+//! optionally `diagnostics`, `reset`, `with_inertia`), and the closed loop calls back into it
+//! each sample ([`Callback`]).
+
+use std::sync::{Mutex, MutexGuard};
+
+use nalgebra::{Matrix4, Vector3, Vector4};
+use numpy::{PyArray1, PyArray2};
+use pyo3::exceptions::{PyNotImplementedError, PyTypeError};
+use pyo3::prelude::*;
+use pyo3::pyclass::CompareOp;
+use pyo3::types::{PyDict, PyTuple};
+use pyo3::PyClassInitializer;
+
+use super::convert::{bad, gain, inertia, out_mat, out_vec, quat, value_error, vec3, vec4};
+use crate::controllers::sign::SignMode;
+use crate::controllers::{
+    AnyController, Command, ControlLaw, Controller, Desired, Diagnostics, EuclideanSmc, Gsmc, Value,
+};
+use crate::inertia::Inertia;
+use crate::lagrange::Lagrangian;
+
+type Arr1<'py> = Bound<'py, PyArray1<f64>>;
+
+/// `Value` to a Python object (float, array or str).
+fn value_to_py(py: Python<'_>, v: Value<f64>) -> PyResult<Py<PyAny>> {
+    Ok(match v {
+        Value::Scalar(x) => x.into_pyobject(py)?.into_any().unbind(),
+        Value::Vector3(x) => out_vec(py, &x)?.into_any().unbind(),
+        Value::Matrix3(m) => out_mat(py, &m)?.into_any().unbind(),
+        Value::Matrix4(m) => out_mat(py, &m)?.into_any().unbind(),
+        Value::Text(s) => s.into_pyobject(py)?.into_any().unbind(),
+    })
+}
+
+/// A Python value to the kind of `like` (for restoring state).
+fn value_from_py(obj: &Bound<'_, PyAny>, name: &str, like: Value<f64>) -> PyResult<Value<f64>> {
+    Ok(match like {
+        Value::Scalar(_) => Value::Scalar(
+            obj.extract::<f64>()
+                .map_err(|_| bad(name, "must be a real number"))?,
+        ),
+        Value::Vector3(_) => Value::Vector3(vec3(obj, name)?),
+        Value::Matrix3(_) => Value::Matrix3(super::convert::matrix::<3, 3>(obj, name)?),
+        Value::Matrix4(_) => Value::Matrix4(super::convert::matrix::<4, 4>(obj, name)?),
+        Value::Text(_) => return Err(bad(name, "cannot be restored")),
+    })
+}
+
+/// The reference of a call: `q_d`, `omega_d` and `omega_d_dot` (default 0).
+fn desired(
+    q_d: &Bound<'_, PyAny>,
+    omega_d: &Bound<'_, PyAny>,
+    omega_d_dot: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Desired<f64>> {
+    Ok(Desired {
+        q_d: quat(q_d, "q_d")?,
+        omega_d: vec3(omega_d, "omega_d")?,
+        omega_d_dot: omega_d_dot
+            .map(|w| vec3(w, "omega_d_dot"))
+            .transpose()?
+            .unwrap_or_default(),
+    })
+}
+
+/// Diagnostics as a dict with only the entries present.
+fn diagnostics_dict<'py>(py: Python<'py>, d: &Diagnostics<f64>) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    if let Some(s) = d.s {
+        out.set_item("s", out_vec(py, &s)?)?;
+    }
+    if let Some(h) = d.h {
+        out.set_item("h", h)?;
+    }
+    Ok(out)
+}
+
+/// A 4×4 or 3×3 gain for `repr`: the scalar `k` if the matrix is exactly `k I`.
+fn repr_value(py: Python<'_>, v: Value<f64>) -> PyResult<String> {
+    fn scaled_identity<const N: usize>(m: &nalgebra::SMatrix<f64, N, N>) -> Option<f64> {
+        let k = m[(0, 0)];
+        (*m == nalgebra::SMatrix::<f64, N, N>::identity() * k).then_some(k)
+    }
+    let k = match v {
+        Value::Matrix4(m) => scaled_identity(&m),
+        Value::Matrix3(m) => scaled_identity(&m),
+        _ => None,
+    };
+    match (k, v) {
+        (Some(k), _) | (None, Value::Scalar(k)) => Ok(format!("{k:?}")),
+        (None, Value::Text(s)) => Ok(format!("'{s}'")),
+        (None, other) => {
+            let obj = value_to_py(py, other)?;
+            obj.bind(py).call_method0("tolist")?.repr()?.extract()
+        }
+    }
+}
+
+/// The base class of every controller, `geosmc.Controller`.
+///
+/// A controller maps a measurement (q, omega) and a reference (q_d, omega_d, omega_d_dot)
+/// to a body torque. The compiled laws (GSMC, EuclideanSMC, …) derive from it; so may a
+/// Python class that defines `torque(q, omega, q_d, omega_d, omega_d_dot)`, which
+/// `geosmc.simulate` then calls back every sample.
+#[pyclass(name = "Controller", module = "geosmc._core", subclass, frozen)]
+pub struct PyController {
+    law: Option<Mutex<AnyController<f64>>>,
+}
+
+impl PyController {
+    /// The initializer of a compiled law's Python object.
+    fn of(law: impl Into<AnyController<f64>>) -> PyClassInitializer<Self> {
+        PyClassInitializer::from(Self {
+            law: Some(Mutex::new(law.into())),
+        })
+    }
+
+    /// The law, locked; a `NotImplementedError` for a Python subclass without one.
+    fn lock(&self, method: &str) -> PyResult<MutexGuard<'_, AnyController<f64>>> {
+        match &self.law {
+            // The core never panics, so the lock cannot be poisoned; recover anyway.
+            Some(m) => Ok(m.lock().unwrap_or_else(std::sync::PoisonError::into_inner)),
+            None => Err(PyNotImplementedError::new_err(format!(
+                "{method}: a Python subclass of geosmc.Controller defines it itself"
+            ))),
+        }
+    }
+
+    /// A copy of the law, or `None` for a Python subclass.
+    pub fn law(&self) -> Option<AnyController<f64>> {
+        self.law
+            .as_ref()
+            .map(|m| *m.lock().unwrap_or_else(std::sync::PoisonError::into_inner))
+    }
+}
+
+/// The parameters of a law as a dict (the constructor's keyword arguments).
+fn params_dict<'py>(py: Python<'py>, law: &AnyController<f64>) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    let mut err = None;
+    law.visit_params(&mut |name, v| {
+        if err.is_none() {
+            if let Err(e) = value_to_py(py, v).and_then(|o| out.set_item(name, o)) {
+                err = Some(e);
+            }
+        }
+    });
+    err.map_or(Ok(out), Err)
+}
+
+/// The internal state of a law as a dict.
+fn state_dict<'py>(py: Python<'py>, law: &AnyController<f64>) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    let mut err = None;
+    law.visit_state(&mut |name, v| {
+        if err.is_none() {
+            if let Err(e) = value_to_py(py, v).and_then(|o| out.set_item(name, o)) {
+                err = Some(e);
+            }
+        }
+    });
+    err.map_or(Ok(out), Err)
+}
+
+/// Restores a state dict into a law (every key must be a state variable of the law).
+fn restore_state(law: &mut AnyController<f64>, state: &Bound<'_, PyDict>) -> PyResult<()> {
+    let mut known: Vec<(&'static str, Value<f64>)> = Vec::new();
+    law.visit_state(&mut |name, v| known.push((name, v)));
+    for (key, value) in state.iter() {
+        let key: String = key.extract()?;
+        let Some(&(name, like)) = known.iter().find(|(n, _)| *n == key) else {
+            return Err(bad(
+                "state",
+                format!("{key:?} is not a state variable of {}", law.name()),
+            ));
+        };
+        law.set_state(name, value_from_py(&value, name, like)?)
+            .map_err(value_error)?;
+    }
+    Ok(())
+}
+
+#[pymethods]
+impl PyController {
+    /// A Python subclass calls this (implicitly); it carries no compiled law.
+    #[new]
+    #[pyo3(signature = (*_args, **_kwargs))]
+    fn new(_args: &Bound<'_, PyTuple>, _kwargs: Option<&Bound<'_, PyDict>>) -> Self {
+        Self { law: None }
+    }
+
+    /// The body torque τ (3,) for the measurement (q, omega) and the reference (q_d,
+    /// omega_d, omega_d_dot = 0). Updates the internal state (a sign h). Quaternions off
+    /// unit norm are normalized.
+    #[pyo3(signature = (q, omega, q_d, omega_d, omega_d_dot=None))]
+    fn torque<'py>(
+        &self,
+        q: &Bound<'py, PyAny>,
+        omega: &Bound<'py, PyAny>,
+        q_d: &Bound<'py, PyAny>,
+        omega_d: &Bound<'py, PyAny>,
+        omega_d_dot: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Arr1<'py>> {
+        let (qv, w) = (quat(q, "q")?, vec3(omega, "omega")?);
+        let d = desired(q_d, omega_d, omega_d_dot)?;
+        let tau = self.lock("torque")?.command(&qv, &w, &d).tau;
+        out_vec(q.py(), &tau)
+    }
+
+    /// What the law reports at (q, omega) with its current state, without changing it: a
+    /// dict with "s" (the sliding variable, 4,) and "h" (the sign) where the law has them.
+    #[pyo3(signature = (q, omega, q_d, omega_d))]
+    fn diagnostics<'py>(
+        &self,
+        q: &Bound<'py, PyAny>,
+        omega: &Bound<'py, PyAny>,
+        q_d: &Bound<'py, PyAny>,
+        omega_d: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let py = q.py();
+        if self.law.is_none() {
+            return Ok(PyDict::new(py));
+        }
+        let (qv, w) = (quat(q, "q")?, vec3(omega, "omega")?);
+        let d = desired(q_d, omega_d, None)?;
+        let diag = self.lock("diagnostics")?.diagnostics(&qv, &w, &d);
+        diagnostics_dict(py, &diag)
+    }
+
+    /// Returns the law to its initial internal state (h = +1).
+    fn reset(&self) -> PyResult<()> {
+        if self.law.is_some() {
+            self.lock("reset")?.reset();
+        }
+        Ok(())
+    }
+
+    /// The internal state as a dict ({"h": 1.0} for a law with a sign, {} without).
+    #[getter]
+    fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        match self.law() {
+            Some(law) => state_dict(py, &law),
+            None => Ok(PyDict::new(py)),
+        }
+    }
+
+    /// The controller's inertia model M̂ (3×3).
+    #[getter]
+    fn inertia<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let law = self.lock("inertia")?;
+        let m = *law.inertia().matrix();
+        drop(law);
+        out_mat(py, &m)
+    }
+
+    /// The gains: the constructor's keyword arguments, as a dict.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        match self.law() {
+            Some(law) => params_dict(py, &law),
+            None => Ok(PyDict::new(py)),
+        }
+    }
+
+    /// The same controller (same class, gains and state) with the inertia model M̂ =
+    /// `inertia`; m0 is clamped into [λmin(M̂), λmax(M̂)] (it never acts on the torque).
+    fn with_inertia<'py>(
+        slf: &Bound<'py, Self>,
+        inertia: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let m_hat = self::inertia(inertia, "inertia")?;
+        let law = slf.get().lock("with_inertia")?.with_inertia(m_hat);
+        let cls = slf.get_type();
+        let args = (out_mat(py, m_hat.matrix())?,);
+        let obj = cls.call_method(
+            "__new__",
+            (cls.clone(), args.0),
+            Some(&params_dict(py, &law)?),
+        )?;
+        let new = obj.cast::<PyController>()?;
+        restore_state(
+            &mut *new.get().lock("with_inertia")?,
+            &state_dict(py, &law)?,
+        )?;
+        if let Ok(dict) = slf.getattr("__dict__") {
+            obj.getattr("__dict__")?.call_method1("update", (dict,))?;
+        }
+        Ok(obj)
+    }
+
+    fn __repr__(slf: &Bound<'_, Self>) -> PyResult<String> {
+        let py = slf.py();
+        let cls: String = slf.get_type().qualname()?.extract()?;
+        let Some(law) = slf.get().law() else {
+            return Ok(format!("<{cls} (a Python controller)>"));
+        };
+        let mut parts = vec![format!(
+            "inertia={}",
+            out_mat(py, law.inertia().matrix())?
+                .call_method0("tolist")?
+                .repr()?
+                .extract::<String>()?
+        )];
+        let mut err = None;
+        law.visit_params(&mut |name, v| match repr_value(py, v) {
+            Ok(text) => parts.push(format!("{name}={text}")),
+            Err(e) => err = Some(e),
+        });
+        if let Some(e) = err {
+            return Err(e);
+        }
+        Ok(format!("{cls}({})", parts.join(", ")))
+    }
+
+    /// Equal: the same class, model, gains and internal state.
+    fn __richcmp__(
+        slf: &Bound<'_, Self>,
+        other: &Bound<'_, PyAny>,
+        op: CompareOp,
+    ) -> PyResult<Py<PyAny>> {
+        let py = slf.py();
+        let Ok(other_c) = other.cast::<PyController>() else {
+            return Ok(py.NotImplemented());
+        };
+        let (Some(a), Some(b)) = (slf.get().law(), other_c.get().law()) else {
+            return Ok(py.NotImplemented());
+        };
+        let same = slf.get_type().is(other.get_type()) && a == b;
+        match op {
+            CompareOp::Eq => Ok(same.into_pyobject(py)?.to_owned().into_any().unbind()),
+            CompareOp::Ne => Ok((!same).into_pyobject(py)?.to_owned().into_any().unbind()),
+            _ => Ok(py.NotImplemented()),
+        }
+    }
+
+    /// Pickling: the constructor's arguments ((M̂,), params).
+    fn __getnewargs_ex__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
+        let py = slf.py();
+        match slf.get().law() {
+            Some(law) => Ok((
+                PyTuple::new(py, [out_mat(py, law.inertia().matrix())?])?,
+                params_dict(py, &law)?,
+            )),
+            None => Ok((PyTuple::empty(py), PyDict::new(py))),
+        }
+    }
+
+    /// Pickling: the internal state and the instance's own attributes.
+    fn __getstate__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+        let py = slf.py();
+        let out = PyDict::new(py);
+        if let Some(law) = slf.get().law() {
+            out.set_item("state", state_dict(py, &law)?)?;
+        }
+        if let Ok(dict) = slf.getattr("__dict__") {
+            out.set_item("__dict__", dict.call_method0("copy")?)?;
+        }
+        Ok(out)
+    }
+
+    /// Unpickling: restores what `__getstate__` saved.
+    fn __setstate__(slf: &Bound<'_, Self>, state: &Bound<'_, PyDict>) -> PyResult<()> {
+        if let Some(s) = state.get_item("state")? {
+            let s = s.cast_into::<PyDict>()?;
+            restore_state(&mut *slf.get().lock("__setstate__")?, &s)?;
+        }
+        if let Some(d) = state.get_item("__dict__")? {
+            slf.getattr("__dict__")?.call_method1("update", (d,))?;
+        }
+        Ok(())
+    }
+}
+
+/// A Python controller (a subclass of `geosmc.Controller` or any object with a `torque`
+/// method) seen by the core's closed loop: each call converts the arrays, calls back into
+/// Python with the GIL held, and converts the torque back. A Python exception is kept and
+/// the torque made NaN, which stops the loop at that step; the caller then raises it.
+pub struct Callback<'py> {
+    obj: Bound<'py, PyAny>,
+    torque: Bound<'py, PyAny>,
+    diagnostics: Option<Bound<'py, PyAny>>,
+    reset: Option<Bound<'py, PyAny>>,
+    error: std::cell::RefCell<Option<PyErr>>,
+}
+
+impl<'py> Callback<'py> {
+    /// The callback of `obj`; a `TypeError` if it has no callable `torque`.
+    pub fn new(obj: &Bound<'py, PyAny>) -> PyResult<Self> {
+        let torque = obj
+            .getattr("torque")
+            .ok()
+            .filter(|t| t.is_callable())
+            .ok_or_else(|| {
+                PyTypeError::new_err(
+                "controller: must be a controller name, a geosmc.Controller, or an object with \
+                 a torque(q, omega, q_d, omega_d, omega_d_dot) method",
+            )
+            })?;
+        let method = |name: &str| obj.getattr(name).ok().filter(|m| m.is_callable());
+        Ok(Self {
+            obj: obj.clone(),
+            torque,
+            diagnostics: method("diagnostics"),
+            reset: method("reset"),
+            error: std::cell::RefCell::new(None),
+        })
+    }
+
+    /// The first Python exception raised by a callback, if any.
+    pub fn take_error(&self) -> Option<PyErr> {
+        self.error.borrow_mut().take()
+    }
+
+    fn keep(&self, e: PyErr) {
+        let mut slot = self.error.borrow_mut();
+        if slot.is_none() {
+            *slot = Some(e);
+        }
+    }
+
+    fn args(
+        &self,
+        q: &Vector4<f64>,
+        omega: &Vector3<f64>,
+        d: &Desired<f64>,
+    ) -> [Bound<'py, PyArray1<f64>>; 5] {
+        let py = self.obj.py();
+        [
+            PyArray1::from_slice(py, q.as_slice()),
+            PyArray1::from_slice(py, omega.as_slice()),
+            PyArray1::from_slice(py, d.q_d.as_slice()),
+            PyArray1::from_slice(py, d.omega_d.as_slice()),
+            PyArray1::from_slice(py, d.omega_d_dot.as_slice()),
+        ]
+    }
+
+    fn call_torque(
+        &self,
+        q: &Vector4<f64>,
+        omega: &Vector3<f64>,
+        d: &Desired<f64>,
+    ) -> PyResult<Vector3<f64>> {
+        let [a, b, c, e, f] = self.args(q, omega, d);
+        let tau = self.torque.call1((a, b, c, e, f))?;
+        vec3(&tau, "torque()")
+    }
+
+    fn call_diagnostics(
+        &self,
+        q: &Vector4<f64>,
+        omega: &Vector3<f64>,
+        d: &Desired<f64>,
+    ) -> PyResult<Diagnostics<f64>> {
+        let Some(f) = &self.diagnostics else {
+            return Ok(Diagnostics::default());
+        };
+        let [a, b, c, e, _] = self.args(q, omega, d);
+        let out = f.call1((a, b, c, e))?;
+        let out = out
+            .cast::<PyDict>()
+            .map_err(|_| bad("diagnostics()", "must return a dict"))?;
+        Ok(Diagnostics {
+            s: out
+                .get_item("s")?
+                .filter(|s| !s.is_none())
+                .map(|s| vec4(&s, "diagnostics()['s']"))
+                .transpose()?,
+            h: out
+                .get_item("h")?
+                .filter(|h| !h.is_none())
+                .map(|h| h.extract::<f64>())
+                .transpose()?,
+        })
+    }
+}
+
+impl Controller<f64> for Callback<'_> {
+    fn command(
+        &mut self,
+        q: &Vector4<f64>,
+        omega: &Vector3<f64>,
+        d: &Desired<f64>,
+    ) -> Command<f64> {
+        let nan = Vector3::repeat(f64::NAN);
+        if self.error.borrow().is_some() {
+            return Command {
+                tau: nan,
+                diagnostics: None,
+                error: None,
+            };
+        }
+        let tau = self.call_torque(q, omega, d).unwrap_or_else(|e| {
+            self.keep(e);
+            nan
+        });
+        Command {
+            tau,
+            diagnostics: None,
+            error: None,
+        }
+    }
+
+    fn diagnostics(
+        &self,
+        q: &Vector4<f64>,
+        omega: &Vector3<f64>,
+        d: &Desired<f64>,
+    ) -> Diagnostics<f64> {
+        self.call_diagnostics(q, omega, d).unwrap_or_else(|e| {
+            self.keep(e);
+            Diagnostics::default()
+        })
+    }
+
+    fn reset(&mut self) {
+        if let Some(f) = &self.reset {
+            if let Err(e) = f.call0() {
+                self.keep(e);
+            }
+        }
+    }
+}
+
+/// The model of a law: the validated `M̂` and `m0` (default: Table 1's 6, clamped into
+/// `[λmin(M̂), λmax(M̂)]`; an explicit value outside the range is refused).
+fn model(inertia: &Bound<'_, PyAny>, m0: Option<f64>) -> PyResult<Lagrangian<f64>> {
+    let m_hat: Inertia<f64> = self::inertia(inertia, "inertia")?;
+    match m0 {
+        None => Ok(Lagrangian::clamped(m_hat, 6.0)),
+        Some(m0) => Lagrangian::new(m_hat, m0).map_err(value_error),
+    }
+}
+
+/// A law's Python class: a subclass of `geosmc.Controller` whose constructor converts the
+/// arguments and builds the core law; `name` and `label` come from the law.
+macro_rules! law_class {
+    (
+        $(#[$doc:meta])*
+        $class:ident = $py_name:literal for $law:ident,
+        #[pyo3(signature = $sig:tt)]
+        fn new($($arg:ident: $ty:ty),* $(,)?) $body:block
+    ) => {
+        $(#[$doc])*
+        #[pyclass(name = $py_name, module = "geosmc._core", extends = PyController, frozen, subclass)]
+        pub struct $class;
+
+        #[pymethods]
+        impl $class {
+            #[new]
+            #[pyo3(signature = $sig)]
+            fn new($($arg: $ty),*) -> PyResult<PyClassInitializer<Self>> {
+                let law: $law<f64> = $body;
+                Ok(PyController::of(law).add_subclass(Self))
+            }
+
+            /// The law's name in the registry.
+            #[classattr]
+            fn name() -> &'static str {
+                <$law<f64> as ControlLaw<f64>>::NAME
+            }
+
+            /// The law's label for plots and tables.
+            #[classattr]
+            fn label() -> &'static str {
+                <$law<f64> as ControlLaw<f64>>::LABEL
+            }
+        }
+    };
+}
+
+law_class! {
+    /// The geometric sliding-mode controller (GSMC), eq:s1 and eq:CtrlS1, with eq:Tff for the
+    /// applied torque.
+    ///
+    /// `inertia` is the controller's model M̂ (3×3 SPD). `m0` lies in [λmin(M̂), λmax(M̂)]
+    /// (lem2; default Table 1's 6, clamped into the range). `lam` (λ > 0, default 0.1) and
+    /// `k_r` (K_r: a positive scalar k for k·I4, or a 4×4 SPD matrix; default 3·I4) are
+    /// Table 1's. `sign_mode` is "none" (the paper's law, target +1̄), "memoryless" (Remark 1
+    /// corrected: h = sign(q0,e)) or "hysteresis" (h flips only when h·q0,e < −hysteresis).
+    PyGsmc = "GSMC" for Gsmc,
+    #[pyo3(signature = (inertia, *, m0=None, lam=0.1, k_r=None, sign_mode="none", hysteresis=0.1))]
+    fn new(
+        inertia: &Bound<'_, PyAny>,
+        m0: Option<f64>,
+        lam: f64,
+        k_r: Option<&Bound<'_, PyAny>>,
+        sign_mode: &str,
+        hysteresis: f64,
+    ) {
+        let model = model(inertia, m0)?;
+        let k_r: Matrix4<f64> = gain(k_r, "k_r", 3.0)?;
+        let mode = SignMode::from_name(sign_mode)
+            .map_err(|e| bad("sign_mode", format!("{}, got {sign_mode:?}", e.rule)))?;
+        Gsmc::new(model, lam, k_r)
+            .and_then(|g| g.with_sign_mode(mode, hysteresis))
+            .map_err(value_error)?
+    }
+}
+
+law_class! {
+    /// The Euclidean sliding-mode baseline, a RECONSTRUCTION of "controller (37)" of
+    /// Espindola & Tang's four-DOF paper (not available): s0 = q̇ − q̇_d + Λ(q − q_d) (eq:s0),
+    /// τ̄ = D q̈_r + C q̇_r − K_s s0, τ = 2 Jᵀ(q) τ̄.
+    ///
+    /// `inertia` is the controller's model M̂; `m0` as for GSMC. `lam` is Λ and `k_s` is K_s,
+    /// each a positive scalar k for k·I4 or a 4×4 SPD matrix (defaults Table 1's 0.1·I4 and
+    /// 3·I4).
+    PyEuclideanSmc = "EuclideanSMC" for EuclideanSmc,
+    #[pyo3(signature = (inertia, *, m0=None, lam=None, k_s=None))]
+    fn new(
+        inertia: &Bound<'_, PyAny>,
+        m0: Option<f64>,
+        lam: Option<&Bound<'_, PyAny>>,
+        k_s: Option<&Bound<'_, PyAny>>,
+    ) {
+        let model = model(inertia, m0)?;
+        let lam: Matrix4<f64> = gain(lam, "lam", 0.1)?;
+        let k_s: Matrix4<f64> = gain(k_s, "k_s", 3.0)?;
+        EuclideanSmc::new(model, lam, k_s).map_err(value_error)?
+    }
+}
+
+/// Registers the base class and every law's class.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyController>()?;
+    m.add_class::<PyGsmc>()?;
+    m.add_class::<PyEuclideanSmc>()?;
+    Ok(())
+}

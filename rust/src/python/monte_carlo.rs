@@ -1,0 +1,159 @@
+//! Binding of the Monte Carlo study (`geosmc.monte_carlo`): converts the arguments, runs a
+//! range of run indices on rayon with the GIL released, converts the outcomes to arrays.
+
+use numpy::ndarray::{Array1, Array2, Array3};
+use numpy::{PyArray1, PyArray2, PyArray3};
+use pyo3::exceptions::{PyRuntimeError, PyTypeError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use super::args::{options, profile};
+use super::controllers::PyController;
+use super::convert::{bad, inertia, quat, value_error, vec3};
+use crate::monte_carlo::{Draw, Metrics, Outcome, Spread, Study};
+use crate::parallel::run_batch;
+
+fn draw(obj: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Draw<f64>> {
+    match obj {
+        None => Ok(Draw::Uniform),
+        Some(o) => Ok(Draw::Fixed(quat(o, name)?)),
+    }
+}
+
+/// The metric columns, written once: (name, value of a run's metrics). NaN for a run whose
+/// state became non-finite, and for `t_last_s_above_0.01` of a law without a sliding
+/// variable.
+type Metric = (&'static str, fn(&Metrics<f64>) -> f64);
+
+const METRICS: &[Metric] = &[
+    ("q_err_final", |x| x.q_err_final),
+    ("attitude_err_final", |x| x.attitude_err_final),
+    ("t_last_q_err_above_0.05", |x| x.t_last_q_err_above_005),
+    ("t_last_q_err_above_0.01", |x| x.t_last_q_err_above_001),
+    ("t_last_s_above_0.01", |x| {
+        x.t_last_s_above_001.unwrap_or(f64::NAN)
+    }),
+    ("peak_tau", |x| x.peak_tau),
+    ("energy_final", |x| x.energy_final),
+    ("travel", |x| x.travel),
+    ("switches", |x| x.switches as f64),
+    ("tau_variation", |x| x.tau_variation),
+];
+
+fn outcomes_dict<'py>(py: Python<'py>, outcomes: &[Outcome<f64>]) -> PyResult<Bound<'py, PyDict>> {
+    let k = outcomes.len();
+    let out = PyDict::new(py);
+    for (name, f) in METRICS {
+        let col = Array1::from_iter(
+            outcomes
+                .iter()
+                .map(|o| o.metrics.as_ref().map_or(f64::NAN, f)),
+        );
+        out.set_item(*name, PyArray1::from_owned_array(py, col))?;
+    }
+    let failed_step = Array1::from_iter(outcomes.iter().map(|o| match o.metrics {
+        Err(e) => e.step as i64,
+        Ok(_) => -1,
+    }));
+    out.set_item("failed_step", PyArray1::from_owned_array(py, failed_step))?;
+    out.set_item(
+        "index",
+        PyArray1::from_owned_array(py, Array1::from_iter(outcomes.iter().map(|o| o.index))),
+    )?;
+    let q0s = Array2::from_shape_fn((k, 4), |(i, j)| outcomes[i].spec.q0[j]);
+    out.set_item("q0", PyArray2::from_owned_array(py, q0s))?;
+    let w0s = Array2::from_shape_fn((k, 3), |(i, j)| outcomes[i].spec.omega0[j]);
+    out.set_item("omega0", PyArray2::from_owned_array(py, w0s))?;
+    let qd0s = Array2::from_shape_fn((k, 4), |(i, j)| outcomes[i].spec.q_d0[j]);
+    out.set_item("q_d0", PyArray2::from_owned_array(py, qd0s))?;
+    let models = Array3::from_shape_fn((k, 3, 3), |(i, r, c)| {
+        outcomes[i].spec.inertia_model.matrix()[(r, c)]
+    });
+    out.set_item("inertia_model", PyArray3::from_owned_array(py, models))?;
+    Ok(out)
+}
+
+/// Runs `start..stop` of a Monte Carlo study of the closed loop of `controller` (a compiled
+/// `geosmc.Controller`; its model is the nominal M̂); see `geosmc.monte_carlo`. `q0=None` /
+/// `q_d0=None` draw them uniformly on S³. Returns a dict of arrays, one row per run.
+/// Releases the GIL while it runs.
+#[pyfunction]
+#[pyo3(signature = (
+    controller, *, start, stop, threads=None, inertia, inertia_spread=0.0, q0=None,
+    omega0=None, omega0_max=0.0, q_d0=None, omega_d, omega_d_amplitude=None,
+    omega_d_frequency=0.0, noise=None, seed=0, tau_max=None, disturbance=None, t_final=100.0,
+    dt=1e-3
+))]
+#[allow(clippy::too_many_arguments)]
+fn monte_carlo<'py>(
+    py: Python<'py>,
+    controller: &Bound<'py, PyAny>,
+    start: u64,
+    stop: u64,
+    threads: Option<usize>,
+    inertia: &Bound<'py, PyAny>,
+    inertia_spread: f64,
+    q0: Option<&Bound<'py, PyAny>>,
+    omega0: Option<&Bound<'py, PyAny>>,
+    omega0_max: f64,
+    q_d0: Option<&Bound<'py, PyAny>>,
+    omega_d: &Bound<'py, PyAny>,
+    omega_d_amplitude: Option<&Bound<'py, PyAny>>,
+    omega_d_frequency: f64,
+    noise: Option<(f64, f64)>,
+    seed: u64,
+    tau_max: Option<f64>,
+    disturbance: Option<&Bound<'py, PyAny>>,
+    t_final: f64,
+    dt: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    if stop < start {
+        return Err(bad(
+            "stop",
+            format!("must be >= start = {start}, got {stop}"),
+        ));
+    }
+    if threads == Some(0) {
+        return Err(bad("threads", "must be >= 1 (or None for all cores)"));
+    }
+    let law = controller
+        .cast::<PyController>()
+        .ok()
+        .and_then(|c| c.get().law())
+        .ok_or_else(|| {
+            PyTypeError::new_err(
+                "controller: monte_carlo runs compiled controllers only (a name or a \
+                 geosmc.Controller of the registry); run a Python controller with simulate()",
+            )
+        })?;
+    let spread = Spread::new(draw(q0, "q0")?, draw(q_d0, "q_d0")?)
+        .and_then(|s| s.with_inertia_spread(inertia_spread))
+        .map_err(value_error)?;
+    let offset = omega0
+        .map(|w| vec3(w, "omega0"))
+        .transpose()?
+        .unwrap_or_default();
+    let spread = spread
+        .with_omega0(offset, omega0_max)
+        .map_err(value_error)?;
+    let study = Study::new(
+        self::inertia(inertia, "inertia")?,
+        law,
+        spread,
+        profile(omega_d, omega_d_amplitude, omega_d_frequency)?,
+        options(t_final, dt, 1, noise, seed, tau_max, disturbance)?,
+        seed,
+    );
+    let outcomes = py
+        .detach(|| run_batch(&study, start, stop, threads))
+        .map_err(|e| PyRuntimeError::new_err(format!("could not start the thread pool: {e}")))?;
+    outcomes_dict(py, &outcomes)
+}
+
+/// Registers `monte_carlo` and the metric names.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(monte_carlo, m)?)?;
+    let names: Vec<&str> = METRICS.iter().map(|(n, _)| *n).collect();
+    m.add("MONTE_CARLO_METRICS", names)?;
+    Ok(())
+}

@@ -1,0 +1,109 @@
+//! The record of `geosmc.simulate`: one column per quantity of a [`Sample`], written once in
+//! the `columns!` table below (name, width, value). A column is a 1-D array (width 0) or an
+//! `(n, width)` array; an optional column (the sliding variable, the sign) is `None` when the
+//! controller never reported it, and NaN in the rows where it was absent.
+
+use numpy::ndarray::{Array1, Array2};
+use numpy::{PyArray1, PyArray2};
+use pyo3::exceptions::PyRuntimeError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::closed_loop::{Recorder, Sample};
+
+/// One column: its values row by row (NaN where absent) and whether any row had a value.
+struct Column {
+    width: usize,
+    values: Vec<f64>,
+    present: bool,
+}
+
+impl Column {
+    fn new(width: usize, rows: usize) -> Self {
+        Self {
+            width,
+            values: Vec::with_capacity(rows * width.max(1)),
+            present: false,
+        }
+    }
+
+    fn push(&mut self, value: Option<&[f64]>) {
+        match value {
+            Some(v) => {
+                self.values.extend_from_slice(v);
+                self.present = true;
+            }
+            None => self
+                .values
+                .extend(core::iter::repeat_n(f64::NAN, self.width.max(1))),
+        }
+    }
+
+    fn into_py(self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        if !self.present && !self.values.is_empty() {
+            return Ok(py.None());
+        }
+        if self.width == 0 {
+            return Ok(
+                PyArray1::from_owned_array(py, Array1::from_vec(self.values))
+                    .into_any()
+                    .unbind(),
+            );
+        }
+        let rows = self.values.len() / self.width;
+        let arr = Array2::from_shape_vec((rows, self.width), self.values)
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        Ok(PyArray2::from_owned_array(py, arr).into_any().unbind())
+    }
+}
+
+macro_rules! columns {
+    ($( $name:ident [$width:literal] = |$x:ident| $value:expr ),+ $(,)?) => {
+        /// The column buffers, sized before the run so that recording never reallocates.
+        pub struct Columns {
+            $( $name: Column, )+
+        }
+
+        /// The names of the record's columns, in order.
+        pub const NAMES: &[&str] = &[$( stringify!($name) ),+];
+
+        impl Columns {
+            /// Buffers for `rows` samples.
+            pub fn with_capacity(rows: usize) -> Self {
+                Self { $( $name: Column::new($width, rows), )+ }
+            }
+
+            /// The columns as a dict of numpy arrays (or `None`).
+            pub fn into_dict(self, py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+                let out = PyDict::new(py);
+                $( out.set_item(stringify!($name), self.$name.into_py(py)?)?; )+
+                Ok(out)
+            }
+        }
+
+        impl Recorder<f64> for Columns {
+            fn record(&mut self, sample: &Sample<f64>) {
+                $(
+                    let $x = sample;
+                    let value = $value;
+                    self.$name.push(value.as_ref().map(|v| &v[..]));
+                )+
+            }
+        }
+    };
+}
+
+columns! {
+    t[0] = |x| Some([x.t]),
+    q[4] = |x| Some(<[f64; 4]>::from(x.q)),
+    omega[3] = |x| Some(<[f64; 3]>::from(x.omega)),
+    q_d[4] = |x| Some(<[f64; 4]>::from(x.q_d)),
+    omega_d[3] = |x| Some(<[f64; 3]>::from(x.omega_d)),
+    tau[3] = |x| Some(<[f64; 3]>::from(x.tau)),
+    s[4] = |x| x.diagnostics.s.map(<[f64; 4]>::from),
+    s_measured[4] = |x| x.diagnostics_measured.s.map(<[f64; 4]>::from),
+    h[0] = |x| x.diagnostics.h.map(|h| [h]),
+    q_err[0] = |x| Some([x.q_err]),
+    q_err_measured[0] = |x| Some([x.q_err_measured]),
+    energy[0] = |x| Some([x.energy]),
+}
