@@ -15,7 +15,11 @@ What is timed (medians over repeats, ``time.perf_counter``):
     (c'') the same over the whole 100 s (its steps grow as the transient decays, so ×10
     overstates it);
 (d) one ``GSMC.torque`` call from Python (and the numpy law for one call);
-(e) ``geosmc.monte_carlo(runs, progress=False, threads=2)`` against ``threads=1``.
+(e) ``geosmc.monte_carlo(runs, progress=False, threads=2)`` against ``threads=1``;
+(f) ``geosmc.simulate`` of a controller written in Python (called back every sample), 10 s
+    ×10: (f) a trivial one (τ = −2ω: the harness's own cost per step) and (f') the GSMC
+    compiled but called through Python (a subclass whose ``torque`` calls the compiled one:
+    the cost of a Python law that does the same arithmetic as the core).
 
 Before timing, (a) and (b) are checked to agree (q_err and q at 10 s to 1e-8), so the
 comparison is of one computation.
@@ -323,6 +327,35 @@ def main(argv: list[str] | None = None) -> int:
     rows.append(("(d) GSMC.torque, one call", t_d, "1", "-"))
     rows.append(("(d') numpy gsmc_torque, one call", t_dn, f"{t_dn / t_d:.0f}", "-"))
 
+    # (f)
+    class Damper:
+        def torque(self, q, omega, q_d, omega_d, omega_d_dot):
+            return -2.0 * omega
+
+    class ThroughPython(geosmc.Controller):
+        def __init__(self):
+            self.law = geosmc.GSMC(geosmc.PAPER_INERTIA)
+
+        def torque(self, q, omega, q_d, omega_d, omega_d_dot):
+            return self.law.torque(q, omega, q_d, omega_d, omega_d_dot)
+
+        def reset(self):
+            self.law.reset()
+
+    for label, make in (
+        ("(f) Python controller τ = −2ω", Damper),
+        ("(f') GSMC through a Python subclass", ThroughPython),
+    ):
+        t_f10 = median_time(lambda m=make: geosmc.simulate(m(), t_final=10.0), args.slow_repeats)
+        rows.append(
+            (
+                f"{label}, 10 s ×10",
+                10 * t_f10,
+                f"{10 * t_f10 / t_a:.0f}",
+                f"{t_f10 / check_steps * 1e9:.0f}",
+            )
+        )
+
     # (e)
     mc: dict[int, float] = {}
     if not args.skip_mc:
@@ -355,7 +388,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     print("(b) and (c) are run for 10 s (10 000 steps) and multiplied by 10 to compare with 100 s")
     print("ns/step for (c): wall time / 10 000 (the 1 ms steps it replaces), not per RK45 step")
-    print("ratio: against geosmc ((a) for (b), (c); GSMC.torque for (d'); threads=2 for (e))")
+    print("ratio: against geosmc ((a) for (b), (c), (f); GSMC.torque for (d'); threads=2 for (e))")
     print("ns/step: wall time per 1 ms step; for (e) wall time / (runs × 100 000 steps)")
     print()
     width = max(len(r[0]) for r in rows)

@@ -23,12 +23,12 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::measurement::WallTime;
-use criterion::{criterion_group, criterion_main, BenchmarkGroup, Criterion, Throughput};
-use geosmc::closed_loop::{run, Options, Recorder, Sample};
-use geosmc::plant::{pack, EulerPlant};
+use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main};
+use geosmc::closed_loop::{Options, Recorder, Sample, run};
+use geosmc::plant::{EulerPlant, pack};
 use geosmc::s3::identity;
 use geosmc::{AnyController, Controller, Desired, Inertia, Profile, Reference, RigidBody, System};
-use nalgebra::{convert, Matrix3, RealField, SVector, Vector3, Vector4};
+use nalgebra::{Matrix3, RealField, SVector, Vector3, Vector4, convert};
 
 /// The sample time of Table 1 (s).
 const DT: f64 = 1e-3;

@@ -59,8 +59,8 @@ def almost_global(runs: int, seed: int = 0) -> dict:
             seconds = time.perf_counter() - t0
             q0e = initial_q0e(res)
             bad = ~res.converged
-            settle = res["t_q_err_above_0.01"][~bad]
-            energy = res["energy"][~bad]
+            settle = res["t_last_q_err_above_0.01"][~bad]
+            energy = res["energy_final"][~bad]
             out[f"{controller}/{reference}"] = {
                 "runs": runs,
                 "seconds": seconds,

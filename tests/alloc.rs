@@ -13,11 +13,11 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::hint::black_box;
 
-use geosmc::closed_loop::{run, Options, Recorder, Sample};
+use geosmc::closed_loop::{Options, Recorder, Sample, run};
 use geosmc::monte_carlo::{Draw, Spread, Study};
 use geosmc::s3::identity;
 use geosmc::*;
-use nalgebra::{convert, RealField, Vector3, Vector4};
+use nalgebra::{RealField, Vector3, Vector4, convert};
 
 thread_local! {
     /// Whether allocations on this thread are being counted.

@@ -3,9 +3,9 @@
 
 mod common;
 
-use geosmc::closed_loop::{run, Options, Recorder, Sample};
+use geosmc::closed_loop::{Options, Recorder, Sample, run};
 use geosmc::plant::{euler_dynamics, kinematics, pack};
-use geosmc::rk4::{rk4_step, System};
+use geosmc::rk4::{System, rk4_step};
 use geosmc::s3::{exp, identity, qmul};
 use geosmc::*;
 use nalgebra::{Matrix4, SVector, Vector3, Vector4};

@@ -28,6 +28,9 @@ if _HERE not in sys.path:
 
 from strategies import PAPER_M  # noqa: E402
 
+import geosmc  # noqa: E402
+from geosmc.metrics import PAPER_CONTROLLERS  # noqa: E402
+
 # Under CI (CI=true) the examples are derandomized, so a run is reproducible; locally each
 # run explores new examples (that is how the edge cases near −1̄ and 1e-300 were found).
 settings.register_profile(
@@ -52,3 +55,10 @@ def paper_m() -> np.ndarray:
 def paper_m0() -> float:
     """m0 = 6 of Table 1, inside [λmin(M), λmax(M)] of eq:M."""
     return 6.0
+
+
+@pytest.fixture(scope="session")
+def paper_runs() -> dict[tuple[str, str], geosmc.SimulationResult]:
+    """Every scenario of Table 1 for the paper's two controllers, 100 s at dt = 1 ms (~0.3 s
+    in all), shared by the modules that check them."""
+    return {(c, sc): geosmc.simulate(c, sc) for c in PAPER_CONTROLLERS for sc in geosmc.SCENARIOS}

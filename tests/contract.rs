@@ -6,8 +6,8 @@
 
 mod common;
 
-use common::{unit_quat, vec3, EPS};
-use geosmc::closed_loop::{run, Options, Recorder, Sample};
+use common::{EPS, unit_quat, vec3};
+use geosmc::closed_loop::{Options, Recorder, Sample, run};
 use geosmc::s3::identity;
 use geosmc::*;
 use nalgebra::{Vector3, Vector4};

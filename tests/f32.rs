@@ -10,10 +10,10 @@
 
 mod common;
 
-use geosmc::closed_loop::{run, Options, Recorder, Sample};
+use geosmc::closed_loop::{Options, Recorder, Sample, run};
 use geosmc::s3::identity;
 use geosmc::*;
-use nalgebra::{convert, RealField, Vector3, Vector4};
+use nalgebra::{RealField, Vector3, Vector4, convert};
 
 fn c<T: RealField + Copy>(x: f64) -> T {
     convert::<f64, T>(x)

@@ -5,7 +5,7 @@
 
 mod common;
 
-use geosmc::closed_loop::{run, Options, Recorder, Sample};
+use geosmc::closed_loop::{Options, Recorder, Sample, run};
 use geosmc::*;
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 use proptest::prelude::*;

@@ -13,7 +13,7 @@ mod common;
 
 use std::fmt::Debug;
 
-use common::{max_abs, quat_and_tangent, unit_quat, EPS};
+use common::{EPS, max_abs, quat_and_tangent, unit_quat};
 use geosmc::s3::{conj, identity, qmul};
 use geosmc::{Ts3, Ts3Element};
 use nalgebra::Vector4;

@@ -10,11 +10,11 @@
 
 mod common;
 
-use common::{any_body, any_inertia_and_m0, max_abs, quat_and_tangent, unit_quat, vec3, vec4, EPS};
+use common::{EPS, any_body, any_inertia_and_m0, max_abs, quat_and_tangent, unit_quat, vec3, vec4};
+use geosmc::Lagrangian;
 use geosmc::lagrange::{body_rate, tau_bar, tau_from_bar};
 use geosmc::plant::{euler_dynamics, kinematics};
 use geosmc::s3::jmap;
-use geosmc::Lagrangian;
 use nalgebra::{Matrix4, SymmetricEigen, Vector4};
 use proptest::prelude::*;
 

@@ -7,9 +7,9 @@
 
 mod common;
 
-use common::{paper_inertia, paper_m, EPS};
-use geosmc::lagrange::{body_rate, Lagrangian};
-use geosmc::plant::{kinematics, pack, EulerPlant, LagrangePlant};
+use common::{EPS, paper_inertia, paper_m};
+use geosmc::lagrange::{Lagrangian, body_rate};
+use geosmc::plant::{EulerPlant, LagrangePlant, kinematics, pack};
 use geosmc::s3::rotation;
 use geosmc::{Inertia, RigidBody, Rk4};
 use nalgebra::{Matrix3, SVector, Vector3, Vector4};

@@ -11,7 +11,7 @@
 
 mod common;
 
-use common::{max_abs, project_tangent, unit_quat, vec3, vec4, EPS};
+use common::{EPS, max_abs, project_tangent, unit_quat, vec3, vec4};
 use geosmc::s3::{
     conj, exp, hat, identity, jmap, lmap, log, normalize, pure, qmat, qmul, rotation, vec_part,
     wmat,

@@ -17,6 +17,19 @@ from typing import Any
 
 import numpy as np
 import pytest
+from helpers import (
+    AXIS,
+    bad_gain4,
+    bad_hysteresis,
+    bad_inertia,
+    bad_m0,
+    bad_pos,
+    bad_sign_mode,
+    bad_vec,
+    expect_error,
+    q_e_of,
+    with_q0e,
+)
 from hypothesis import assume, given
 from strategies import (
     EPS,
@@ -30,15 +43,6 @@ from strategies import (
     unit_quaternions,
     unit_vectors3,
     vectors3,
-)
-from test_validation import (
-    _array_dtype_bads,
-    _nonfinite,
-    bad_inertia,
-    bad_m0,
-    bad_pos,
-    bad_vec,
-    expect_error,
 )
 
 import geosmc
@@ -85,15 +89,15 @@ def baseline_reference(
     omega_d_dot: np.ndarray,
     m_hat: np.ndarray,
     m0: float,
-    lambda_: np.ndarray,
+    lam: np.ndarray,
     k_s: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
     """The baseline of NOTES ("Baseline controller"): returns (τ, s0)."""
     qdot = 0.5 * lie.J(q) @ omega
     qdot_d = 0.5 * lie.J(q_d) @ omega_d
     qddot_d = 0.5 * lie.J(qdot_d) @ omega_d + 0.5 * lie.J(q_d) @ omega_d_dot
-    qdot_r = qdot_d - lambda_ @ (q - q_d)
-    qddot_r = qddot_d - lambda_ @ (qdot - qdot_d)
+    qdot_r = qdot_d - lam @ (q - q_d)
+    qddot_r = qddot_d - lam @ (qdot - qdot_d)
     s0 = qdot - qdot_r
     d = dy.inertia_matrix(q, m_hat, m0)
     c = dy.coriolis_matrix(q, qdot, m_hat, m0, h=m_hat @ omega)  # eq:Cqqp, h = M̂ ω
@@ -113,18 +117,12 @@ def torque_scale(m_hat, gain, lam, omega, omega_d, omega_d_dot) -> float:
     )
 
 
-def q_e_of(q: np.ndarray, q_d: np.ndarray) -> np.ndarray:
-    """eq:qErr, q_e = q_d⁻¹ ⊗ q."""
-    return lie.qmul(lie.qinv(q_d), q)
-
-
-def with_q0e(q_d: np.ndarray, q0e: float, axis: np.ndarray) -> np.ndarray:
-    """A q whose error against q_d has scalar part q0e (to round-off)."""
-    return lie.qmul(q_d, np.concatenate([[q0e], np.sqrt(1.0 - q0e**2) * axis]))
+def _s(c, q, omega, q_d, omega_d):
+    """The controller's sliding variable at (q, ω) (its diagnostics' "s")."""
+    return c.diagnostics(q, omega, q_d, omega_d)["s"]
 
 
 Q_D = lie.qexp([0.3, -0.7, 0.2])
-AXIS = np.array([1.0, -2.0, 0.5]) / np.linalg.norm([1.0, -2.0, 0.5])
 OMEGA = np.array([0.2, -0.1, 0.3])
 OMEGA_D = np.array([0.0, 0.0, 0.1])
 
@@ -152,13 +150,13 @@ def test_gsmc_torque_is_eq_ctrls1(mode, q, omega, q_d, omega_d, omega_d_dot, mm,
     q0e = float(q_e_of(q, q_d)[0])
     assume(abs(q0e) > 1e-9)  # the sign choice at q0,e = 0 is a tie, tested separately
     h = -1.0 if (mode == "memoryless" and q0e < 0.0) else 1.0
-    assert c.h == h
+    assert c.state["h"] == h
     tau_ref, s_ref = gsmc_reference(q, omega, q_d, omega_d, omega_d_dot, m_hat, m0, lam, k_r, h)
     tol = 64 * EPS * torque_scale(m_hat, k_r, lam, omega, omega_d, omega_d_dot)
     assert_close(tau, tau_ref, tol, "eq:CtrlS1 + eq:Tff")
     # s: ‖q̇_e‖ ≤ ½‖ω_e‖ plus λ·2; a handful of flops each.
     s_tol = 16 * EPS * (1.0 + lam + np.linalg.norm(omega) + np.linalg.norm(omega_d))
-    assert_close(c.sliding_variable(q, omega, q_d, omega_d), s_ref, s_tol, "eq:s1")
+    assert_close(_s(c, q, omega, q_d, omega_d), s_ref, s_tol, "eq:s1")
 
 
 @given(
@@ -216,12 +214,12 @@ def test_gsmc_on_the_reference_s_is_zero_and_torque_is_the_feed_forward(
         c = GSMC(m_hat, m0=m0, sign_mode=mode)
         tau = c.torque(q_d, omega_d, q_d, omega_d, omega_d_dot)
         # q_e = Qᵀ(q_d) q_d = 1̄ up to ~4 EPS, so ω_e ~ 8 EPS ‖ω_d‖ and s ~ EPS (‖ω_d‖ + λ).
-        s = c.sliding_variable(q_d, omega_d, q_d, omega_d)
+        s = _s(c, q_d, omega_d, q_d, omega_d)
         assert_close(s, np.zeros(4), 16 * EPS * (1.0 + np.linalg.norm(omega_d)), "s = 0")
         expected = m_hat @ omega_d_dot - np.cross(m_hat @ omega_d, omega_d)
         tol = 64 * EPS * torque_scale(m_hat, 3.0 * np.eye(4), 0.1, omega_d, omega_d, omega_d_dot)
         assert_close(tau, expected, tol, f"{mode}: feed-forward at q = q_d")
-        assert c.h == 1.0
+        assert c.state["h"] == 1.0
 
 
 @given(
@@ -249,7 +247,7 @@ def test_memoryless_torque_is_the_same_for_q_and_minus_q(
     a = GSMC(m_hat, sign_mode="memoryless", **kw)
     b = GSMC(m_hat, sign_mode="memoryless", **kw)
     tau_q, tau_minus_q = a.torque(q, *args), b.torque(-q, *args)
-    assert a.h == -b.h
+    assert a.state["h"] == -b.state["h"]
     np.testing.assert_array_equal(tau_q, tau_minus_q)
     nearer = q if q0e > 0.0 else -q
     np.testing.assert_array_equal(tau_q, GSMC(m_hat, **kw).torque(nearer, *args))
@@ -268,9 +266,9 @@ def test_memoryless_tie_at_q0e_zero_selects_plus_one():
     """h = sign(q0,e) with +1 at q0,e = 0 (documented): q_e = [0, 1, 0, 0] exactly."""
     c = GSMC(PAPER_M, sign_mode="memoryless")
     c.torque([0.0, 1.0, 0.0, 0.0], OMEGA, IDENTITY_Q, OMEGA_D)
-    assert c.h == 1.0
+    assert c.state["h"] == 1.0
     c.torque([-1e-3, 1.0, 0.0, 0.0], OMEGA, IDENTITY_Q, OMEGA_D)
-    assert c.h == -1.0
+    assert c.state["h"] == -1.0
 
 
 def test_memoryless_with_h_minus_one_is_tangent_and_mirrors_the_law():
@@ -282,8 +280,8 @@ def test_memoryless_with_h_minus_one_is_tangent_and_mirrors_the_law():
     for q0e in (-0.9, -0.5, -0.05):
         q = with_q0e(Q_D, q0e, AXIS)
         c.torque(q, OMEGA, Q_D, OMEGA_D)
-        assert c.h == -1.0
-        s = c.sliding_variable(q, OMEGA, Q_D, OMEGA_D)
+        assert c.state["h"] == -1.0
+        s = _s(c, q, OMEGA, Q_D, OMEGA_D)
         e = dy.tracking_error(q, OMEGA, Q_D, OMEGA_D, PAPER_M)
         # q_eᵀ q̇_e = 0 and λ(q0 ‖q_e‖² − q0) = 0 up to a few EPS times the terms (≤ 1 + λ).
         assert abs(float(e.q_e @ s)) < 16 * EPS * (1.0 + lam)
@@ -316,7 +314,7 @@ def test_hysteresis_switches_only_beyond_delta():
     for q0e, h in walk:
         q = with_q0e(Q_D, q0e, AXIS)
         tau = c.torque(q, OMEGA, Q_D, OMEGA_D)
-        assert c.h == h, f"q0,e = {q0e}: h = {c.h}, expected {h}"
+        assert c.state["h"] == h, f"q0,e = {q0e}: h = {c.state['h']}, expected {h}"
         tau_ref, _ = gsmc_reference(
             q, OMEGA, Q_D, OMEGA_D, np.zeros(3), PAPER_M, 6.0, 0.1, 3.0 * np.eye(4), h
         )
@@ -324,15 +322,15 @@ def test_hysteresis_switches_only_beyond_delta():
             tau, tau_ref, 64 * EPS * torque_scale(PAPER_M, 3 * np.eye(4), 0.1, OMEGA, OMEGA_D, 0)
         )
     c.reset()
-    assert c.h == 1.0
+    assert c.state["h"] == 1.0
 
 
 def test_hysteresis_default_delta_is_0_1():
     c = GSMC(PAPER_M, sign_mode="hysteresis")
     c.torque(with_q0e(Q_D, -0.09, AXIS), OMEGA, Q_D, OMEGA_D)
-    assert c.h == 1.0
+    assert c.state["h"] == 1.0
     c.torque(with_q0e(Q_D, -0.11, AXIS), OMEGA, Q_D, OMEGA_D)
-    assert c.h == -1.0
+    assert c.state["h"] == -1.0
 
 
 def test_sign_modes_walk():
@@ -344,30 +342,30 @@ def test_sign_modes_walk():
         q = with_q0e(Q_D, q0e, AXIS)
         none.torque(q, OMEGA, Q_D, OMEGA_D)
         memo.torque(q, OMEGA, Q_D, OMEGA_D)
-        assert none.h == 1.0
-        assert memo.h == np.sign(q0e)
-    assert memo.h == -1.0
+        assert none.state["h"] == 1.0
+        assert memo.state["h"] == np.sign(q0e)
+    assert memo.state["h"] == -1.0
     memo.reset()
-    assert memo.h == 1.0
+    assert memo.state["h"] == 1.0
     hyst = GSMC(PAPER_M, sign_mode="hysteresis")
     q_far = with_q0e(Q_D, -0.9, AXIS)
-    s_plus = hyst.sliding_variable(q_far, OMEGA, Q_D, OMEGA_D)
-    assert hyst.h == 1.0  # sliding_variable does not switch
+    s_plus = _s(hyst, q_far, OMEGA, Q_D, OMEGA_D)
+    assert hyst.state["h"] == 1.0  # diagnostics does not switch
     hyst.torque(q_far, OMEGA, Q_D, OMEGA_D)
-    assert hyst.h == -1.0
-    s_minus = hyst.sliding_variable(q_far, OMEGA, Q_D, OMEGA_D)
+    assert hyst.state["h"] == -1.0
+    s_minus = _s(hyst, q_far, OMEGA, Q_D, OMEGA_D)
     # The two s are the law on +q_e and on −q_e: q̇_e flips, the λ-term is even in q_e.
     e = dy.tracking_error(q_far, OMEGA, Q_D, OMEGA_D, PAPER_M)
     assert_close(s_plus - s_minus, 2 * e.qdot_e, 16 * EPS, "s(+q_e) − s(−q_e) = 2 q̇_e")
     hyst.reset()
-    assert hyst.h == 1.0
+    assert hyst.state["h"] == 1.0
 
 
 def test_a_refused_call_does_not_switch_h():
     c = GSMC(PAPER_M, sign_mode="memoryless")
     q = with_q0e(Q_D, -0.9, AXIS)
     expect_error(lambda: c.torque(q, [np.nan, 0, 0], Q_D, OMEGA_D), "omega")
-    assert c.h == 1.0
+    assert c.state["h"] == 1.0
 
 
 def test_non_diagonal_k_r_and_round_off_asymmetry_are_accepted():
@@ -393,8 +391,10 @@ def test_inputs_are_normalized_and_array_likes_accepted():
     for cls in (GSMC, EuclideanSMC):
         c = cls(PAPER_M)
         a = c.torque(q, OMEGA, Q_D, OMEGA_D)
-        # Scaling by 2 is exact, so the normalized quaternions are bitwise the same.
-        np.testing.assert_array_equal(c.torque(2 * q, OMEGA, 2 * Q_D, OMEGA_D), a)
+        # 2q is normalized (a unit q is used as given): the same quaternions to an ulp or two,
+        # so the same torque to the round-off bound of the torque.
+        tol = 64 * EPS * torque_scale(PAPER_M, 3.0 * np.eye(4), 0.1, OMEGA, OMEGA_D, 0.0)
+        assert_close(c.torque(2 * q, OMEGA, 2 * Q_D, OMEGA_D), a, tol, "2q")
         np.testing.assert_array_equal(c.torque(list(q), list(OMEGA), tuple(Q_D), list(OMEGA_D)), a)
         np.testing.assert_array_equal(cls(PAPER_M.tolist()).inertia, PAPER_M)
         assert c.inertia.shape == (3, 3) and c.inertia.dtype == np.float64
@@ -423,27 +423,25 @@ def test_controller_model_is_m_hat():
     omega_d=vectors3(2.0),
     omega_d_dot=vectors3(2.0),
     mm=inertias(),
-    lambda_=spd_gains4(lo=0.01, scale=1.0),
+    lam=spd_gains4(lo=0.01, scale=1.0),
     k_s=spd_gains4(),
 )
 def test_baseline_torque_is_the_notes_reconstruction(
-    q, omega, q_d, omega_d, omega_d_dot, mm, lambda_, k_s
+    q, omega, q_d, omega_d, omega_d_dot, mm, lam, k_s
 ):
     m_hat, m0 = mm
-    c = EuclideanSMC(m_hat, m0=m0, lambda_=lambda_, k_s=k_s)
+    c = EuclideanSMC(m_hat, m0=m0, lam=lam, k_s=k_s)
     tau = c.torque(q, omega, q_d, omega_d, omega_d_dot)
     assert isinstance(tau, np.ndarray)
     assert tau.shape == (3,) and tau.dtype == np.float64
-    tau_ref, s_ref = baseline_reference(
-        q, omega, q_d, omega_d, omega_d_dot, m_hat, m0, lambda_, k_s
-    )
-    lam_norm = float(np.linalg.norm(lambda_, 2))
+    tau_ref, s_ref = baseline_reference(q, omega, q_d, omega_d, omega_d_dot, m_hat, m0, lam, k_s)
+    lam_norm = float(np.linalg.norm(lam, 2))
     tol = 64 * EPS * torque_scale(m_hat, k_s, lam_norm, omega, omega_d, omega_d_dot)
     assert_close(tau, tau_ref, tol, "baseline τ")
     s_tol = 16 * EPS * (1.0 + lam_norm) * (1.0 + np.linalg.norm(omega) + np.linalg.norm(omega_d))
-    assert_close(c.sliding_variable(q, omega, q_d, omega_d), s_ref, s_tol, "eq:s0")
+    assert_close(_s(c, q, omega, q_d, omega_d), s_ref, s_tol, "eq:s0")
     # eq:s0 as printed: s0 = q̇ − q̇_d + Λ(q − q_d).
-    s0 = 0.5 * lie.J(q) @ omega - 0.5 * lie.J(q_d) @ omega_d + lambda_ @ (q - q_d)
+    s0 = 0.5 * lie.J(q) @ omega - 0.5 * lie.J(q_d) @ omega_d + lam @ (q - q_d)
     assert_close(s_ref, s0, s_tol, "eq:s0 printed")
 
 
@@ -455,7 +453,7 @@ def test_baseline_on_the_reference_s0_is_zero_and_torque_is_the_feed_forward(
     exactly (NOTES) to Euler's torque for ω̇ = ω̇_d: M ω̇_d − (M ω_d) × ω_d."""
     m_hat, m0 = mm
     c = EuclideanSMC(m_hat, m0=m0)
-    s0 = c.sliding_variable(q_d, omega_d, q_d, omega_d)
+    s0 = _s(c, q_d, omega_d, q_d, omega_d)
     np.testing.assert_array_equal(s0, np.zeros(4))  # q̇ − q̇_d and q − q_d are exactly 0
     tau = c.torque(q_d, omega_d, q_d, omega_d, omega_d_dot)
     expected = m_hat @ omega_d_dot - np.cross(m_hat @ omega_d, omega_d)
@@ -479,69 +477,6 @@ def test_baseline_reset_is_a_no_op():
 # wrong Python type names the argument in __notes__), never a PanicException.
 
 
-def bad_gain4():
-    k = 3.0 * np.eye(4)
-    asym = k.copy()
-    asym[0, 1] += 1e-3
-    spd = np.array(
-        [[3.0, 0.5, 0.0, 0.2], [0.5, 2.5, 0.3, 0.0], [0.0, 0.3, 3.5, 0.4], [0.2, 0.0, 0.4, 2.8]]
-    )
-    return [
-        *_nonfinite(k),
-        ("shape(3,3)", np.eye(3), "value"),
-        ("shape(5,5)", np.eye(5), "value"),
-        ("shape(4,)", np.ones(4), "value"),
-        ("shape(16,)", k.ravel(), "value"),
-        ("shape(4,5)", np.ones((4, 5)), "value"),
-        ("shape(1,4,4)", k[None], "value"),
-        ("scalar", 3.0, "value"),
-        ("np-scalar", np.float64(3.0), "value"),
-        ("empty", [], "value"),
-        ("ragged", [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0], [0.0] * 4, [0.0] * 4], "value"),
-        *_array_dtype_bads((4, 4)),
-        ("non-symmetric", asym, "value"),
-        ("upper-triangular", np.triu(spd), "value"),
-        ("indefinite", np.diag([1.0, -1.0, 1.0, 1.0]), "value"),
-        ("negative-definite", -k, "value"),
-        ("singular", np.diag([1.0, 0.0, 1.0, 1.0]), "value"),
-        ("rank-one", np.outer([1.0, 2.0, 3.0, 4.0], [1.0, 2.0, 3.0, 4.0]), "value"),
-        ("zero", np.zeros((4, 4)), "value"),
-        (
-            "positive-but-not-symmetric",
-            3.0 * np.eye(4) + np.triu(spd, 1) - np.tril(spd, -1),
-            "value",
-        ),
-    ]
-
-
-def bad_sign_mode():
-    return [
-        (name, v, "value")
-        for name, v in [
-            ("empty", ""),
-            ("None-str", "None"),
-            ("upper", "NONE"),
-            ("capitalised", "Hysteresis"),
-            ("trailing-space", "memoryless "),
-            ("unknown", "switching"),
-        ]
-    ] + [("int", 1, "type"), ("None", None, "type"), ("bytes", b"none", "type")]
-
-
-def bad_hysteresis():
-    return [
-        ("zero", 0.0, "value"),
-        ("minus-zero", -0.0, "value"),
-        ("one", 1.0, "value"),
-        ("above-one", 1.5, "value"),
-        ("negative", -0.1, "value"),
-        ("nan", float("nan"), "value"),
-        ("inf", float("inf"), "value"),
-        ("str", "x", "type"),
-        ("None", None, "type"),
-    ]
-
-
 QUAT = with_q0e(Q_D, 0.4, AXIS)
 VALID_CTOR = {
     "GSMC": (
@@ -557,30 +492,63 @@ VALID_CTOR = {
     ),
     "EuclideanSMC": (
         EuclideanSMC,
-        {"inertia": PAPER_M, "m0": 6.0, "lambda_": 0.1 * np.eye(4), "k_s": 3.0 * np.eye(4)},
+        {"inertia": PAPER_M, "m0": 6.0, "lam": 0.1 * np.eye(4), "k_s": 3.0 * np.eye(4)},
     ),
 }
 CTOR_BADS = {
     "inertia": bad_inertia,
     "m0": bad_m0,
-    "lam": bad_pos,
     "k_r": bad_gain4,
-    "lambda_": bad_gain4,
     "k_s": bad_gain4,
     "sign_mode": bad_sign_mode,
     "hysteresis": bad_hysteresis,
 }
+#: λ is a scalar of the GSMC and the matrix Λ of the baseline: one spelling, two rules.
+LAM_BADS = {"GSMC": bad_pos, "EuclideanSMC": bad_gain4}
 
 
 def _ctor_cases():
     cases = []
     for cname, (_, valid) in VALID_CTOR.items():
         for arg in valid:
-            for bid, value, expect in CTOR_BADS[arg]():
-                if value is None and arg in ("k_r", "lambda_", "k_s"):
-                    continue  # None means the default gain
+            bads = LAM_BADS[cname] if arg == "lam" else CTOR_BADS[arg]
+            for bid, value, expect in bads():
+                # None is the default (Table 1's) for m0 and the matrix gains; the GSMC's λ
+                # is a plain float, for which None is a wrong type.
+                if value is None and (
+                    arg in ("m0", "k_r", "k_s") or LAM_BADS[cname] is bad_gain4 and arg == "lam"
+                ):
+                    continue
                 cases.append(pytest.param(cname, arg, value, expect, id=f"{cname}-{arg}-{bid}"))
     return cases
+
+
+def test_none_means_the_table1_default():
+    """m0=None is Table 1's 6 (clamped into [λmin(M̂), λmax(M̂)]); gains None are Table 1's."""
+    np.testing.assert_array_equal(GSMC(PAPER_M, m0=None, k_r=None).params["k_r"], 3 * np.eye(4))
+    assert GSMC(PAPER_M).params["m0"] == 6.0
+    assert GSMC(0.5 * PAPER_M).params["m0"] == pytest.approx(np.linalg.eigvalsh(0.5 * PAPER_M)[-1])
+    b = EuclideanSMC(PAPER_M, lam=None, k_s=None).params
+    np.testing.assert_array_equal(b["lam"], 0.1 * np.eye(4))
+    np.testing.assert_array_equal(b["k_s"], 3 * np.eye(4))
+
+
+def test_a_scalar_gain_is_a_multiple_of_the_identity():
+    q = with_q0e(Q_D, 0.4, AXIS)
+    for cls, kw, mat in (
+        (GSMC, {"k_r": 2.5}, {"k_r": 2.5 * np.eye(4)}),
+        (EuclideanSMC, {"lam": 0.3, "k_s": 4}, {"lam": 0.3 * np.eye(4), "k_s": 4 * np.eye(4)}),
+    ):
+        a, b = cls(PAPER_M, **kw), cls(PAPER_M, **mat)
+        assert a == b
+        np.testing.assert_array_equal(
+            a.torque(q, OMEGA, Q_D, OMEGA_D), b.torque(q, OMEGA, Q_D, OMEGA_D)
+        )
+        for np_scalar in (np.float32(2.0), np.int64(2), np.array(2.0)):
+            key = next(iter(kw))
+            np.testing.assert_array_equal(
+                cls(PAPER_M, **{key: np_scalar}).params[key], 2 * np.eye(4)
+            )
 
 
 @pytest.mark.parametrize("cname", list(VALID_CTOR))
@@ -600,7 +568,7 @@ def test_bad_constructor_argument_raises_value_error_naming_it(cname, arg, value
 
 @pytest.mark.parametrize("mode", ["none", "memoryless", "hysteresis"])
 def test_every_sign_mode_name_is_accepted(mode):
-    assert GSMC(PAPER_M, sign_mode=mode).h == 1.0
+    assert GSMC(PAPER_M, sign_mode=mode).state == {"h": 1.0}
 
 
 def test_gsmc_m0_is_checked_against_the_controller_model():
@@ -624,9 +592,9 @@ CALL_ARGS = {
 def _call_cases():
     cases = []
     for cname in VALID_CTOR:
-        for method in ("torque", "sliding_variable"):
+        for method in ("torque", "diagnostics"):
             for arg, (kind, value) in CALL_ARGS.items():
-                if method == "sliding_variable" and arg == "omega_d_dot":
+                if method == "diagnostics" and arg == "omega_d_dot":
                     continue
                 for bid, bad, expect in bad_vec(value, zero_bad=kind == "quat"):
                     if bad is None and arg == "omega_d_dot":
@@ -645,7 +613,7 @@ def test_bad_call_argument_raises_value_error_naming_it(cname, method, arg, valu
     cls, valid = VALID_CTOR[cname]
     c = cls(**valid)
     kwargs = {k: v for k, (_, v) in CALL_ARGS.items()}
-    if method == "sliding_variable":
+    if method == "diagnostics":
         del kwargs["omega_d_dot"]
     kwargs[arg] = value
     expect_error(lambda: getattr(c, method)(**kwargs), arg, allow_type_error=expect == "type")
@@ -665,3 +633,24 @@ def test_torque_is_finite_for_any_valid_input(q, q_d, axis, t):
 
 def test_exports():
     assert geosmc.GSMC is GSMC and geosmc.EuclideanSMC is EuclideanSMC
+
+
+def test_errors_name_the_parameter_that_broke_the_rule():
+    """Each rule is checked once, in the core, which names the parameter: a huge but finite
+    Λ is a valid SPD gain (it was once reported as k_s), an infinite one is Λ's error, and
+    every GSMC constructor error names its own argument (they were all once "k_r")."""
+    EuclideanSMC(PAPER_M, lam=1e308 * np.eye(4))  # symmetric positive definite
+    with pytest.raises(ValueError, match="^lam: must be finite"):
+        EuclideanSMC(PAPER_M, lam=np.diag([np.inf, 1.0, 1.0, 1.0]))
+    for kwargs, name in (
+        ({"lam": -1.0}, "lam"),
+        ({"hysteresis": 2.0}, "hysteresis"),
+        ({"sign_mode": "sometimes"}, "sign_mode"),
+        ({"k_r": -np.eye(4)}, "k_r"),
+        ({"m0": 100.0}, "m0"),
+    ):
+        with pytest.raises(ValueError, match=f"^{name}: "):
+            GSMC(PAPER_M, **kwargs)
+    lem2 = r"^m0: must lie in \[lambda_min\(M\), lambda_max\(M\)\] = \[3\.599720, 9\.355045\]"
+    with pytest.raises(ValueError, match=lem2):
+        GSMC(PAPER_M, m0=1.0)

@@ -34,13 +34,12 @@ def test_shapes_and_parameters(reference):
     assert (np.linalg.norm(reference["omega0"], axis=1) <= 1.0 + 1e-12).all()
     np.testing.assert_array_equal(reference["index"], np.arange(n))
     assert (reference["failed_step"] == -1).all()
-    # M̂ within ±30 % of M entrywise, symmetric, and m0 inside its eigenvalue range.
+    # M̂ within ±30 % of M entrywise, symmetric and positive definite.
     m = geosmc.PAPER_INERTIA
-    for mh, m0 in zip(reference["inertia_model"], reference["m0"], strict=True):
+    for mh in reference["inertia_model"]:
         np.testing.assert_array_equal(mh, mh.T)
         assert (np.abs(mh - m) <= 0.3 * np.abs(m) + 1e-12).all()
-        lo, hi = np.linalg.eigvalsh(mh)[[0, -1]]
-        assert lo - 1e-12 <= m0 <= hi + 1e-12
+        assert np.linalg.eigvalsh(mh)[0] > 0
 
 
 def test_thread_count_and_chunking_do_not_change_results(reference):
@@ -93,10 +92,10 @@ def test_fixed_start_matches_simulate():
     )
     sim = geosmc.simulate("gsmc", "ideal", t_final=20.0)
     np.testing.assert_array_equal(res["q_err_final"], sim.q_err[-1])
-    np.testing.assert_array_equal(res["energy"], sim.energy[-1])
+    np.testing.assert_array_equal(res["energy_final"], sim.energy[-1])
     np.testing.assert_array_equal(res["peak_tau"], np.linalg.norm(sim.tau, axis=1).max())
     above = sim.t[sim.q_err > 0.05]
-    np.testing.assert_array_equal(res["t_q_err_above_0.05"], above[-1])
+    np.testing.assert_array_equal(res["t_last_q_err_above_0.05"], above[-1])
 
 
 def test_noise_streams_differ_per_run_and_repeat_per_seed():
@@ -104,7 +103,7 @@ def test_noise_streams_differ_per_run_and_repeat_per_seed():
     a = geosmc.monte_carlo(3, scenario="noisy", **kw)
     b = geosmc.monte_carlo(3, scenario="noisy", **kw)
     _same(a, b)
-    assert len(set(a["energy"])) == 3  # same start, different noise per run
+    assert len(set(a["energy_final"])) == 3  # same start, different noise per run
 
 
 def test_converged_flags():
@@ -146,3 +145,59 @@ def test_bad_arguments_raise_value_error_naming_them(kwargs, name):
 def test_m0_must_fit_the_nominal_model():
     with pytest.raises(ValueError, match="^m0"):
         geosmc.monte_carlo(2, m0=20.0, progress=False, t_final=1.0)
+
+
+def test_metric_names_are_one_scheme_across_the_package():
+    """The core's metric names are the package's: the same metric has the same name in a
+    study, in a run's metrics (geosmc.metrics) and in the summaries' headers."""
+    from geosmc import metrics
+    from geosmc.monte_carlo import METRICS
+
+    assert METRICS == tuple(geosmc._core.MONTE_CARLO_METRICS)
+    assert set(METRICS) <= set(metrics.LABELS)
+    run = metrics.run_metrics(geosmc.simulate("gsmc", t_final=61.0, record_every=10))
+    shared = set(METRICS) & set(run)
+    assert shared >= {
+        "q_err_final",
+        "t_last_q_err_above_0.05",
+        "t_last_q_err_above_0.01",
+        "t_last_s_above_0.01",
+        "peak_tau",
+        "energy_final",
+    }
+
+
+def test_a_controller_object_is_the_name_with_its_gains():
+    kw = {"progress": False, "omega0_max": 0.5, "seed": 2, **SHORT}
+    for name, cls in geosmc.REGISTRY.items():
+        _same(
+            geosmc.monte_carlo(6, controller=name, **kw),
+            geosmc.monte_carlo(6, controller=cls(geosmc.PAPER_INERTIA), **kw),
+        )
+    # Its gains are the ones used.
+    a = geosmc.monte_carlo(4, controller=geosmc.GSMC(geosmc.PAPER_INERTIA, lam=0.3), **kw)
+    b = geosmc.monte_carlo(4, controller="gsmc", lam=0.3, **kw)
+    _same(a, b)
+    assert not np.array_equal(a["q_err_final"], geosmc.monte_carlo(4, **kw)["q_err_final"])
+
+
+def test_a_law_without_switching_reports_no_switch_and_the_baseline_has_s():
+    res = geosmc.monte_carlo(3, controller="euclidean_smc", progress=False, **SHORT)
+    assert (res["switches"] == 0).all() and np.isfinite(res["t_last_s_above_0.01"]).all()
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "key", "where"),
+    [
+        ({"controller": "euclidean_smc", "sign_mode": "hysteresis"}, "sign_mode", "'gsmc'"),
+        ({"controller": geosmc.GSMC(geosmc.PAPER_INERTIA), "lam": 0.2}, "lam", "set gains"),
+        ({"inertia_scale": 1.3, "inertia_model": geosmc.PAPER_INERTIA}, "inertia", "give one"),
+        ({"progres": False}, "progres", "monte_carlo()"),
+        ({"plant": "lagrange"}, "plant", "Euler's equations only"),
+        ({"q0": None, "record_every": 2}, "record_every", "monte_carlo()"),
+    ],
+)
+def test_a_keyword_that_does_not_apply_is_a_type_error(kwargs, key, where):
+    with pytest.raises(TypeError) as info:
+        geosmc.monte_carlo(2, progress=False, t_final=0.1, **kwargs)
+    assert key in str(info.value) and where in str(info.value), str(info.value)

@@ -16,9 +16,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from geosmc import metrics as mx
 from geosmc import reproduce as rep
 from geosmc import simulate
-from geosmc.simulation import CONTROLLERS, SCENARIOS, SimulationResult
+from geosmc.metrics import PAPER_CONTROLLERS as CONTROLLERS
+from geosmc.simulation import SCENARIOS, SimulationResult
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 FIGURES = ("fig1_ideal.png", "fig2_sliding.png", "fig3_uncertain.png", "fig4_noisy.png")
@@ -89,7 +91,7 @@ def test_summary_metrics_are_the_runs_metrics(full_run):
     _, summary = full_run
     for sc in ("ideal", "noisy"):
         for c in CONTROLLERS:
-            assert summary["metrics"][sc][c] == rep.metrics(simulate(c, sc)), (sc, c)
+            assert summary["metrics"][sc][c] == mx.run_metrics(simulate(c, sc)), (sc, c)
 
 
 def test_summary_md_mentions_every_claim_and_its_verdict(full_run):
@@ -178,11 +180,11 @@ def test_cli_requires_a_command():
 def test_last_time_above_and_value_at():
     t = np.arange(6, dtype=float)
     x = np.array([5.0, 3.0, 0.5, 2.0, 0.1, 0.0])
-    assert rep.last_time_above(t, x, 1.0) == 3.0
-    assert rep.last_time_above(t, x, 0.05) == 4.0
-    assert rep.last_time_above(t, x, 10.0) == 0.0  # never
-    assert rep.value_at(t, x, 2.2) == 0.5
-    assert rep.value_at(t, x, 100.0) == 0.0
+    assert mx.last_time_above(t, x, 1.0) == 3.0
+    assert mx.last_time_above(t, x, 0.05) == 4.0
+    assert mx.last_time_above(t, x, 10.0) == 0.0  # never
+    assert mx.value_at(t, x, 2.2) == 0.5
+    assert mx.value_at(t, x, 100.0) == 0.0
 
 
 def _result(t: np.ndarray, q_err: np.ndarray, s_norm: np.ndarray, tau_norm: np.ndarray):
@@ -203,6 +205,7 @@ def _result(t: np.ndarray, q_err: np.ndarray, s_norm: np.ndarray, tau_norm: np.n
         tau=tau,
         s=s,
         s_measured=2.0 * s,
+        h=None,
         q_err=q_err,
         q_err_measured=q_err + 1.0,
         energy=np.linspace(0.0, 7.0, n),
@@ -215,20 +218,20 @@ def test_metrics_of_a_constructed_record():
     s_norm = np.where(t < 12.0, 1.0, 0.0)
     tau_norm = np.ones_like(t)
     tau_norm[300] = 4.0
-    m = rep.metrics(_result(t, q_err, s_norm, tau_norm))
+    m = mx.run_metrics(_result(t, q_err, s_norm, tau_norm))
     assert m["q_err_at_50s"] == pytest.approx(np.exp(-5.0))
     assert m["q_err_final"] == q_err[-1]
     assert m["t_last_q_err_above_0.05"] == pytest.approx(29.9, abs=1e-12)
     assert m["t_last_q_err_above_0.01"] == pytest.approx(46.0, abs=1e-12)
     assert m["t_last_s_above_0.01"] == pytest.approx(11.9, abs=1e-12)
     assert m["peak_s"] == 1.0 and m["peak_tau"] == 4.0 and m["energy_final"] == 7.0
-    steady = t >= rep.STEADY_FROM
+    steady = t >= mx.STEADY_FROM
     assert m["steady_q_err_max"] == q_err[steady].max()
     assert m["steady_q_err_median"] == pytest.approx(np.median(q_err[steady]))
     assert m["steady_q_err_measured_max"] == pytest.approx(q_err[steady].max() + 1.0)
     assert m["steady_s_max"] == 0.0 and m["steady_s_measured_max"] == 0.0
     # Without a steady window (t < 60 s) no steady keys are produced.
-    short = rep.metrics(_result(t[:500], q_err[:500], s_norm[:500], tau_norm[:500]))
+    short = mx.run_metrics(_result(t[:500], q_err[:500], s_norm[:500], tau_norm[:500]))
     assert not any(k.startswith("steady_") for k in short)
 
 
@@ -238,7 +241,7 @@ def test_metrics_of_a_constructed_record():
 def _holding_metrics() -> dict:
     """Numbers for which every claim of §5 holds (GSMC better, all converged, noise inside
     the bands)."""
-    keys = rep.metrics(simulate("gsmc", "noisy", t_final=61.0, record_every=100)).keys()
+    keys = mx.run_metrics(simulate("gsmc", "noisy", t_final=61.0, record_every=100)).keys()
     g = dict.fromkeys(keys, 0.0)
     g.update(
         {
@@ -274,7 +277,7 @@ def _holding_metrics() -> dict:
 
 
 def test_judge_all_hold_for_holding_numbers():
-    claims = rep.judge(_holding_metrics())
+    claims = mx.judge(_holding_metrics())
     assert len(claims) == N_CLAIMS
     assert all(cl.held for cl in claims), [cl.text for cl in claims if not cl.held]
 
@@ -328,8 +331,8 @@ def test_judge_flips_exactly_the_claim_whose_numbers_change(
     base = _holding_metrics()
     m = copy.deepcopy(base)
     m[scenario][controller][key] = value
-    before = {cl.text: cl.held for cl in rep.judge(base)}
-    after = {cl.text: cl.held for cl in rep.judge(m)}
+    before = {cl.text: cl.held for cl in mx.judge(base)}
+    after = {cl.text: cl.held for cl in mx.judge(m)}
     changed = [text for text in before if before[text] != after[text]]
     assert len(changed) == 1 and phrase in changed[0], changed
     assert after[changed[0]] is False
@@ -341,13 +344,13 @@ def test_judge_flips_exactly_the_claim_whose_numbers_change(
 def test_judge_about_allows_ten_percent(key, value):
     m = _holding_metrics()
     m["ideal"]["gsmc"][key] = value
-    assert all(cl.held for cl in rep.judge(m))
+    assert all(cl.held for cl in mx.judge(m))
 
 
 def test_judge_evidence_reports_the_numbers():
     m = _holding_metrics()
     m["ideal"]["gsmc"]["peak_tau"] = 0.123456
-    claim = next(cl for cl in rep.judge(m) if cl.text.startswith("Ideal case: the GSMC needs"))
+    claim = next(cl for cl in mx.judge(m) if cl.text.startswith("Ideal case: the GSMC needs"))
     assert "0.123" in claim.evidence
 
 
@@ -355,14 +358,14 @@ def test_judge_evidence_reports_the_numbers():
 def test_reproduce_judges_the_computed_metrics(tmp_path, monkeypatch, factor):
     """reproduce() feeds what metrics() returns to judge(): scaling the GSMC's final energy
     relative to the baseline's decides the four energy claims in summary.json."""
-    real = rep.metrics
+    real = mx.run_metrics
 
     def scaled(r):
         m = real(r)
         m["energy_final"] = float(factor if r.controller == "gsmc" else 1.0)
         return m
 
-    monkeypatch.setattr(rep, "metrics", scaled)
+    monkeypatch.setattr(mx, "run_metrics", scaled)
     summary = rep.reproduce(tmp_path, plots=False, verbose=False)
     energy_claims = [cl for cl in summary["claims"] if "less energy" in cl["text"]]
     assert len(energy_claims) == len(SCENARIOS)

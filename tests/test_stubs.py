@@ -10,7 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from geosmc import dynamics, lie
+import geosmc
+from geosmc import controllers, dynamics, lie
 
 PYPROJECT = Path(__file__).resolve().parents[1] / "pyproject.toml"
 
@@ -55,18 +56,33 @@ EXPECTED = {
     "tracking_error": "eq:gErr",
     "TrackingError": "eq:gErr",
     "RigidBody": (None, ("rigid body",)),
+    # geosmc.controllers
+    "Controller": (None, ("controller",)),
+    "GSMC": "eq:CtrlS1",
+    "EuclideanSMC": "eq:s0",
+    "REGISTRY": (None, ("registry", "name")),
+    "gain_names": (None, ("gain", "keyword")),
+    "name": (None, ("name",)),
+    "label": (None, ("label",)),
 }
 
 # Any paper label (eq:…, lem…, thm…, App. A, a section sign), for names not listed above.
 LABEL = re.compile(r"eq:[A-Za-z]|\blem\d|\bthm\d|App\. ?A|§\d|Lemma PtyQ")
 
-PUBLIC = [("lie", n) for n in lie.__all__] + [("dynamics", n) for n in dynamics.__all__]
+MODULES = {"lie": lie, "dynamics": dynamics, "controllers": controllers}
+PUBLIC = [(m, n) for m, mod in MODULES.items() for n in mod.__all__]
+
+
+def _doc(module: str, name: str) -> str:
+    obj = getattr(MODULES[module], name)
+    if name == "REGISTRY":  # a dict: documented by the comment on the module attribute
+        return (controllers.__doc__ or "") + " registry by name"
+    return (obj.__doc__ or "").strip()
 
 
 @pytest.mark.parametrize(("module", "name"), PUBLIC, ids=[f"{m}.{n}" for m, n in PUBLIC])
 def test_public_name_is_documented(module, name):
-    obj = getattr({"lie": lie, "dynamics": dynamics}[module], name)
-    doc = (obj.__doc__ or "").strip()
+    doc = _doc(module, name)
     assert len(doc.split()) >= 5, f"{module}.{name} has no real docstring: {doc!r}"
     expected = EXPECTED.get(name)
     if expected is None:
@@ -96,3 +112,18 @@ def test_public_name_is_documented(module, name):
 def test_class_members_are_documented(cls, member, label):
     doc = (getattr(cls, member).__doc__ or "").strip()
     assert label in doc, f"{cls.__name__}.{member}: docstring does not cite {label}: {doc!r}"
+
+
+@pytest.mark.parametrize(
+    "member", ["torque", "diagnostics", "reset", "state", "inertia", "params", "with_inertia"]
+)
+def test_every_shared_controller_method_is_documented(member):
+    doc = (getattr(geosmc.Controller, member).__doc__ or "").strip()
+    assert len(doc.split()) >= 5, f"Controller.{member}: {doc!r}"
+
+
+def test_stubs_spell_the_option_strings_as_literals():
+    stub = (Path(geosmc.__file__).parent / "_core.pyi").read_text()
+    assert 'Literal["none", "memoryless", "hysteresis"]' in stub
+    assert 'Literal["euler", "lagrange"]' in stub
+    assert "sign_mode: _SignMode" in stub and "plant: _Plant" in stub

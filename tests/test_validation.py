@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from helpers import M0, bad_inertia, bad_m0, bad_pos, bad_vec, expect_error
 from hypothesis import given
 from strategies import EPS, PAPER_M, spd_inertias
 
@@ -38,8 +39,6 @@ VEC4 = np.array([0.5, 0.25, -1.0, 2.0])
 VEC3 = np.array([0.25, -0.5, 1.0])
 VEC3_B = np.array([-0.75, 0.125, 0.5])
 ELEMENT = (QUAT, TANGENT)
-LMIN, _, LMAX = np.linalg.eigvalsh(PAPER_M)
-M0 = 6.0  # Table 1, inside [λmin, λmax] = [3.60, 9.35] of eq:M
 LAM = 0.5
 DT = 1e-3
 
@@ -173,121 +172,7 @@ def test_every_public_name_has_an_api_entry():
 
 
 # ----------------------------------------------------------------------------- bad inputs
-# Each bad input: (id, value, expect) with expect "value" (ValueError only) or "type"
-# (a wrong Python type for a float parameter: TypeError naming the argument is accepted).
-
-
-def _array_dtype_bads(n_shape: tuple[int, ...]) -> list[tuple[str, Any, str]]:
-    ones = np.ones(n_shape)
-    return [
-        ("str", "abcd", "value"),
-        ("str-list", np.full(n_shape, "1").tolist(), "value"),
-        ("complex", ones.astype(complex), "value"),
-        ("complex-list", (ones * 1j).tolist(), "value"),
-        ("object", ones.astype(object), "value"),
-        ("None", None, "value"),
-        ("bool", ones.astype(bool), "value"),
-    ]
-
-
-def _with(a: np.ndarray, index, value) -> np.ndarray:
-    b = np.array(a, dtype=np.float64)
-    b[index] = value
-    return b
-
-
-def _nonfinite(a: np.ndarray) -> list[tuple[str, Any, str]]:
-    first = (0,) * a.ndim
-    last = tuple(s - 1 for s in a.shape)
-    return [
-        ("nan-first", _with(a, first, np.nan), "value"),
-        ("nan-last", _with(a, last, np.nan), "value"),
-        ("inf", _with(a, last, np.inf), "value"),
-        ("-inf", _with(a, first, -np.inf), "value"),
-        ("nan-list", _with(a, last, np.nan).tolist(), "value"),
-    ]
-
-
-def bad_vec(value: np.ndarray, *, zero_bad: bool, batch: bool = False):
-    n = value.shape[0]
-    bads = _nonfinite(value)
-    shapes = {
-        3: [(4,), (2,), (3, 1), (3, 3)],
-        4: [(3,), (5,), (4, 1), (3, 3), (2, 2)],
-    }[n]
-    if not batch:
-        shapes = shapes + [(1, n)]
-    for shape in shapes:
-        bads.append((f"shape{shape}", np.ones(shape), "value"))
-    bads += [
-        ("scalar", 1.0, "value"),
-        ("np-scalar", np.float64(1.0), "value"),
-        ("empty", [], "value"),
-        ("ragged", [1.0, [2.0, 3.0]] + [0.0] * (n - 2), "value"),
-    ]
-    bads += _array_dtype_bads((n,))
-    if zero_bad:
-        bads.append(("zero", np.zeros(n), "value"))
-    return bads
-
-
-def bad_inertia():
-    m = PAPER_M
-    asym = m.copy()
-    asym[0, 1] += 1e-3
-    return [
-        *_nonfinite(m),
-        ("shape(2,2)", np.eye(2), "value"),
-        ("shape(4,4)", np.eye(4), "value"),
-        ("shape(3,)", np.ones(3), "value"),
-        ("shape(4,)", np.ones(4), "value"),
-        ("shape(3,4)", np.ones((3, 4)), "value"),
-        ("shape(9,)", m.ravel(), "value"),
-        ("scalar", 5.0, "value"),
-        ("ragged", [[1.0, 0.0, 0.0], [0.0, 1.0], [0.0, 0.0, 1.0]], "value"),
-        *_array_dtype_bads((3, 3)),
-        ("non-symmetric", asym, "value"),
-        ("upper-triangular", np.triu(m), "value"),
-        ("indefinite", np.diag([1.0, -1.0, 2.0]), "value"),
-        ("negative-definite", -m, "value"),
-        ("singular", np.diag([1.0, 0.0, 2.0]), "value"),
-        ("rank-one", np.outer([1.0, 2.0, 3.0], [1.0, 2.0, 3.0]), "value"),
-        ("zero", np.zeros((3, 3)), "value"),
-        ("ill-conditioned", np.diag([1.0, 1.0, 1e-300]), "value"),
-    ]
-
-
-def bad_pos():
-    return [
-        ("zero", 0.0, "value"),
-        ("minus-zero", -0.0, "value"),
-        ("negative", -1.0, "value"),
-        ("tiny-negative", -1e-300, "value"),
-        ("nan", float("nan"), "value"),
-        ("inf", float("inf"), "value"),
-        ("-inf", float("-inf"), "value"),
-        ("str", "x", "type"),
-        ("None", None, "type"),
-        ("complex", 1j, "type"),
-        ("list", [1.0], "type"),
-    ]
-
-
-def bad_m0():
-    return [
-        ("below-lambda-min", LMIN * (1 - 1e-9), "value"),
-        ("far-below", 1.0, "value"),
-        ("zero", 0.0, "value"),
-        ("negative", -M0, "value"),
-        ("above-lambda-max", LMAX * (1 + 1e-9), "value"),
-        ("far-above", 100.0, "value"),
-        ("nan", float("nan"), "value"),
-        ("inf", float("inf"), "value"),
-        ("-inf", float("-inf"), "value"),
-        ("str", "x", "type"),
-        ("None", None, "type"),
-        ("complex", 6j, "type"),
-    ]
+# The catalogue of bad values per kind is in helpers.py.
 
 
 def bad_element(arg: str):
@@ -346,32 +231,6 @@ def _bad_cases():
                     pytest.param(api, arg, value, expect, name, id=f"{api.name}-{arg}-{bid}")
                 )
     return cases
-
-
-def _mentions(exc: BaseException, name: str) -> bool:
-    msg = str(exc)
-    notes = "\n".join(getattr(exc, "__notes__", []))
-    return msg.startswith(f"{name}:") or f"'{name}'" in msg or f"'{name}'" in notes
-
-
-def expect_error(call: Callable[[], Any], name: str, allow_type_error: bool = False) -> None:
-    """Runs call and checks it raises ValueError (or TypeError if allowed) naming name."""
-    try:
-        result = call()
-    except (KeyboardInterrupt, SystemExit):
-        raise
-    except BaseException as exc:  # noqa: BLE001 — PanicException derives from BaseException
-        allowed = (ValueError, TypeError) if allow_type_error else (ValueError,)
-        assert isinstance(exc, allowed), (
-            f"expected ValueError naming {name!r}, got {type(exc).__module__}."
-            f"{type(exc).__qualname__}: {exc}"
-        )
-        assert _mentions(exc, name), (
-            f"{type(exc).__name__} does not name {name!r}: {exc!s} "
-            f"(notes: {getattr(exc, '__notes__', None)})"
-        )
-    else:
-        pytest.fail(f"no error for a bad {name!r}; returned {result!r}")
 
 
 @pytest.mark.parametrize("api", APIS, ids=[a.name for a in APIS])

@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{any_inertia_and_m0, max_abs, unit_quat, vec3, EPS};
+use common::{EPS, any_inertia_and_m0, max_abs, unit_quat, vec3};
 use geosmc::lagrange::Lagrangian;
 use geosmc::plant::{euler_dynamics, kinematics, pack};
 use geosmc::rk4::rk4_step;

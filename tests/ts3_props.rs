@@ -11,7 +11,7 @@
 
 mod common;
 
-use common::{max_abs, quat_and_tangent, unit_quat, EPS};
+use common::{EPS, max_abs, quat_and_tangent, unit_quat};
 use geosmc::s3::qmul;
 use geosmc::{Ts3, Ts3Element};
 use nalgebra::Vector4;

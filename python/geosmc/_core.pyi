@@ -2,10 +2,9 @@
 from collections.abc import Sequence
 from typing import Any, ClassVar, Literal, final
 
-from typing_extensions import Self
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from typing_extensions import Self, disjoint_base
 
 __version__: str
 __all__ = [
@@ -110,6 +109,7 @@ _SignMode = Literal["none", "memoryless", "hysteresis"]
 _Plant = Literal["euler", "lagrange"]
 _Gain = float | ArrayLike
 
+@disjoint_base
 class Controller:
     def __new__(cls, *_args: Any, **_kwargs: Any) -> Self: ...
     def torque(

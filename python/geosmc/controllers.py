@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from geosmc._core import Controller, EuclideanSMC, GSMC
+from geosmc._core import GSMC, Controller, EuclideanSMC
 
 __all__ = ["GSMC", "REGISTRY", "Controller", "EuclideanSMC", "gain_names", "label", "name"]
 

@@ -223,4 +223,3 @@ def monte_carlo(
         if bar is not None:
             bar.close()
     return MonteCarloResult(controller=name, scenario=scenario, tol=tol, data=_concat(parts))
-

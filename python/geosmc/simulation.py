@@ -138,7 +138,9 @@ def _noise_pair(noise: Any) -> tuple[float, float] | None:
     items = noise if isinstance(noise, tuple | list | np.ndarray) else [noise]
     values = []
     for v in np.asarray(items, dtype=object).ravel():
-        if isinstance(v, bool | np.bool_ | str | bytes) or not isinstance(v, int | float | np.number):
+        if isinstance(v, bool | np.bool_ | str | bytes) or not isinstance(
+            v, int | float | np.number
+        ):
             raise ValueError(rule)
         values.append(float(v))
     if len(values) == 1 and not isinstance(noise, tuple | list | np.ndarray):

@@ -8,10 +8,10 @@
 //! same arguments are identical. Nothing here allocates: samples go to a [`Recorder`] the
 //! caller owns and has sized.
 
-use nalgebra::{convert, RealField, Vector3, Vector4};
+use nalgebra::{RealField, Vector3, Vector4, convert};
 
 use crate::controllers::{Controller, Diagnostics};
-use crate::error::{finite, finite_all, positive, ParamError, Rule};
+use crate::error::{ParamError, Rule, finite, finite_all, positive};
 use crate::noise::{Noise, NoiseLevel};
 use crate::plant::Plant;
 use crate::reference::Reference;

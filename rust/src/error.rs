@@ -13,6 +13,13 @@ use core::fmt;
 use nalgebra::RealField;
 
 /// The rule a parameter broke.
+///
+/// # Examples
+/// ```
+/// use geosmc::error::Rule;
+/// assert_eq!(Rule::NotInOpenUnitInterval.to_string(), "must lie in (0, 1)");
+/// assert_eq!(Rule::NotOneOf(&["a", "b"]).to_string(), "must be one of 'a', 'b'");
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Rule {
     /// A value is NaN or infinite.

@@ -1,8 +1,8 @@
 //! The inertia tensor `M = Mᵀ > 0` of the rigid body (eq:DynB), validated once.
 
-use nalgebra::{convert, Matrix3, RealField, SMatrix, SymmetricEigen};
+use nalgebra::{Matrix3, RealField, SMatrix, SymmetricEigen, convert};
 
-use crate::error::{finite, ParamError, Rule};
+use crate::error::{ParamError, Rule, finite};
 
 /// The eigenvalues of a symmetric 3×3 matrix in ascending order, by nalgebra's symmetric
 /// QR iteration with a bounded number of sweeps (`try_new`: it returns `None` instead of

@@ -1,7 +1,7 @@
 //! The 4-DOF Lagrangian model of rigid-body rotation (eq:EL-model, eq:Dq, eq:Cqqp, eq:bTau):
 //! `D(q) q̈ + C(q, q̇) q̇ = τ̄` on the configuration manifold S³.
 
-use nalgebra::{convert, Matrix4, RealField, Vector3, Vector4};
+use nalgebra::{Matrix4, RealField, Vector3, Vector4, convert};
 
 use crate::error::ParamError;
 use crate::inertia::Inertia;

@@ -14,7 +14,7 @@
 //! | [`tracking`] | the intrinsic tracking error (eq:gErr … eq:Tff) |
 //! | [`rk4`] | the fixed-step RK4 integrator over a small `System` trait |
 //! | [`controllers`] | the controller interface and the registry of laws: the GSMC (eq:s1, eq:CtrlS1), the Euclidean baseline (eq:s0, a reconstruction), the shared sign rule of Remark 1 |
-//! | [`reference`] | desired trajectories `q_d(t)`, `ω_d(t)` |
+//! | [`reference`](mod@reference) | desired trajectories `q_d(t)`, `ω_d(t)` |
 //! | [`noise`] | the paper's measurement noise, seeded |
 //! | [`closed_loop`] | the sampled-data closed loop |
 //! | [`monte_carlo`] | per-run parameters and metrics for batch studies |
@@ -75,7 +75,8 @@ mod python;
 pub use closed_loop::{Options, Recorder, Sample, SimulationError};
 pub use controllers::sign::SignMode;
 pub use controllers::{
-    AnyController, Command, ControlLaw, Controller, Desired, Diagnostics, EuclideanSmc, Gsmc, Value,
+    AnyController, Command, ControlLaw, Controller, Desired, Diagnostics, EuclideanSmc, Gsmc,
+    LawVisitor, Value,
 };
 pub use error::{ParamError, Rule};
 pub use inertia::Inertia;

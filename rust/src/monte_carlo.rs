@@ -7,14 +7,14 @@
 //! any law of the registry: each run rebuilds the nominal controller with that run's model
 //! `M̂` ([`AnyController::with_inertia`]).
 
-use nalgebra::{convert, Matrix3, RealField, Vector3, Vector4};
-use rand_chacha::rand_core::SeedableRng;
+use nalgebra::{Matrix3, RealField, Vector3, Vector4, convert};
 use rand_chacha::ChaCha8Rng;
+use rand_chacha::rand_core::SeedableRng;
 use rand_distr::{Distribution, StandardNormal, StandardUniform};
 
-use crate::closed_loop::{run, Options, Recorder, Sample, SimulationError};
+use crate::closed_loop::{Options, Recorder, Sample, SimulationError, run};
 use crate::controllers::AnyController;
-use crate::error::{finite_all, in_unit_interval, non_negative, ParamError};
+use crate::error::{ParamError, finite_all, in_unit_interval, non_negative};
 use crate::inertia::Inertia;
 use crate::plant::RigidBody;
 use crate::reference::{Profile, Reference};

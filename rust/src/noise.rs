@@ -5,12 +5,12 @@
 //! its seed and stream (run index), never on threads or chunking. Samples are drawn in `f64`
 //! and converted, so an `f32` loop sees the same noise as an `f64` one.
 
-use nalgebra::{convert, RealField, Vector3, Vector4};
-use rand_chacha::rand_core::SeedableRng;
+use nalgebra::{RealField, Vector3, Vector4, convert};
 use rand_chacha::ChaCha8Rng;
+use rand_chacha::rand_core::SeedableRng;
 use rand_distr::{Distribution, StandardNormal, StandardUniform};
 
-use crate::error::{non_negative, ParamError};
+use crate::error::{ParamError, non_negative};
 use crate::s3::normalize;
 
 /// The amplitudes of the noise: `n1 ~ U(0, quaternion)`, `n2 ~ U(0, rate)`.
@@ -29,6 +29,12 @@ pub struct NoiseLevel {
 
 impl NoiseLevel {
     /// The paper's noise, `n1, n2 ~ U(0, 0.1)`.
+    ///
+    /// # Examples
+    /// ```
+    /// let paper = geosmc::NoiseLevel::PAPER;
+    /// assert_eq!((paper.quaternion(), paper.rate()), (0.1, 0.1));
+    /// ```
     pub const PAPER: Self = Self {
         quaternion: 0.1,
         rate: 0.1,

@@ -2,10 +2,10 @@
 //! (eq:KinQ, eq:DynB) and the Lagrangian model with state `(q, q̇)` (eq:EL-model).
 //! The torque `τ` is an input held constant over a step (zero-order hold).
 
-use nalgebra::{convert, RealField, SVector, Vector3, Vector4};
+use nalgebra::{RealField, SVector, Vector3, Vector4, convert};
 
 use crate::inertia::Inertia;
-use crate::lagrange::{body_rate, Lagrangian};
+use crate::lagrange::{Lagrangian, body_rate};
 use crate::rk4::{Rk4, System};
 use crate::s3::normalize;
 use crate::ts3::tangent_part;

@@ -1,9 +1,9 @@
 //! Reference trajectories `(q_d(t), ω_d(t), ω̇_d(t))` with `q̇_d = ½ J(q_d) ω_d` (§4.1).
 
-use nalgebra::{convert, RealField, SVector, Vector3, Vector4};
+use nalgebra::{RealField, SVector, Vector3, Vector4, convert};
 
 use crate::controllers::Desired;
-use crate::error::{finite, finite_all, ParamError};
+use crate::error::{ParamError, finite, finite_all};
 use crate::plant::kinematics;
 use crate::rk4::{Rk4, System};
 use crate::s3::{exp, identity, normalize, qmul, unit};
@@ -181,7 +181,7 @@ impl<T: RealField + Copy> Reference<T> {
     ///
     /// # Errors
     /// `q_d0` must be a finite, nonzero quaternion; it is normalized unless unit to
-    /// round-off (see [`unit`]).
+    /// round-off (see [`unit()`]).
     ///
     /// # Examples
     /// ```
@@ -275,7 +275,7 @@ impl<T: RealField + Copy> Reference<T> {
     /// Advances from the current time to `t1` (the caller passes `t1 = (k+1) dt`, so time
     /// does not accumulate round-off). A constant rate has `q_d(t) = q_d(0) ⊗ exp(t ω_d)` in
     /// closed form, and so `q_d(t + Δt) = q_d(t) ⊗ exp(Δt ω_d)`: steps of one length use that
-    /// increment, with the closed form every [`ANCHOR_EVERY`] steps. A time-varying rate takes
+    /// increment, with the closed form every 1000 steps (`ANCHOR_EVERY`). A time-varying rate takes
     /// one RK4 step of eq:KinQ.
     ///
     /// # Examples

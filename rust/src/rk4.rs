@@ -1,6 +1,6 @@
 //! The classical fixed-step Runge–Kutta method of order 4, over a small system trait.
 
-use nalgebra::{convert, RealField, SVector};
+use nalgebra::{RealField, SVector, convert};
 
 /// An ODE `ẋ = f(t, x)` on `ℝᴺ`, with an optional projection back onto its manifold.
 ///

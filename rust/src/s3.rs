@@ -5,9 +5,9 @@
 //! quaternion is its conjugate. Every function here is total: it returns a value for any
 //! finite or non-finite input and never panics.
 
-use nalgebra::{convert, Matrix3, Matrix4, Matrix4x3, RealField, Vector3, Vector4};
+use nalgebra::{Matrix3, Matrix4, Matrix4x3, RealField, Vector3, Vector4, convert};
 
-use crate::error::{finite_all, ParamError, Rule};
+use crate::error::{ParamError, Rule, finite_all};
 
 /// The identity `1̄ = [1, 0, 0, 0]` of S³.
 /// # Examples

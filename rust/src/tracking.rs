@@ -4,7 +4,7 @@
 //! `q_e = Qᵀ(q_d) q = q_d⁻¹ ⊗ q`, `ω_e = ω − Rᵀ(q_e) ω_d`, `q̇_e = ½ J(q_e) ω_e`, and the error
 //! obeys `D(q_e) q̈_e + C(q_e, q̇_e; w_r) q̇_e = ½ J(q_e) τ_c` (eq:ER-model).
 
-use nalgebra::{convert, Matrix3, RealField, Vector3, Vector4};
+use nalgebra::{Matrix3, RealField, Vector3, Vector4, convert};
 
 use crate::inertia::Inertia;
 use crate::plant::kinematics;

@@ -8,7 +8,7 @@
 
 use nalgebra::{RealField, Vector4};
 
-use crate::error::{positive, ParamError};
+use crate::error::{ParamError, positive};
 use crate::s3::{conj, identity, qmat, wmat};
 
 /// An element `g = (q, p)` of TS³: a point `q` of S³ and a tangent vector `p` there.

@@ -4,8 +4,8 @@
 //! the `dead_code` allowance.
 #![allow(dead_code)]
 
-use geosmc::s3::rotation;
 use geosmc::Inertia;
+use geosmc::s3::rotation;
 use nalgebra::{Matrix3, Vector3, Vector4};
 use proptest::prelude::*;
 

@@ -145,9 +145,11 @@ impl<T: RealField + Copy> Controller<T> for EuclideanSmc<T> {
     /// eq:s0 and the Slotine–Li law `τ̄ = D q̈_r + C q̇_r − K_s s0`, `τ = 2 Jᵀ(q) τ̄` (eq:bTau).
     fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Command<T> {
         let (qdot, qdot_d, qddot_d) = rates(q, omega, d);
-        let qdot_r = qdot_d - self.lambda * (q - d.q_d);
+        let correction = self.lambda * (q - d.q_d);
+        let qdot_r = qdot_d - correction;
         let qddot_r = qddot_d - self.lambda * (qdot - qdot_d);
-        let s0 = qdot - qdot_r;
+        // s0 = q̇ − q̇_r, written as eq:s0 prints it (the same rounding as `s0()`).
+        let s0 = qdot - qdot_d + correction;
         let h = self.model.inertia().matrix() * omega;
         let tau_bar = self.model.d_mul_plus_c_mul(q, &qddot_r, &qdot, &h, &qdot_r) - self.k_s * s0;
         Command {

@@ -140,6 +140,28 @@ pub trait Controller<T: RealField + Copy> {
     fn reset(&mut self);
 }
 
+/// Work to do with a law of the registry as its concrete type ([`AnyController::visit`]).
+///
+/// # Examples
+/// ```
+/// use geosmc::{AnyController, ControlLaw, Inertia, LawVisitor};
+/// /// The label of a law.
+/// struct Label;
+/// impl LawVisitor<f64> for Label {
+///     type Output = &'static str;
+///     fn visit<L: ControlLaw<f64>>(self, _law: &mut L) -> &'static str { L::LABEL }
+/// }
+/// let mut c = AnyController::table1("gsmc", Inertia::new(nalgebra::Matrix3::identity())?).unwrap();
+/// assert!(c.visit(Label).starts_with("GSMC"));
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+pub trait LawVisitor<T: RealField + Copy> {
+    /// What the work returns.
+    type Output;
+    /// Does the work with `law`.
+    fn visit<L: ControlLaw<T>>(self, law: &mut L) -> Self::Output;
+}
+
 /// A named value a law reports: a gain, or a variable of its internal state.
 ///
 /// # Examples

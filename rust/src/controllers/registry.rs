@@ -39,6 +39,11 @@ macro_rules! registry {
 
         impl<T: RealField + Copy> AnyController<T> {
             /// The names of every law, in registry order.
+            ///
+            /// # Examples
+            /// ```
+            /// assert_eq!(geosmc::AnyController::<f64>::NAMES[..2], ["gsmc", "euclidean_smc"]);
+            /// ```
             pub const NAMES: &'static [&'static str] =
                 &[$( <$law<f64> as ControlLaw<f64>>::NAME ),+];
 
@@ -159,6 +164,30 @@ macro_rules! registry {
             pub fn visit_state(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
                 match self {
                     $( Self::$law(c) => c.visit_state(visit), )+
+                }
+            }
+
+            /// Calls `visitor` with the law itself, as its concrete type: code written against
+            /// a generic [`ControlLaw`] (a law's constant, a loop compiled for one law) runs
+            /// for whichever law this is.
+            ///
+            /// # Examples
+            /// ```
+            /// use geosmc::{AnyController, ControlLaw, Inertia, LawVisitor};
+            /// /// The name of a law, found through its type.
+            /// struct Name;
+            /// impl LawVisitor<f64> for Name {
+            ///     type Output = &'static str;
+            ///     fn visit<L: ControlLaw<f64>>(self, _law: &mut L) -> &'static str { L::NAME }
+            /// }
+            /// let m_hat = Inertia::new(nalgebra::Matrix3::identity() * 6.0)?;
+            /// let mut c = AnyController::table1("euclidean_smc", m_hat).unwrap();
+            /// assert_eq!(c.visit(Name), "euclidean_smc");
+            /// # Ok::<(), geosmc::ParamError>(())
+            /// ```
+            pub fn visit<V: LawVisitor<T>>(&mut self, visitor: V) -> V::Output {
+                match self {
+                    $( Self::$law(c) => visitor.visit(c), )+
                 }
             }
 

@@ -8,9 +8,9 @@
 //! 2011) flips `h` only past a margin δ, so that measurement noise near `q0,e = 0` cannot make
 //! it chatter. Every law that switches uses this one rule and state.
 
-use nalgebra::{convert, RealField};
+use nalgebra::{RealField, convert};
 
-use crate::error::{in_open_unit_interval, ParamError, Rule};
+use crate::error::{ParamError, Rule, in_open_unit_interval};
 
 /// Which of the two antipodal quaternions `±1̄` (the same attitude) a law drives `q_e` to.
 ///
@@ -33,6 +33,14 @@ pub enum SignMode {
 
 impl SignMode {
     /// The names of the modes, in the API's spelling.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::SignMode;
+    /// for name in SignMode::NAMES {
+    ///     assert_eq!(SignMode::from_name(name).unwrap().name(), *name);
+    /// }
+    /// ```
     pub const NAMES: &'static [&'static str] = &["none", "memoryless", "hysteresis"];
 
     /// The mode's name in the API.

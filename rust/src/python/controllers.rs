@@ -15,11 +15,11 @@ use std::sync::{Mutex, MutexGuard};
 
 use nalgebra::{Matrix4, Vector3, Vector4};
 use numpy::{PyArray1, PyArray2};
+use pyo3::PyClassInitializer;
 use pyo3::exceptions::{PyNotImplementedError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::pyclass::CompareOp;
 use pyo3::types::{PyDict, PyTuple};
-use pyo3::PyClassInitializer;
 
 use super::convert::{bad, gain, inertia, out_mat, out_vec, quat, value_error, vec3, vec4};
 use crate::controllers::sign::SignMode;
@@ -404,9 +404,9 @@ impl<'py> Callback<'py> {
             .filter(|t| t.is_callable())
             .ok_or_else(|| {
                 PyTypeError::new_err(
-                "controller: must be a controller name, a geosmc.Controller, or an object with \
+                    "controller: must be a controller name, a geosmc.Controller, or an object with \
                  a torque(q, omega, q_d, omega_d, omega_d_dot) method",
-            )
+                )
             })?;
         let method = |name: &str| obj.getattr(name).ok().filter(|m| m.is_callable());
         Ok(Self {

@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 
 use crate::error::ParamError;
-use crate::inertia::{check_gain, Inertia};
+use crate::inertia::{Inertia, check_gain};
 use crate::s3::unit;
 use crate::ts3::tangent_part;
 
@@ -185,14 +185,7 @@ pub fn gain<const N: usize>(
         None => SMatrix::<f64, N, N>::identity() * default,
         Some(o) => match scalar(o) {
             Some(k) => SMatrix::<f64, N, N>::identity() * k,
-            None => matrix::<N, N>(o, name).map_err(|_| {
-                bad(
-                    name,
-                    format!(
-                        "must be a positive scalar or a real numeric array of shape ({N}, {N})"
-                    ),
-                )
-            })?,
+            None => matrix::<N, N>(o, name)?,
         },
     };
     check_gain(&k, name).map_err(value_error)

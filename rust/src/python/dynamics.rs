@@ -7,8 +7,8 @@ use pyo3::prelude::*;
 
 use super::convert::{inertia, out_mat, out_vec, quat, value_error, vec3, vec4};
 use crate::error::positive;
-use crate::lagrange::tau_bar;
 use crate::lagrange::Lagrangian;
+use crate::lagrange::tau_bar;
 use crate::plant::{euler_dynamics, kinematics};
 use crate::tracking::TrackingError as CoreError;
 use crate::ts3::Ts3;
