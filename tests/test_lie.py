@@ -8,6 +8,10 @@ factor, so its round-off is a small multiple of EPS times the product of the fac
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
 import numpy as np
 import pytest
 from hypothesis import assume, given
@@ -163,20 +167,10 @@ def test_qmul_hamilton_basis():
     np.testing.assert_array_equal(qmul(i, i), -IDENTITY_Q)
 
 
-@given(unit_quaternions(), unit_quaternions(), unit_quaternions())
-def test_qmul_associative(a, b, c):
-    assert_close(qmul(qmul(a, b), c), qmul(a, qmul(b, c)), TOL_UNIT)
-
-
 @given(unit_quaternions())
-def test_qmul_identity_and_inverse(q):
-    assert_close(qmul(q, IDENTITY_Q), q, TOL_UNIT, "q ⊗ 1̄")
-    assert_close(qmul(IDENTITY_Q, q), q, TOL_UNIT, "1̄ ⊗ q")
-    qi = qinv(q)
-    # lem3: q⁻¹ = [q0, −q⃗]; the input is renormalized first, which costs a few EPS.
-    assert_close(qi, np.concatenate([[q[0]], -q[1:]]), TOL_UNIT, "q* ")
-    assert_close(qmul(q, qi), IDENTITY_Q, TOL_UNIT, "q ⊗ q⁻¹")
-    assert_close(qmul(qi, q), IDENTITY_Q, TOL_UNIT, "q⁻¹ ⊗ q")
+def test_qinv_is_the_conjugate(q):
+    # lem3: q⁻¹ = [q0, −q⃗]; the group axioms are in the suite at the end of this module.
+    assert_close(qinv(q), np.concatenate([[q[0]], -q[1:]]), TOL_UNIT, "q*")
 
 
 @given(unit_quaternions(), floats(0.1, 10.0))
@@ -310,40 +304,14 @@ def test_tangent_mul_product_is_tangent(g1, g2, lam):
     assert abs(q12 @ p12) <= element_tol(lam, g1, g2)
 
 
-@given(
-    quaternions_and_tangents(),
-    quaternions_and_tangents(),
-    quaternions_and_tangents(),
-    lambdas(),
-)
-def test_tangent_mul_associative(g1, g2, g3, lam):
-    left = lie.tangent_mul(lie.tangent_mul(g1, g2, lam), g3, lam)
-    right = lie.tangent_mul(g1, lie.tangent_mul(g2, g3, lam), lam)
-    tol = element_tol(lam, g1, g2, g3)
-    assert_close(left[0], right[0], TOL_UNIT, "q")
-    assert_close(left[1], right[1], tol, "p")
-
-
-@given(quaternions_and_tangents(), lambdas())
-def test_tangent_mul_identity(g, lam):
-    e = (IDENTITY_Q, np.zeros(4))
-    tol = element_tol(lam, g)
-    for h in (lie.tangent_mul(g, e, lam), lie.tangent_mul(e, g, lam)):
-        assert_close(h[0], g[0], TOL_UNIT, "q")
-        assert_close(h[1], g[1], tol, "p")
-
-
-@given(quaternions_and_tangents(), lambdas())
-def test_tangent_inverse_both_sides(g, lam):
-    gi = lie.tangent_inv(g)
+@given(quaternions_and_tangents())
+def test_tangent_inverse_is_the_conjugate_pair(g):
     # lem3: g⁻¹ = (q*, p*). The input q is renormalized and p projected onto T_qS³ first,
     # which costs a few EPS times ‖p‖.
-    tol = element_tol(lam, g, g)
+    gi = lie.tangent_inv(g)
+    tol = element_tol(0.0, g, g)
     assert_close(gi[0], np.concatenate([[g[0][0]], -g[0][1:]]), TOL_UNIT, "q*")
     assert_close(gi[1], np.concatenate([[g[1][0]], -g[1][1:]]), tol, "p*")
-    for h in (lie.tangent_mul(g, gi, lam), lie.tangent_mul(gi, g, lam)):
-        assert_close(h[0], IDENTITY_Q, TOL_UNIT, "q")
-        assert_close(h[1], np.zeros(4), tol, "p")
 
 
 @given(quaternions_and_tangents(), quaternions_and_tangents(), lambdas())
@@ -397,3 +365,81 @@ def test_hat_reference_is_cross_product():
     # Sanity check of the reference used above.
     u, v = np.array([1.0, 2.0, 3.0]), np.array([-0.5, 0.25, 4.0])
     np.testing.assert_array_equal(hat(u) @ v, np.cross(u, v))
+
+
+# ------------------------------------------------------------------------ the group-axiom suite
+# One suite over every group of the package (S³ under the Hamilton product, TS³ under eq:GPct
+# for several λ), as tests/group_axioms.rs does for the core: a new group gets every axiom by
+# adding a line to GROUPS.
+
+
+@dataclass(frozen=True)
+class Group:
+    name: str
+    elements: st.SearchStrategy
+    mul: Callable[[Any, Any], Any]
+    inv: Callable[[Any], Any]
+    identity: Any
+    #: the largest entry of a − b
+    distance: Callable[[Any, Any], float]
+    #: the round-off scale of a product of these elements
+    tol: Callable[..., float]
+
+
+def _pair_distance(a, b) -> float:
+    return max(float(np.abs(a[0] - b[0]).max()), float(np.abs(a[1] - b[1]).max()))
+
+
+def _ts3(lam: float) -> Group:
+    return Group(
+        name=f"TS3(lam={lam})",
+        elements=quaternions_and_tangents(),
+        mul=lambda a, b: lie.tangent_mul(a, b, lam),
+        inv=lie.tangent_inv,
+        identity=(IDENTITY_Q, np.zeros(4)),
+        distance=_pair_distance,
+        tol=lambda *gs: element_tol(lam, *gs),
+    )
+
+
+GROUPS = [
+    Group(
+        name="S3",
+        elements=unit_quaternions(),
+        mul=qmul,
+        inv=qinv,
+        identity=IDENTITY_Q,
+        distance=lambda a, b: float(np.abs(a - b).max()),
+        tol=lambda *_: TOL_UNIT,
+    ),
+    *(_ts3(lam) for lam in (0.01, 0.1, 1.0, 10.0)),
+]
+
+
+@pytest.mark.parametrize("group", GROUPS, ids=[g.name for g in GROUPS])
+@given(data=st.data())
+def test_group_is_associative(group, data):
+    a, b, c = (data.draw(group.elements) for _ in range(3))
+    left, right = group.mul(group.mul(a, b), c), group.mul(a, group.mul(b, c))
+    assert group.distance(left, right) <= group.tol(a, b, c), (left, right)
+
+
+@pytest.mark.parametrize("group", GROUPS, ids=[g.name for g in GROUPS])
+@given(data=st.data())
+def test_group_identity_and_inverse_on_both_sides(group, data):
+    a = data.draw(group.elements)
+    e, tol = group.identity, group.tol(a, a)
+    assert group.distance(group.mul(a, e), a) <= tol, "a e = a"
+    assert group.distance(group.mul(e, a), a) <= tol, "e a = a"
+    inv = group.inv(a)
+    assert group.distance(group.mul(a, inv), e) <= tol, "a a⁻¹ = e"
+    assert group.distance(group.mul(inv, a), e) <= tol, "a⁻¹ a = e"
+    assert group.distance(group.inv(inv), a) <= tol, "(a⁻¹)⁻¹ = a"
+
+
+@pytest.mark.parametrize("group", GROUPS, ids=[g.name for g in GROUPS])
+@given(data=st.data())
+def test_group_inverse_of_a_product(group, data):
+    a, b = data.draw(group.elements), data.draw(group.elements)
+    left, right = group.inv(group.mul(a, b)), group.mul(group.inv(b), group.inv(a))
+    assert group.distance(left, right) <= group.tol(a, b), "(ab)⁻¹ = b⁻¹ a⁻¹"

@@ -168,3 +168,27 @@ def test_the_base_class_methods_of_a_python_subclass():
         c.with_inertia(PAPER_M)
     with pytest.raises(NotImplementedError):
         geosmc.Controller().torque(*args)
+
+
+def test_a_subclass_of_a_compiled_law_that_overrides_torque_runs_its_override():
+    """Overriding torque (or diagnostics, reset) in Python makes it a Python controller: the
+    loop calls the override, never the compiled law behind its back."""
+
+    class Doubled(geosmc.GSMC):
+        def torque(self, *args):
+            return 2.0 * super().torque(*args)
+
+    r = simulate(Doubled(PAPER_M), t_final=0.01)
+    plain = simulate("gsmc", t_final=0.01)
+    np.testing.assert_array_equal(r.tau[0], 2.0 * plain.tau[0])
+    assert r.controller == "Doubled"
+    assert r.s is not None  # the compiled diagnostics are still there
+    with pytest.raises(TypeError, match="overridden in Python"):
+        geosmc.monte_carlo(2, controller=Doubled(PAPER_M), progress=False, t_final=0.1)
+
+    class Renamed(geosmc.GSMC):
+        pass  # no override: still the compiled law, under its own name
+
+    r = simulate(Renamed(PAPER_M), t_final=0.01)
+    np.testing.assert_array_equal(r.tau, plain.tau)
+    assert r.controller == "Renamed"

@@ -61,14 +61,16 @@ def gain_names(law: str) -> tuple[str, ...]:
 
 
 def name(controller: Any) -> str:
-    """The registry name of a controller (or of its class), else its class name."""
+    """The name of a controller (or of its class): the ``name`` its own class defines (a
+    law's registry name), else its class name. A subclass of a law is reported under its own
+    class name, not the law's."""
     cls = controller if isinstance(controller, type) else type(controller)
-    return str(getattr(cls, "name", cls.__name__))
+    return str(vars(cls).get("name", cls.__name__))
 
 
 def label(controller: Any) -> str:
-    """A label for plots and tables: the law's own, else its name."""
+    """A label for plots and tables: the ``label`` its own class defines, else its name."""
     if isinstance(controller, str) and controller in REGISTRY:
         controller = REGISTRY[controller]
     cls = controller if isinstance(controller, type) else type(controller)
-    return str(getattr(cls, "label", name(cls)))
+    return str(vars(cls).get("label", name(cls)))

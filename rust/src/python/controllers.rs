@@ -143,6 +143,26 @@ impl PyController {
     }
 }
 
+/// The compiled law of `obj`, if `obj` is a compiled controller whose class overrides none of
+/// `torque`, `diagnostics` and `reset` in Python. A subclass that does override one of them
+/// is a Python controller (its override must run, so the loop calls back into it).
+pub fn compiled_law(obj: &Bound<'_, PyAny>) -> PyResult<Option<AnyController<f64>>> {
+    let Ok(c) = obj.cast::<PyController>() else {
+        return Ok(None);
+    };
+    let Some(law) = c.get().law() else {
+        return Ok(None);
+    };
+    let base = obj.py().get_type::<PyController>();
+    let cls = obj.get_type();
+    for method in ["torque", "diagnostics", "reset"] {
+        if !cls.getattr(method)?.is(&base.getattr(method)?) {
+            return Ok(None);
+        }
+    }
+    Ok(Some(law))
+}
+
 /// The parameters of a law as a dict (the constructor's keyword arguments).
 fn params_dict<'py>(py: Python<'py>, law: &AnyController<f64>) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);

@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use super::args::{options, profile};
-use super::controllers::PyController;
+use super::controllers::compiled_law;
 use super::convert::{bad, inertia, quat, value_error, vec3};
 use crate::monte_carlo::{Draw, Metrics, Outcome, Spread, Study};
 use crate::parallel::run_batch;
@@ -116,16 +116,13 @@ fn monte_carlo<'py>(
     if threads == Some(0) {
         return Err(bad("threads", "must be >= 1 (or None for all cores)"));
     }
-    let law = controller
-        .cast::<PyController>()
-        .ok()
-        .and_then(|c| c.get().law())
-        .ok_or_else(|| {
-            PyTypeError::new_err(
-                "controller: monte_carlo runs compiled controllers only (a name or a \
-                 geosmc.Controller of the registry); run a Python controller with simulate()",
-            )
-        })?;
+    let law = compiled_law(controller)?.ok_or_else(|| {
+        PyTypeError::new_err(
+            "controller: monte_carlo runs compiled controllers only (a name or a law of the \
+             registry, without torque/diagnostics/reset overridden in Python); run a Python \
+             controller with simulate()",
+        )
+    })?;
     let spread = Spread::new(draw(q0, "q0")?, draw(q_d0, "q_d0")?)
         .and_then(|s| s.with_inertia_spread(inertia_spread))
         .map_err(value_error)?;

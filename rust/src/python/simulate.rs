@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use super::args::{options, plant, profile};
-use super::controllers::{Callback, PyController};
+use super::controllers::{Callback, compiled_law};
 use super::convert::{inertia, quat, value_error, vec3};
 use super::record::{self, Columns};
 use crate::closed_loop::{self, SimulationError as CoreError};
@@ -73,11 +73,7 @@ fn simulate<'py>(
     .map_err(value_error)?;
     let options = options(t_final, dt, record_every, noise, seed, tau_max, disturbance)?;
     let mut cols = Columns::with_capacity(options.recorded_samples());
-    let compiled = controller
-        .cast::<PyController>()
-        .ok()
-        .and_then(|c| c.get().law());
-    let outcome = match compiled {
+    let outcome = match compiled_law(controller)? {
         Some(mut law) => py.detach(|| {
             closed_loop::run(
                 body.as_ref(),
