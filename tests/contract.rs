@@ -31,7 +31,7 @@ proptest! {
     fn on_the_reference_the_torque_is_the_feed_forward(
         q_d in unit_quat(), w_d in vec3(2.0), w_d_dot in vec3(2.0), (m, _) in common::any_inertia_and_m0()
     ) {
-        let d = Desired { q_d, omega_d: w_d, omega_d_dot: w_d_dot };
+        let d = Desired::new(q_d, w_d, w_d_dot, 0.0);
         for (name, mut law) in common::every_law(m) {
             let tau = law.command(&q_d, &w_d, &d).tau;
             let expected = feed_forward(&m, &w_d, &w_d_dot);
@@ -53,7 +53,7 @@ proptest! {
         q in unit_quat(), w in vec3(1.0), q_d in unit_quat(), w_d in vec3(0.5)
     ) {
         let m = common::paper_inertia();
-        let d = Desired { q_d, omega_d: w_d, omega_d_dot: Vector3::zeros() };
+        let d = Desired::new(q_d, w_d, Vector3::zeros(), 0.0);
         // q0,e < 0: the start that makes a sign-switching law switch.
         let flipped = -q;
         for (name, fresh) in common::every_law(m) {
@@ -79,11 +79,7 @@ fn with_inertia_keeps_gains_and_state() {
     let m = common::paper_inertia();
     let bigger = m.scaled(1.3).unwrap();
     let q = Vector4::new(-0.9, 0.3, (1.0f64 - 0.81 - 0.09).sqrt(), 0.0);
-    let d = Desired {
-        q_d: identity(),
-        omega_d: Vector3::zeros(),
-        omega_d_dot: Vector3::zeros(),
-    };
+    let d = Desired::new(identity(), Vector3::zeros(), Vector3::zeros(), 0.0);
     for (name, mut law) in common::every_law(m) {
         let _ = law.command(&q, &Vector3::zeros(), &d);
         assert_eq!(law.with_inertia(*law.inertia()), law, "{name}");
@@ -109,11 +105,7 @@ fn with_inertia_keeps_gains_and_state() {
 fn params_and_state_describe_the_law() {
     let m = common::paper_inertia();
     let q = Vector4::new(-0.9, 0.3, (1.0f64 - 0.81 - 0.09).sqrt(), 0.0);
-    let d = Desired {
-        q_d: identity(),
-        omega_d: Vector3::zeros(),
-        omega_d_dot: Vector3::zeros(),
-    };
+    let d = Desired::new(identity(), Vector3::zeros(), Vector3::zeros(), 0.0);
     for (name, mut law) in common::every_law(m) {
         let mut names = Vec::new();
         law.visit_params(&mut |n, _| names.push(n));

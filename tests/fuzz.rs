@@ -84,7 +84,7 @@ proptest! {
 
     #[test]
     fn controllers_and_loop_never_panic(q in v4(), w in v3(), qd in v4(), wd in v3(), dt in any_f64()) {
-        let d = Desired { q_d: qd, omega_d: wd, omega_d_dot: w };
+        let d = Desired::new(qd, wd, w, 0.0);
         let body = RigidBody::new(common::paper_inertia());
         let _ = body.step(&q, &w, &wd, dt);
         for (_, mut law) in common::every_law(common::paper_inertia()) {

@@ -1,7 +1,7 @@
 //! One group-axiom suite, run over every Lie group of the crate (in the spirit of
-//! sophus-rs's `test_suite()` and manif's `MANIF_TEST`): S³ with the Hamilton product (§2)
-//! and TS³ with the law eq:GPct for several λ (lem3). A new group implements [`Group`] here
-//! and gets every axiom for free.
+//! sophus-rs's `test_suite()` and manif's `MANIF_TEST`): S³ with the Hamilton product (§2),
+//! TS³ with the law eq:GPct for several λ (lem3), and SO(3) (rotation matrices, the group of
+//! Lee's controller). A new group implements [`Group`] here and gets every axiom for free.
 //!
 //! Tolerances are `k ε · scale(elements)`, where `scale` bounds the size of the terms one
 //! product sums (1 for unit quaternions; `(1 + λ)(1 + Σ‖p_i‖)` for TS³, whose law adds
@@ -16,7 +16,7 @@ use std::fmt::Debug;
 use common::{EPS, max_abs, quat_and_tangent, unit_quat};
 use geosmc::s3::{conj, identity, qmul};
 use geosmc::{Ts3, Ts3Element};
-use nalgebra::Vector4;
+use nalgebra::{Matrix3, Vector4};
 use proptest::prelude::*;
 use proptest::strategy::BoxedStrategy;
 use proptest::test_runner::TestRunner;
@@ -95,6 +95,34 @@ impl Group for Ts3Group {
     }
 }
 
+/// SO(3): rotation matrices under the matrix product, identity I3, inverse the transpose.
+struct So3;
+
+impl Group for So3 {
+    type Element = Matrix3<f64>;
+    fn name(&self) -> String {
+        "SO(3)".into()
+    }
+    fn identity(&self) -> Matrix3<f64> {
+        Matrix3::identity()
+    }
+    fn mul(&self, a: &Matrix3<f64>, b: &Matrix3<f64>) -> Matrix3<f64> {
+        a * b
+    }
+    fn inv(&self, a: &Matrix3<f64>) -> Matrix3<f64> {
+        a.transpose()
+    }
+    fn element(&self) -> BoxedStrategy<Matrix3<f64>> {
+        unit_quat().prop_map(|q| geosmc::so3::rotation(&q)).boxed()
+    }
+    fn distance(&self, a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
+        max_abs(&(a - b))
+    }
+    fn scale(&self, _: &[&Matrix3<f64>]) -> f64 {
+        1.0
+    }
+}
+
 /// Every group axiom of `g`: associativity, the two-sided identity, the two-sided inverse,
 /// the inverse of the inverse, and the inverse of a product `(ab)⁻¹ = b⁻¹a⁻¹`.
 fn group_axioms<G: Group>(g: &G) {
@@ -147,6 +175,11 @@ fn ts3_is_a_group_for_every_lambda() {
     for lambda in [0.01, 0.1, 1.0, 10.0] {
         group_axioms(&Ts3Group(Ts3::new(lambda).unwrap()));
     }
+}
+
+#[test]
+fn so3_is_a_group() {
+    group_axioms(&So3);
 }
 
 #[test]

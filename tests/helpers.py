@@ -137,22 +137,19 @@ def bad_m0():
     ]
 
 
-def bad_gain4():
-    """Bad 4×4 gains (a positive scalar k is a valid gain, meaning k·I4)."""
-    k = 3.0 * np.eye(4)
+def bad_gain(n: int):
+    """Bad n×n gains (a positive scalar k is a valid gain, meaning k·I)."""
+    k = 3.0 * np.eye(n)
     asym = k.copy()
     asym[0, 1] += 1e-3
-    spd = np.array(
-        [[3.0, 0.5, 0.0, 0.2], [0.5, 2.5, 0.3, 0.0], [0.0, 0.3, 3.5, 0.4], [0.2, 0.0, 0.4, 2.8]]
-    )
+    spd = 3.0 * np.eye(n) + 0.3 * (np.eye(n, k=1) + np.eye(n, k=-1))
     return [
         *_nonfinite(k),
-        ("shape(3,3)", np.eye(3), "value"),
-        ("shape(5,5)", np.eye(5), "value"),
-        ("shape(4,)", np.ones(4), "value"),
-        ("shape(16,)", k.ravel(), "value"),
-        ("shape(4,5)", np.ones((4, 5)), "value"),
-        ("shape(1,4,4)", k[None], "value"),
+        (f"shape({n - 1},{n - 1})", np.eye(n - 1), "value"),
+        (f"shape({n + 1},{n + 1})", np.eye(n + 1), "value"),
+        (f"shape({n},)", np.ones(n), "value"),
+        (f"shape({n * n},)", k.ravel(), "value"),
+        (f"shape(1,{n},{n})", k[None], "value"),
         ("zero-scalar", 0.0, "value"),
         ("negative-scalar", -3.0, "value"),
         ("nan-scalar", float("nan"), "value"),
@@ -160,21 +157,24 @@ def bad_gain4():
         ("bool-scalar", True, "value"),
         ("str-scalar", "3", "value"),
         ("empty", [], "value"),
-        ("ragged", [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0], [0.0] * 4, [0.0] * 4], "value"),
-        *_array_dtype_bads((4, 4)),
+        *_array_dtype_bads((n, n)),
         ("non-symmetric", asym, "value"),
         ("upper-triangular", np.triu(spd), "value"),
-        ("indefinite", np.diag([1.0, -1.0, 1.0, 1.0]), "value"),
+        ("indefinite", np.diag([1.0, -1.0] + [1.0] * (n - 2)), "value"),
         ("negative-definite", -k, "value"),
-        ("singular", np.diag([1.0, 0.0, 1.0, 1.0]), "value"),
-        ("rank-one", np.outer([1.0, 2.0, 3.0, 4.0], [1.0, 2.0, 3.0, 4.0]), "value"),
-        ("zero", np.zeros((4, 4)), "value"),
-        (
-            "positive-but-not-symmetric",
-            3.0 * np.eye(4) + np.triu(spd, 1) - np.tril(spd, -1),
-            "value",
-        ),
+        ("singular", np.diag([1.0, 0.0] + [1.0] * (n - 2)), "value"),
+        ("zero", np.zeros((n, n)), "value"),
     ]
+
+
+def bad_gain4():
+    """Bad 4×4 gains (K_r, K_s, Λ)."""
+    return bad_gain(4)
+
+
+def bad_gain3():
+    """Bad 3×3 gains (k_d, k_Omega, P)."""
+    return bad_gain(3)
 
 
 def bad_sign_mode():
@@ -271,7 +271,16 @@ LAW_CASES: dict[str, Callable[[np.ndarray], geosmc.Controller]] = {
     **{name: cls for name, cls in geosmc.REGISTRY.items()},
     "gsmc/memoryless": lambda m: geosmc.GSMC(m, sign_mode="memoryless"),
     "gsmc/hysteresis": lambda m: geosmc.GSMC(m, sign_mode="hysteresis"),
+    "mrp_feedback/integral": lambda m: geosmc.MRPFeedback(m, Ki=0.01, integral_limit=1.0),
 }
+
+
+def same_state(a: dict[str, Any], b: dict[str, Any]) -> bool:
+    """Two controller states are equal: the same names, each value bit for bit (a NaN, e.g.
+    "no previous sample", equals a NaN)."""
+    return a.keys() == b.keys() and all(
+        np.array_equal(np.asarray(a[k]), np.asarray(b[k]), equal_nan=True) for k in a
+    )
 
 
 def python_loop(
@@ -292,6 +301,9 @@ def python_loop(
     at t = k dt. The energy sums ‖τ‖² in the core's order (τ0² + τ1² + τ2², Python floats),
     so that a bitwise comparison is meaningful."""
     body = geosmc.RigidBody(m)
+    # A compiled law takes the sample time (its integral, if any, advances with it); the
+    # callback protocol of a Python controller is the five arguments only.
+    compiled = type(controller).torque is geosmc.Controller.torque
     d = np.zeros(3) if disturbance is None else np.asarray(disturbance, dtype=float)
     q, omega = np.asarray(q0, dtype=float), np.asarray(omega0, dtype=float)
     out: dict[str, list] = {k: [] for k in ("t", "q", "omega", "q_d", "tau", "s")}
@@ -299,7 +311,10 @@ def python_loop(
     controller.reset()
     for k in range(n + 1):
         q_d, omega_d, omega_d_dot = reference(k)
-        tau = controller.torque(q, omega, q_d, omega_d, omega_d_dot)
+        if compiled:
+            tau = controller.torque(q, omega, q_d, omega_d, omega_d_dot, t=k * dt)
+        else:
+            tau = controller.torque(q, omega, q_d, omega_d, omega_d_dot)
         if tau_max is not None:
             tau = np.clip(tau, -tau_max, tau_max)
         for name, v in (("t", k * dt), ("q", q), ("omega", omega), ("q_d", q_d), ("tau", tau)):

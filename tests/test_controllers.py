@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 from helpers import (
     AXIS,
+    bad_gain3,
     bad_gain4,
     bad_hysteresis,
     bad_inertia,
@@ -46,7 +47,15 @@ from strategies import (
 )
 
 import geosmc
-from geosmc import GSMC, EuclideanSMC, lie
+from geosmc import (
+    GSMC,
+    EuclideanSMC,
+    GeometricSO3,
+    HybridQuaternion,
+    MRPFeedback,
+    QuaternionPD,
+    lie,
+)
 from geosmc import dynamics as dy
 
 # ----------------------------------------------------------------------------- numpy references
@@ -494,6 +503,16 @@ VALID_CTOR = {
         EuclideanSMC,
         {"inertia": PAPER_M, "m0": 6.0, "lam": 0.1 * np.eye(4), "k_s": 3.0 * np.eye(4)},
     ),
+    "QuaternionPD": (QuaternionPD, {"inertia": PAPER_M, "k_p": 0.6, "k_d": 3.5 * np.eye(3)}),
+    "HybridQuaternion": (
+        HybridQuaternion,
+        {"inertia": PAPER_M, "k_p": 0.6, "k_d": 3.5, "delta": 0.2},
+    ),
+    "GeometricSO3": (GeometricSO3, {"inertia": PAPER_M, "k_R": 0.3, "k_Omega": 3.5 * np.eye(3)}),
+    "MRPFeedback": (
+        MRPFeedback,
+        {"inertia": PAPER_M, "K": 1.2, "P": 3.5 * np.eye(3), "Ki": 0.01, "integral_limit": 0.5},
+    ),
 }
 CTOR_BADS = {
     "inertia": bad_inertia,
@@ -502,6 +521,29 @@ CTOR_BADS = {
     "k_s": bad_gain4,
     "sign_mode": bad_sign_mode,
     "hysteresis": bad_hysteresis,
+    "k_p": bad_pos,
+    "k_d": bad_gain3,
+    "delta": bad_hysteresis,
+    "k_R": bad_pos,
+    "k_Omega": bad_gain3,
+    "K": bad_pos,
+    "P": bad_gain3,
+    "Ki": bad_pos,
+    "integral_limit": bad_pos,
+}
+#: The arguments whose None means "the default" (Table 1's, matched, or no integral).
+NONE_IS_DEFAULT = {
+    "m0",
+    "k_r",
+    "k_s",
+    "k_p",
+    "k_d",
+    "k_R",
+    "k_Omega",
+    "K",
+    "P",
+    "Ki",
+    "integral_limit",
 }
 #: λ is a scalar of the GSMC and the matrix Λ of the baseline: one spelling, two rules.
 LAM_BADS = {"GSMC": bad_pos, "EuclideanSMC": bad_gain4}
@@ -513,11 +555,10 @@ def _ctor_cases():
         for arg in valid:
             bads = LAM_BADS[cname] if arg == "lam" else CTOR_BADS[arg]
             for bid, value, expect in bads():
-                # None is the default (Table 1's) for m0 and the matrix gains; the GSMC's λ
-                # is a plain float, for which None is a wrong type.
-                if value is None and (
-                    arg in ("m0", "k_r", "k_s") or LAM_BADS[cname] is bad_gain4 and arg == "lam"
-                ):
+                # None is the default for these (Table 1's, matched, or no integral action);
+                # the GSMC's λ is a plain float, for which None is a wrong type.
+                none_ok = arg in NONE_IS_DEFAULT or (cname == "EuclideanSMC" and arg == "lam")
+                if value is None and none_ok:
                     continue
                 cases.append(pytest.param(cname, arg, value, expect, id=f"{cname}-{arg}-{bid}"))
     return cases
@@ -654,3 +695,29 @@ def test_errors_name_the_parameter_that_broke_the_rule():
     lem2 = r"^m0: must lie in \[lambda_min\(M\), lambda_max\(M\)\] = \[3\.599720, 9\.355045\]"
     with pytest.raises(ValueError, match=lem2):
         GSMC(PAPER_M, m0=1.0)
+
+
+def test_integral_limit_needs_integral_action():
+    with pytest.raises(ValueError, match="^integral_limit: applies only with integral action"):
+        MRPFeedback(PAPER_M, integral_limit=0.5)
+    assert "Ki" not in MRPFeedback(PAPER_M).params
+    assert MRPFeedback(PAPER_M, Ki=0.01).params["Ki"] == 0.01
+
+
+def test_the_matched_defaults_are_documented_ones():
+    rate = 3.0 * np.eye(3) + 0.1 * PAPER_M
+    for cls, attitude, value, rate_name in (
+        (QuaternionPD, "k_p", 0.6, "k_d"),
+        (HybridQuaternion, "k_p", 0.6, "k_d"),
+        (GeometricSO3, "k_R", 0.3, "k_Omega"),
+        (MRPFeedback, "K", 1.2, "P"),
+    ):
+        p = cls(PAPER_M).params
+        assert p[attitude] == value, (cls, p[attitude])
+        np.testing.assert_allclose(p[rate_name], rate, rtol=0, atol=1e-15)
+    # The rate gain follows the model the law is built with (M̂), and with_inertia keeps it.
+    np.testing.assert_allclose(
+        QuaternionPD(2 * PAPER_M).params["k_d"], 3 * np.eye(3) + 0.2 * PAPER_M, atol=1e-15
+    )
+    kept = QuaternionPD(PAPER_M).with_inertia(2 * PAPER_M).params["k_d"]
+    np.testing.assert_array_equal(kept, QuaternionPD(PAPER_M).params["k_d"])

@@ -413,7 +413,46 @@ GROUPS = [
         tol=lambda *_: TOL_UNIT,
     ),
     *(_ts3(lam) for lam in (0.01, 0.1, 1.0, 10.0)),
+    Group(
+        name="SO3",
+        elements=unit_quaternions().map(rotation),
+        mul=lambda a, b: a @ b,
+        inv=lambda a: a.T,
+        identity=np.eye(3),
+        distance=lambda a, b: float(np.abs(a - b).max()),
+        tol=lambda *_: TOL_UNIT,
+    ),
 ]
+
+
+# ------------------------------------------------------------------------ SO(3) maps
+
+
+@given(vectors3())
+def test_vee_inverts_hat(u):
+    np.testing.assert_array_equal(lie.vee(lie.hat(u)), u)
+    np.testing.assert_array_equal(lie.hat(u), hat(u))
+
+
+@given(unit_quaternions())
+def test_from_rotation_inverts_rotation_up_to_sign(q):
+    back = lie.from_rotation(rotation(q))
+    assert back[0] >= 0.0
+    # ±q are the same rotation; at q0 = 0 (180°) either sign has q0 ≥ 0.
+    assert min(np.abs(back - q).max(), np.abs(back + q).max()) <= TOL_UNIT
+
+
+@given(unit_quaternions(), unit_quaternions())
+def test_lee_attitude_error_is_twice_q0_times_the_vector_part(q, q_d):
+    q_e = qmul(qinv(q_d), q)
+    expected = 2 * q_e[0] * q_e[1:]
+    assert_close(lie.attitude_error(rotation(q), rotation(q_d)), expected, TOL_UNIT)
+
+
+def test_from_rotation_refuses_a_matrix_that_is_not_a_rotation():
+    for bad in (2 * np.eye(3), np.diag([1.0, 1.0, -1.0]), np.ones((3, 3))):
+        with pytest.raises(ValueError, match="^r: must be a rotation matrix"):
+            lie.from_rotation(bad)
 
 
 @pytest.mark.parametrize("group", GROUPS, ids=[g.name for g in GROUPS])

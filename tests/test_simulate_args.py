@@ -125,7 +125,8 @@ STRICT = [
     ),
     ("unknown", ("gsmc",), {"lambda_": 0.1}, "lambda_", "plant and scenario"),
     ("unknown-garbage", ("gsmc",), {"lambda_": "garbage"}, "lambda_", "gains of 'gsmc'"),
-    ("unknown-beside-object", (GSMC(PAPER_M),), {"k_p": 1.0}, "k_p", "unexpected keyword"),
+    ("unknown-beside-object", (GSMC(PAPER_M),), {"k_q": 1.0}, "k_q", "unexpected keyword"),
+    ("pd-gain-to-gsmc", ("gsmc",), {"k_p": 1.0}, "k_p", "'quaternion_pd', 'hybrid_quaternion'"),
 ]
 
 

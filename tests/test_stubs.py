@@ -46,6 +46,9 @@ EXPECTED = {
     "sliding_variable": "eq:s",
     "to_scalar_last": (None, ("scipy", "scalar last", "scalar-last")),
     "from_scalar_last": (None, ("scipy", "scalar last", "scalar-last")),
+    "vee": (None, ("vee",)),
+    "from_rotation": (None, ("rotation matrix",)),
+    "attitude_error": (None, ("lee",)),
     # geosmc.dynamics
     "inertia_matrix": "eq:Dq",
     "coriolis_matrix": "eq:Cqqp",
@@ -60,6 +63,11 @@ EXPECTED = {
     "Controller": (None, ("controller",)),
     "GSMC": "eq:CtrlS1",
     "EuclideanSMC": "eq:s0",
+    # the field's standard laws cite their papers
+    "QuaternionPD": (None, ("wen & kreutz-delgado",)),
+    "HybridQuaternion": (None, ("mayhew, sanfelice & teel",)),
+    "GeometricSO3": (None, ("lee, acc 2011",)),
+    "MRPFeedback": (None, ("schaub & junkins",)),
     "REGISTRY": (None, ("registry", "name")),
     "gain_names": (None, ("gain", "keyword")),
     "name": (None, ("name",)),

@@ -20,7 +20,16 @@ from typing import Any
 
 import numpy as np
 import pytest
-from helpers import M0, bad_inertia, bad_m0, bad_pos, bad_vec, expect_error
+from helpers import (
+    M0,
+    _array_dtype_bads,
+    _nonfinite,
+    bad_inertia,
+    bad_m0,
+    bad_pos,
+    bad_vec,
+    expect_error,
+)
 from hypothesis import given
 from strategies import EPS, PAPER_M, spd_inertias
 
@@ -80,6 +89,14 @@ APIS = [
     Api("qexp", lie.qexp, {"theta": Arg("vec3", VEC3)}),
     Api("qlog", lie.qlog, {"q": Arg("quat", QUAT)}),
     Api("to_scalar_last", lie.to_scalar_last, {"q": Arg("quat_batch", QUAT)}),
+    Api("hat", lie.hat, {"u": Arg("vec3", VEC3)}),
+    Api("vee", lie.vee, {"a": Arg("mat3", PAPER_M)}),
+    Api("from_rotation", lie.from_rotation, {"r": Arg("rotation", np.eye(3))}),
+    Api(
+        "attitude_error",
+        lie.attitude_error,
+        {"r": Arg("rotation", np.eye(3)), "r_d": Arg("rotation", np.eye(3))},
+    ),
     Api("from_scalar_last", lie.from_scalar_last, {"q": Arg("quat_batch", QUAT)}),
     Api(
         "tangent_mul",
@@ -175,6 +192,18 @@ def test_every_public_name_has_an_api_entry():
 # The catalogue of bad values per kind is in helpers.py.
 
 
+def bad_mat3():
+    """Bad 3×3 matrices of any values: not finite, wrong shape, wrong dtype."""
+    return [
+        *_nonfinite(PAPER_M),
+        ("shape(2,2)", np.eye(2), "value"),
+        ("shape(4,4)", np.eye(4), "value"),
+        ("shape(9,)", PAPER_M.ravel(), "value"),
+        ("scalar", 5.0, "value"),
+        *_array_dtype_bads((3, 3)),
+    ]
+
+
 def bad_element(arg: str):
     """Bad g: a bad q (named g[0]), a bad p (named g[1]), or not a pair (named g)."""
     out = []
@@ -215,6 +244,14 @@ def _bad_cases():
                     raw = bad_vec(spec.value, zero_bad=False, batch=True)
                 elif spec.kind in ("vec3", "vec4"):
                     raw = bad_vec(spec.value, zero_bad=False)
+                elif spec.kind == "mat3":
+                    raw = bad_mat3()
+                elif spec.kind == "rotation":
+                    raw = bad_mat3() + [
+                        ("scaled", 2.0 * np.eye(3), "value"),
+                        ("reflection", np.diag([1.0, 1.0, -1.0]), "value"),
+                        ("ones", np.ones((3, 3)), "value"),
+                    ]
                 elif spec.kind == "inertia":
                     raw = bad_inertia()
                 elif spec.kind == "pos":

@@ -7,8 +7,10 @@ A Rust core with numpy bindings. Public API:
 - :mod:`geosmc.dynamics` — the Lagrangian model, Euler's equations, the tracking error;
 - :class:`RigidBody` — one RK4 step of the rigid body under a held torque;
 - :mod:`geosmc.controllers` — :class:`Controller`, the base class, and the compiled laws
-  :class:`GSMC` (eq:CtrlS1) and :class:`EuclideanSMC` (eq:s0, a reconstruction), all with
-  ``torque``, ``diagnostics``, ``reset``, ``with_inertia``, ``params``; ``REGISTRY`` by name;
+  :class:`GSMC` (eq:CtrlS1), :class:`EuclideanSMC` (eq:s0, a reconstruction) and the field's
+  standard laws :class:`QuaternionPD`, :class:`HybridQuaternion`, :class:`GeometricSO3`,
+  :class:`MRPFeedback`, all with ``torque``, ``diagnostics``, ``reset``, ``with_inertia``,
+  ``params``; ``REGISTRY`` by name;
 - :func:`simulate` — the paper's sampled-data closed loop, scenarios of Table 1, for a
   controller object, a name, or a controller written in Python;
 - :func:`monte_carlo` — batch studies in parallel (rayon, or any executor / dask);
@@ -19,7 +21,16 @@ Quaternions are Hamilton, scalar first.
 
 from geosmc import dynamics, lie
 from geosmc._core import RigidBody, SimulationError, __version__
-from geosmc.controllers import GSMC, REGISTRY, Controller, EuclideanSMC
+from geosmc.controllers import (
+    GSMC,
+    REGISTRY,
+    Controller,
+    EuclideanSMC,
+    GeometricSO3,
+    HybridQuaternion,
+    MRPFeedback,
+    QuaternionPD,
+)
 from geosmc.monte_carlo import MonteCarloResult, monte_carlo
 from geosmc.simulation import (
     PAPER_INERTIA,
@@ -37,7 +48,11 @@ __all__ = [
     "TABLE1",
     "Controller",
     "EuclideanSMC",
+    "GeometricSO3",
+    "HybridQuaternion",
+    "MRPFeedback",
     "MonteCarloResult",
+    "QuaternionPD",
     "RigidBody",
     "SimulationError",
     "SimulationResult",

@@ -13,6 +13,10 @@ __all__ = [
     "Controller",
     "EuclideanSMC",
     "GSMC",
+    "GeometricSO3",
+    "HybridQuaternion",
+    "MRPFeedback",
+    "QuaternionPD",
     "J",
     "L",
     "Q",
@@ -21,10 +25,13 @@ __all__ = [
     "TrackingError",
     "W",
     "__version__",
+    "attitude_error",
     "body_torque",
     "coriolis_matrix",
     "euler_rhs",
+    "from_rotation",
     "generalized_torque",
+    "hat",
     "inertia_matrix",
     "lagrange_qddot",
     "model_inertia",
@@ -39,6 +46,7 @@ __all__ = [
     "tangent_inv",
     "tangent_mul",
     "tracking_error",
+    "vee",
 ]
 
 _F = NDArray[np.float64]
@@ -58,6 +66,10 @@ def qlog(q: ArrayLike) -> _F: ...
 def tangent_mul(g1: _Element, g2: _Element, lam: float) -> _Pair: ...
 def tangent_inv(g: _Element) -> _Pair: ...
 def sliding_variable(g: _Element, lam: float) -> _F: ...
+def hat(u: ArrayLike) -> _F: ...
+def vee(a: ArrayLike) -> _F: ...
+def from_rotation(r: ArrayLike) -> _F: ...
+def attitude_error(r: ArrayLike, r_d: ArrayLike) -> _F: ...
 
 # geosmc.dynamics
 def inertia_matrix(q: ArrayLike, inertia: ArrayLike, m0: float) -> _F: ...
@@ -119,6 +131,7 @@ class Controller:
         q_d: ArrayLike,
         omega_d: ArrayLike,
         omega_d_dot: ArrayLike | None = None,
+        t: float = 0.0,
     ) -> _F: ...
     def diagnostics(
         self, q: ArrayLike, omega: ArrayLike, q_d: ArrayLike, omega_d: ArrayLike
@@ -159,6 +172,45 @@ class EuclideanSMC(Controller):
         m0: float | None = None,
         lam: _Gain | None = None,
         k_s: _Gain | None = None,
+    ) -> Self: ...
+
+class QuaternionPD(Controller):
+    name: ClassVar[str]
+    label: ClassVar[str]
+    def __new__(
+        cls, inertia: ArrayLike, *, k_p: float | None = None, k_d: _Gain | None = None
+    ) -> Self: ...
+
+class HybridQuaternion(Controller):
+    name: ClassVar[str]
+    label: ClassVar[str]
+    def __new__(
+        cls,
+        inertia: ArrayLike,
+        *,
+        k_p: float | None = None,
+        k_d: _Gain | None = None,
+        delta: float = 0.1,
+    ) -> Self: ...
+
+class GeometricSO3(Controller):
+    name: ClassVar[str]
+    label: ClassVar[str]
+    def __new__(
+        cls, inertia: ArrayLike, *, k_R: float | None = None, k_Omega: _Gain | None = None
+    ) -> Self: ...
+
+class MRPFeedback(Controller):
+    name: ClassVar[str]
+    label: ClassVar[str]
+    def __new__(
+        cls,
+        inertia: ArrayLike,
+        *,
+        K: float | None = None,
+        P: _Gain | None = None,
+        Ki: float | None = None,
+        integral_limit: float | None = None,
     ) -> Self: ...
 
 # closed loop

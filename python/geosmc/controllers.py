@@ -32,9 +32,29 @@ from typing import Any
 
 import numpy as np
 
-from geosmc._core import GSMC, Controller, EuclideanSMC
+from geosmc._core import (
+    GSMC,
+    Controller,
+    EuclideanSMC,
+    GeometricSO3,
+    HybridQuaternion,
+    MRPFeedback,
+    QuaternionPD,
+)
 
-__all__ = ["GSMC", "REGISTRY", "Controller", "EuclideanSMC", "gain_names", "label", "name"]
+__all__ = [
+    "GSMC",
+    "REGISTRY",
+    "Controller",
+    "EuclideanSMC",
+    "GeometricSO3",
+    "HybridQuaternion",
+    "MRPFeedback",
+    "QuaternionPD",
+    "gain_names",
+    "label",
+    "name",
+]
 
 
 def _compiled_laws() -> dict[str, type[Controller]]:

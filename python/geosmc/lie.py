@@ -1,4 +1,5 @@
-"""The unit-quaternion group S³ and the Lie group TS³ (§2, §3 and App. A of the paper).
+"""The unit-quaternion group S³, the Lie group TS³ (§2, §3 and App. A of the paper), and the
+maps of SO(3) that Lee's controller uses (``hat``, ``vee``, ``rotation`` and back, e_R).
 
 Quaternions are Hamilton, scalar first: ``q = [q0, qx, qy, qz]``. Every function takes and
 returns float64 numpy arrays; any real array-like is accepted. A unit-quaternion argument
@@ -18,6 +19,9 @@ from geosmc._core import (
     L,
     Q,
     W,
+    attitude_error,
+    from_rotation,
+    hat,
     qexp,
     qinv,
     qlog,
@@ -26,6 +30,7 @@ from geosmc._core import (
     sliding_variable,
     tangent_inv,
     tangent_mul,
+    vee,
 )
 
 __all__ = [
@@ -33,7 +38,10 @@ __all__ = [
     "L",
     "Q",
     "W",
+    "attitude_error",
+    "from_rotation",
     "from_scalar_last",
+    "hat",
     "qexp",
     "qinv",
     "qlog",
@@ -43,6 +51,7 @@ __all__ = [
     "tangent_inv",
     "tangent_mul",
     "to_scalar_last",
+    "vee",
 ]
 
 

@@ -188,11 +188,13 @@ def resolve(
 ) -> tuple[Any, dict[str, Any]]:
     """The controller object and the plant/scenario parameters of a run.
 
-    ``controller`` is a name of :data:`geosmc.controllers.REGISTRY` (its default gains, which
-    are Table 1's, with any gain keywords of ``overrides``) or a controller object (used as it
-    is, or rebuilt with ``with_inertia`` when the scenario or ``inertia_scale`` sets the
-    model). The model M̂ is ``inertia_model``, or ``inertia_scale · inertia`` (M̂ = M by
-    default). Raises ``TypeError`` for a keyword that does not apply, ``ValueError`` for an
+    ``controller`` is a name of :data:`geosmc.controllers.REGISTRY` or a controller object. A
+    name is the law built for the plant's ``inertia`` with its default gains (Table 1's, or
+    matched to Table 1's GSMC, which assumes M̂ = M) and any gain keywords of ``overrides``;
+    when the scenario, ``inertia_model`` or ``inertia_scale`` sets the model M̂, it is then
+    rebuilt with ``with_inertia(M̂)``, exactly as an object is: the gains stay those of the
+    nominal model, and only the model is wrong. An object is used with its own gains and model
+    otherwise. Raises ``TypeError`` for a keyword that does not apply, ``ValueError`` for an
     unknown name or scenario.
     """
     if not isinstance(scenario, str) or scenario not in SCENARIOS:
@@ -235,12 +237,20 @@ def resolve(
         for key in gains:
             if key not in gain_names(controller):
                 raise _unknown(caller, key, controller)
-        m_hat = _core.model_inertia(
-            plant.get("inertia", TABLE1["inertia"]),
-            model.get("inertia_model"),
-            model.get("inertia_scale"),
-        )
-        return REGISTRY[controller](m_hat, **gains), plant
+        # The law with its gains for the plant's inertia (the default gains are tuned with
+        # M̂ = M, the matched rule), then given the scenario's model as an object would be;
+        # an explicit m0 is checked against that model (lem2).
+        cls = REGISTRY[controller]
+        plant_m = plant.get("inertia", TABLE1["inertia"])
+        ctrl = cls(plant_m, **{k: v for k, v in gains.items() if k != "m0"})
+        if model:
+            m_hat = _core.model_inertia(
+                plant_m, model.get("inertia_model"), model.get("inertia_scale")
+            )
+            ctrl = ctrl.with_inertia(m_hat)
+        if "m0" in gains:
+            ctrl = cls(ctrl.inertia, **{**ctrl.params, "m0": gains["m0"]})
+        return ctrl, plant
     for key in gains:
         raise _unknown(caller, key, None)
     if "inertia_model" in model:

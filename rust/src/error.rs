@@ -57,6 +57,8 @@ pub enum Rule {
     WrongKind,
     /// A name that must be one of a fixed set of choices is not.
     NotOneOf(&'static [&'static str]),
+    /// A matrix that must be a rotation (orthogonal, det +1) is not.
+    NotARotation,
 }
 
 impl fmt::Display for Rule {
@@ -79,6 +81,9 @@ impl fmt::Display for Rule {
             Self::TooManySteps => f.write_str("gives too many steps (t_final / dt above 1e15)"),
             Self::Unknown => f.write_str("is not known to this controller"),
             Self::WrongKind => f.write_str("has the wrong kind (scalar, vector or matrix)"),
+            Self::NotARotation => {
+                f.write_str("must be a rotation matrix (orthogonal, det +1, to 1e-9)")
+            }
             Self::NotOneOf(choices) => {
                 f.write_str("must be one of ")?;
                 for (i, c) in choices.iter().enumerate() {

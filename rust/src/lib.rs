@@ -8,12 +8,13 @@
 //! |---|---|
 //! | [`s3`] | the maps J, L, Q, W, the Hamilton product, R(q), exp/log (eq:J, eq:L, eq:Q) |
 //! | [`ts3`] | the Lie group TS³ and its sliding subgroup H (eq:GPct, eq:s, eq:SubG) |
+//! | [`so3`] | SO(3): hat, vee, R(q) and back, Lee's attitude error |
 //! | [`inertia`] | the validated inertia tensor M |
 //! | [`lagrange`] | the 4-DOF Lagrangian model D, C, τ̄ (eq:EL-model, eq:Dq, eq:Cqqp, eq:bTau) |
 //! | [`plant`] | the rigid body: Euler form (eq:KinQ, eq:DynB) and Lagrangian form |
 //! | [`tracking`] | the intrinsic tracking error (eq:gErr … eq:Tff) |
 //! | [`rk4`] | the fixed-step RK4 integrator over a small `System` trait |
-//! | [`controllers`] | the controller interface and the registry of laws: the GSMC (eq:s1, eq:CtrlS1), the Euclidean baseline (eq:s0, a reconstruction), the shared sign rule of Remark 1 |
+//! | [`controllers`] | the controller interface and the registry of laws: the GSMC (eq:s1, eq:CtrlS1), the Euclidean baseline (eq:s0, a reconstruction), quaternion PD, hybrid quaternion, geometric SO(3), MRP feedback; the shared feed-forward, sign rule and matched gains |
 //! | [`reference`](mod@reference) | desired trajectories `q_d(t)`, `ω_d(t)` |
 //! | [`noise`] | the paper's measurement noise, seeded |
 //! | [`closed_loop`] | the sampled-data closed loop |
@@ -66,6 +67,7 @@ pub mod plant;
 pub mod reference;
 pub mod rk4;
 pub mod s3;
+pub mod so3;
 pub mod tracking;
 pub mod ts3;
 

@@ -249,11 +249,7 @@ impl<T: RealField + Copy> Reference<T> {
     #[must_use]
     pub fn desired(&self) -> Desired<T> {
         let (omega_d, omega_d_dot) = self.profile.rate(self.t);
-        Desired {
-            q_d: self.q_d,
-            omega_d,
-            omega_d_dot,
-        }
+        Desired::new(self.q_d, omega_d, omega_d_dot, self.t)
     }
 
     /// The current time.

@@ -28,7 +28,7 @@ use crate::s3::jmap;
 /// let model = Lagrangian::new(Inertia::new(Matrix3::identity() * 6.0)?, 6.0)?;
 /// let mut c = EuclideanSmc::new(model, Matrix4::identity() * 0.1, Matrix4::identity() * 3.0)?;
 /// let q = Vector4::new(1.0, 0.0, 0.0, 0.0);
-/// let d = Desired { q_d: q, omega_d: Vector3::zeros(), omega_d_dot: Vector3::zeros() };
+/// let d = Desired::new(q, Vector3::zeros(), Vector3::zeros(), 0.0);
 /// assert_eq!(c.command(&q, &Vector3::zeros(), &d).tau, Vector3::zeros());
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
@@ -130,7 +130,7 @@ impl<T: RealField + Copy> EuclideanSmc<T> {
     /// use nalgebra::{Vector3, Vector4};
     /// let c = EuclideanSmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
     /// let q = Vector4::new(1.0, 0.0, 0.0, 0.0);
-    /// let d = Desired { q_d: q, omega_d: Vector3::z(), omega_d_dot: Vector3::zeros() };
+    /// let d = Desired::new(q, Vector3::z(), Vector3::zeros(), 0.0);
     /// assert_eq!(c.s0(&q, &Vector3::z(), &d), Vector4::zeros());
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```

@@ -13,7 +13,7 @@ use nalgebra::{convert, Matrix4, RealField, Vector3, Vector4};
 
 use super::sign::{Sign, SignMode};
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value};
-use crate::error::{positive, ParamError, Rule};
+use crate::error::{ParamError, positive};
 use crate::inertia::{check_gain, Inertia};
 use crate::lagrange::{tau_from_bar, Lagrangian};
 use crate::s3::identity;
@@ -27,7 +27,7 @@ use crate::tracking::TrackingError;
 /// use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 /// let model = Lagrangian::new(Inertia::new(Matrix3::identity() * 6.0)?, 6.0)?;
 /// let mut gsmc = Gsmc::new(model, 0.1, Matrix4::identity() * 3.0)?;
-/// let d = Desired { q_d: Vector4::new(1.0, 0.0, 0.0, 0.0), omega_d: Vector3::zeros(), omega_d_dot: Vector3::zeros() };
+/// let d = Desired::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::zeros(), Vector3::zeros(), 0.0);
 /// let q = Vector4::new(0.0, 1.0, 0.0, 0.0); // half a turn about x
 /// let cmd = gsmc.command(&q, &Vector3::zeros(), &d);
 /// assert!(cmd.tau[0] < 0.0); // it turns back about x
@@ -287,14 +287,10 @@ impl<T: RealField + Copy> ControlLaw<T> for Gsmc<T> {
     }
 
     fn visit_state(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
-        visit("h", Value::Scalar(self.sign.h()));
+        self.sign.visit_state(visit);
     }
 
     fn set_state(&mut self, name: &str, value: Value<T>) -> Result<(), ParamError> {
-        match (name, value) {
-            ("h", Value::Scalar(h)) => self.sign.set_h(h),
-            ("h", _) => Err(ParamError::new("h", Rule::WrongKind)),
-            _ => Err(ParamError::new("state", Rule::Unknown)),
-        }
+        self.sign.set_state(name, value)
     }
 }

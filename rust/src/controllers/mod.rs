@@ -25,6 +25,8 @@ use crate::tracking::TrackingError;
 
 #[macro_use]
 mod registry;
+pub mod feedforward;
+pub mod matched;
 pub mod sign;
 
 registry! {
@@ -32,15 +34,23 @@ registry! {
     gsmc::Gsmc,
     /// The Euclidean sliding-mode baseline (eq:s0), a reconstruction.
     euclidean_smc::EuclideanSmc,
+    /// Quaternion PD with feed-forward (Wen & Kreutz-Delgado 1991).
+    quaternion_pd::QuaternionPd,
+    /// Hysteretic hybrid quaternion feedback (Mayhew, Sanfelice & Teel 2011).
+    hybrid_quaternion::HybridQuaternion,
+    /// Geometric tracking on SO(3) (Lee 2011).
+    geometric_so3::GeometricSo3,
+    /// MRP feedback with optional integral action (Schaub & Junkins; Basilisk).
+    mrp_feedback::MrpFeedback,
 }
 
-/// The desired motion at one instant: `q_d`, `ω_d` and `ω̇_d` (§4.1).
+/// The desired motion at one instant: `q_d`, `ω_d` and `ω̇_d` (§4.1), and the instant `t`.
 ///
 /// # Examples
 /// ```
 /// use geosmc::Desired;
 /// use nalgebra::{Vector3, Vector4};
-/// let d = Desired { q_d: Vector4::new(1.0, 0.0, 0.0, 0.0), omega_d: Vector3::z(), omega_d_dot: Vector3::zeros() };
+/// let d = Desired::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::z(), Vector3::zeros(), 0.0);
 /// assert_eq!(d.omega_d[2], 1.0);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -51,6 +61,30 @@ pub struct Desired<T: RealField + Copy> {
     pub omega_d: Vector3<T>,
     /// Its derivative `ω̇_d` (rad/s²).
     pub omega_d_dot: Vector3<T>,
+    /// The time of the sample (s). Only a law with integral action uses it: its integral
+    /// advances by the time since the previous command.
+    pub t: T,
+}
+
+impl<T: RealField + Copy> Desired<T> {
+    /// The desired motion `(q_d, ω_d, ω̇_d)` at time `t`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::Desired;
+    /// use nalgebra::{Vector3, Vector4};
+    /// let d = Desired::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::zeros(), Vector3::zeros(), 2.5);
+    /// assert_eq!(d.t, 2.5);
+    /// ```
+    #[must_use]
+    pub fn new(q_d: Vector4<T>, omega_d: Vector3<T>, omega_d_dot: Vector3<T>, t: T) -> Self {
+        Self {
+            q_d,
+            omega_d,
+            omega_d_dot,
+            t,
+        }
+    }
 }
 
 /// What a controller reports about a sample besides the torque. Each entry is present only
@@ -85,7 +119,7 @@ impl<T: RealField + Copy> Default for Diagnostics<T> {
 /// use nalgebra::{Matrix3, Vector3, Vector4};
 /// let mut c = AnyController::table1("gsmc", Inertia::new(Matrix3::identity() * 6.0)?).unwrap();
 /// let q = Vector4::new(1.0, 0.0, 0.0, 0.0);
-/// let d = Desired { q_d: q, omega_d: Vector3::zeros(), omega_d_dot: Vector3::zeros() };
+/// let d = Desired::new(q, Vector3::zeros(), Vector3::zeros(), 0.0);
 /// let cmd = c.command(&q, &Vector3::zeros(), &d);
 /// assert_eq!(cmd.tau, Vector3::zeros()); // at rest on the reference
 /// # Ok::<(), geosmc::ParamError>(())
@@ -119,7 +153,7 @@ pub struct Command<T: RealField + Copy> {
 ///     }
 ///     fn reset(&mut self) {}
 /// }
-/// let d = Desired { q_d: Vector4::new(1.0, 0.0, 0.0, 0.0), omega_d: Vector3::zeros(), omega_d_dot: Vector3::zeros() };
+/// let d = Desired::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::zeros(), Vector3::zeros(), 0.0);
 /// assert_eq!(Damper(2.0).command(&d.q_d, &Vector3::x(), &d).tau, Vector3::new(-2.0, 0.0, 0.0));
 /// ```
 pub trait Controller<T: RealField + Copy> {

@@ -10,6 +10,8 @@
 
 use nalgebra::{RealField, convert};
 
+use super::Value;
+
 use crate::error::{ParamError, Rule, in_open_unit_interval};
 
 /// Which of the two antipodal quaternions `±1̄` (the same attitude) a law drives `q_e` to.
@@ -137,6 +139,19 @@ impl<T: RealField + Copy> Sign<T> {
         }
     }
 
+    /// The same δ and `h` with another rule.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{controllers::sign::Sign, SignMode};
+    /// let s = Sign::<f64>::paper().with_mode(SignMode::Hysteresis);
+    /// assert_eq!((s.mode(), s.delta()), (SignMode::Hysteresis, 0.1));
+    /// ```
+    #[must_use]
+    pub fn with_mode(self, mode: SignMode) -> Self {
+        Self { mode, ..self }
+    }
+
     /// The rule.
     ///
     /// # Examples
@@ -257,5 +272,40 @@ impl<T: RealField + Copy> Sign<T> {
         }
         self.h = h;
         Ok(())
+    }
+
+    /// The state of a law that switches: `h` (for [`ControlLaw::visit_state`](super::ControlLaw::visit_state)).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{controllers::sign::Sign, Value};
+    /// let mut state = Vec::new();
+    /// Sign::<f64>::paper().visit_state(&mut |n, v| state.push((n, v)));
+    /// assert_eq!(state, [("h", Value::Scalar(1.0))]);
+    /// ```
+    pub fn visit_state(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
+        visit("h", Value::Scalar(self.h));
+    }
+
+    /// Restores `h` (for [`ControlLaw::set_state`](super::ControlLaw::set_state)).
+    ///
+    /// # Errors
+    /// An unknown name, a value that is not a scalar, or an `h` [`Sign::set_h`] refuses.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{controllers::sign::Sign, SignMode, Value};
+    /// let mut s = Sign::new(SignMode::Memoryless, 0.1)?;
+    /// s.set_state("h", Value::Scalar(-1.0))?;
+    /// assert_eq!(s.h(), -1.0);
+    /// assert!(s.set_state("x", Value::Scalar(1.0)).is_err());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn set_state(&mut self, name: &str, value: Value<T>) -> Result<(), ParamError> {
+        match (name, value) {
+            ("h", Value::Scalar(h)) => self.set_h(h),
+            ("h", _) => Err(ParamError::new("h", Rule::WrongKind)),
+            _ => Err(ParamError::new("state", Rule::Unknown)),
+        }
     }
 }

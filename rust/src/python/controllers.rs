@@ -13,7 +13,7 @@
 
 use std::sync::{Mutex, MutexGuard};
 
-use nalgebra::{Matrix4, Vector3, Vector4};
+use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 use numpy::{PyArray1, PyArray2};
 use pyo3::PyClassInitializer;
 use pyo3::exceptions::{PyNotImplementedError, PyTypeError};
@@ -21,10 +21,13 @@ use pyo3::prelude::*;
 use pyo3::pyclass::CompareOp;
 use pyo3::types::{PyDict, PyTuple};
 
-use super::convert::{bad, gain, inertia, out_mat, out_vec, quat, value_error, vec3, vec4};
+use super::convert::{
+    bad, gain, gain_or, inertia, out_mat, out_vec, quat, value_error, vec3, vec4,
+};
 use crate::controllers::sign::SignMode;
 use crate::controllers::{
-    AnyController, Command, ControlLaw, Controller, Desired, Diagnostics, EuclideanSmc, Gsmc, Value,
+    AnyController, Command, ControlLaw, Controller, Desired, Diagnostics, EuclideanSmc,
+    GeometricSo3, Gsmc, HybridQuaternion, MrpFeedback, QuaternionPd, Value,
 };
 use crate::inertia::Inertia;
 use crate::lagrange::Lagrangian;
@@ -56,20 +59,23 @@ fn value_from_py(obj: &Bound<'_, PyAny>, name: &str, like: Value<f64>) -> PyResu
     })
 }
 
-/// The reference of a call: `q_d`, `omega_d` and `omega_d_dot` (default 0).
+/// The reference of a call: `q_d`, `omega_d`, `omega_d_dot` (default 0) and the time `t`
+/// (default 0).
 fn desired(
     q_d: &Bound<'_, PyAny>,
     omega_d: &Bound<'_, PyAny>,
     omega_d_dot: Option<&Bound<'_, PyAny>>,
+    t: f64,
 ) -> PyResult<Desired<f64>> {
-    Ok(Desired {
-        q_d: quat(q_d, "q_d")?,
-        omega_d: vec3(omega_d, "omega_d")?,
-        omega_d_dot: omega_d_dot
+    Ok(Desired::new(
+        quat(q_d, "q_d")?,
+        vec3(omega_d, "omega_d")?,
+        omega_d_dot
             .map(|w| vec3(w, "omega_d_dot"))
             .transpose()?
             .unwrap_or_default(),
-    })
+        crate::error::finite(t, "t").map_err(value_error)?,
+    ))
 }
 
 /// Diagnostics as a dict with only the entries present.
@@ -219,9 +225,11 @@ impl PyController {
     }
 
     /// The body torque τ (3,) for the measurement (q, omega) and the reference (q_d,
-    /// omega_d, omega_d_dot = 0). Updates the internal state (a sign h). Quaternions off
-    /// unit norm are normalized.
-    #[pyo3(signature = (q, omega, q_d, omega_d, omega_d_dot=None))]
+    /// omega_d, omega_d_dot = 0) at time t (s, default 0; only a law with integral action
+    /// uses it: its integral advances by the time since the previous call). Updates the
+    /// internal state (a sign h, an integral). Quaternions off unit norm are normalized.
+    #[pyo3(signature = (q, omega, q_d, omega_d, omega_d_dot=None, t=0.0))]
+    #[allow(clippy::too_many_arguments)]
     fn torque<'py>(
         &self,
         q: &Bound<'py, PyAny>,
@@ -229,9 +237,10 @@ impl PyController {
         q_d: &Bound<'py, PyAny>,
         omega_d: &Bound<'py, PyAny>,
         omega_d_dot: Option<&Bound<'py, PyAny>>,
+        t: f64,
     ) -> PyResult<Arr1<'py>> {
         let (qv, w) = (quat(q, "q")?, vec3(omega, "omega")?);
-        let d = desired(q_d, omega_d, omega_d_dot)?;
+        let d = desired(q_d, omega_d, omega_d_dot, t)?;
         let tau = self.lock("torque")?.command(&qv, &w, &d).tau;
         out_vec(q.py(), &tau)
     }
@@ -251,7 +260,7 @@ impl PyController {
             return Ok(PyDict::new(py));
         }
         let (qv, w) = (quat(q, "q")?, vec3(omega, "omega")?);
-        let d = desired(q_d, omega_d, None)?;
+        let d = desired(q_d, omega_d, None, 0.0)?;
         let diag = self.lock("diagnostics")?.diagnostics(&qv, &w, &d);
         diagnostics_dict(py, &diag)
     }
@@ -570,6 +579,7 @@ macro_rules! law_class {
         $(#[$doc:meta])*
         $class:ident = $py_name:literal for $law:ident,
         #[pyo3(signature = $sig:tt)]
+        $(#[$fattr:meta])*
         fn new($($arg:ident: $ty:ty),* $(,)?) $body:block
     ) => {
         $(#[$doc])*
@@ -580,6 +590,7 @@ macro_rules! law_class {
         impl $class {
             #[new]
             #[pyo3(signature = $sig)]
+            $(#[$fattr])*
             fn new($($arg: $ty),*) -> PyResult<PyClassInitializer<Self>> {
                 let law: $law<f64> = $body;
                 Ok(PyController::of(law).add_subclass(Self))
@@ -652,10 +663,106 @@ law_class! {
     }
 }
 
+law_class! {
+    /// Quaternion PD with the exact tracking feed-forward (Wen & Kreutz-Delgado, IEEE TAC
+    /// 36(10), 1991): τ = −k_p q⃗_e − k_d ω_e + FF, FF = ω × M̂ω − M̂(ω × v) + M̂ R_eᵀ ω̇_d.
+    /// It always drives q_e to +1̄, so it unwinds.
+    ///
+    /// `inertia` is the model M̂. `k_p` (> 0) and `k_d` (a positive scalar or a 3×3 SPD matrix)
+    /// default to the gains matched to Table 1's GSMC: k_p = 2λK = 0.6, k_d = K I3 + λ M̂.
+    PyQuaternionPd = "QuaternionPD" for QuaternionPd,
+    #[pyo3(signature = (inertia, *, k_p=None, k_d=None))]
+    fn new(inertia: &Bound<'_, PyAny>, k_p: Option<f64>, k_d: Option<&Bound<'_, PyAny>>) {
+        let m_hat = self::inertia(inertia, "inertia")?;
+        let matched = QuaternionPd::table1(m_hat);
+        let k_d: Matrix3<f64> = gain_or(k_d, "k_d", *matched.k_d())?;
+        QuaternionPd::new(m_hat, k_p.unwrap_or(matched.k_p()), k_d).map_err(value_error)?
+    }
+}
+
+law_class! {
+    /// Hysteretic hybrid quaternion feedback (Mayhew, Sanfelice & Teel, IEEE TAC 56(11),
+    /// 2011): τ = −k_p h q⃗_e − k_d ω_e + FF, with h starting at +1 and flipping when
+    /// h q0,e < −delta (the GSMC's hysteresis rule). No unwinding, no chattering under noise
+    /// smaller than delta.
+    ///
+    /// `k_p`, `k_d` as for QuaternionPD (matched defaults); `delta` in (0, 1), default 0.1.
+    PyHybridQuaternion = "HybridQuaternion" for HybridQuaternion,
+    #[pyo3(signature = (inertia, *, k_p=None, k_d=None, delta=0.1))]
+    fn new(
+        inertia: &Bound<'_, PyAny>,
+        k_p: Option<f64>,
+        k_d: Option<&Bound<'_, PyAny>>,
+        delta: f64,
+    ) {
+        let m_hat = self::inertia(inertia, "inertia")?;
+        let matched = QuaternionPd::table1(m_hat);
+        let k_d: Matrix3<f64> = gain_or(k_d, "k_d", *matched.k_d())?;
+        HybridQuaternion::new(m_hat, k_p.unwrap_or(matched.k_p()), k_d, delta)
+            .map_err(value_error)?
+    }
+}
+
+law_class! {
+    /// Geometric tracking on SO(3) (Lee, ACC 2011): e_R = ½(R_dᵀR − RᵀR_d)^∨,
+    /// e_Ω = ω − RᵀR_d ω_d, τ = −k_R e_R − k_Ω e_Ω + ω × M̂ω − M̂(ω^ RᵀR_d ω_d − RᵀR_d ω̇_d).
+    /// No unwinding, but an undesired equilibrium at every 180° error (e_R = 0 there).
+    ///
+    /// `k_R` (> 0) and `k_Omega` (a positive scalar or a 3×3 SPD matrix) default to the gains
+    /// matched to Table 1's GSMC: k_R = λK = 0.3, k_Omega = K I3 + λ M̂.
+    PyGeometricSo3 = "GeometricSO3" for GeometricSo3,
+    #[pyo3(signature = (inertia, *, k_R=None, k_Omega=None))]
+    #[allow(non_snake_case)]
+    fn new(inertia: &Bound<'_, PyAny>, k_R: Option<f64>, k_Omega: Option<&Bound<'_, PyAny>>) {
+        let m_hat = self::inertia(inertia, "inertia")?;
+        let matched = GeometricSo3::table1(m_hat);
+        let k_omega: Matrix3<f64> = gain_or(k_Omega, "k_Omega", *matched.k_omega())?;
+        GeometricSo3::new(m_hat, k_R.unwrap_or(matched.k_r()), k_omega).map_err(value_error)?
+    }
+}
+
+law_class! {
+    /// MRP feedback (Schaub & Junkins, Analytical Mechanics of Space Systems, ch. 8; the law of
+    /// Basilisk's mrpFeedback, without reaction wheels): σ = q⃗_e/(1 + q0,e) after the shadow
+    /// switch, τ = −Kσ − P(ω_e + Ki z) + (v + Ki z) × (M̂ω) − M̂(ω × v − R_eᵀ ω̇_d), with
+    /// z = K∫σ dt + M̂ ω_e when integral action is on.
+    ///
+    /// `K` (> 0) and `P` (a positive scalar or a 3×3 SPD matrix) default to the gains matched to
+    /// Table 1's GSMC: K = 4λK = 1.2, P = K I3 + λ M̂. `Ki` (> 0) turns integral action on; its
+    /// integral is limited entrywise to `integral_limit` if given. The integral advances by the
+    /// time between calls (`torque(..., t=...)`; simulate passes the sample time).
+    PyMrpFeedback = "MRPFeedback" for MrpFeedback,
+    #[pyo3(signature = (inertia, *, K=None, P=None, Ki=None, integral_limit=None))]
+    #[allow(non_snake_case)]
+    fn new(
+        inertia: &Bound<'_, PyAny>,
+        K: Option<f64>,
+        P: Option<&Bound<'_, PyAny>>,
+        Ki: Option<f64>,
+        integral_limit: Option<f64>,
+    ) {
+        let m_hat = self::inertia(inertia, "inertia")?;
+        let matched = MrpFeedback::table1(m_hat);
+        let p: Matrix3<f64> = gain_or(P, "P", *matched.p())?;
+        let law = MrpFeedback::new(m_hat, K.unwrap_or(matched.k()), p).map_err(value_error)?;
+        match (Ki, integral_limit) {
+            (Some(ki), limit) => law.with_integral(ki, limit).map_err(value_error)?,
+            (None, Some(_)) => {
+                return Err(bad("integral_limit", "applies only with integral action (Ki)"));
+            }
+            (None, None) => law,
+        }
+    }
+}
+
 /// Registers the base class and every law's class.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyController>()?;
     m.add_class::<PyGsmc>()?;
     m.add_class::<PyEuclideanSmc>()?;
+    m.add_class::<PyQuaternionPd>()?;
+    m.add_class::<PyHybridQuaternion>()?;
+    m.add_class::<PyGeometricSo3>()?;
+    m.add_class::<PyMrpFeedback>()?;
     Ok(())
 }

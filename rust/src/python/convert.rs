@@ -181,12 +181,22 @@ pub fn gain<const N: usize>(
     name: &'static str,
     default: f64,
 ) -> PyResult<SMatrix<f64, N, N>> {
-    let k = match obj {
-        None => SMatrix::<f64, N, N>::identity() * default,
-        Some(o) => match scalar(o) {
-            Some(k) => SMatrix::<f64, N, N>::identity() * k,
-            None => matrix::<N, N>(o, name)?,
-        },
+    gain_or(obj, name, SMatrix::<f64, N, N>::identity() * default)
+}
+
+/// A symmetric positive-definite `N×N` gain as for [`gain`]; `None` gives `default` (a gain
+/// the core computed, e.g. a matched default).
+pub fn gain_or<const N: usize>(
+    obj: Option<&Bound<'_, PyAny>>,
+    name: &'static str,
+    default: SMatrix<f64, N, N>,
+) -> PyResult<SMatrix<f64, N, N>> {
+    let Some(o) = obj else {
+        return Ok(default);
+    };
+    let k = match scalar(o) {
+        Some(k) => SMatrix::<f64, N, N>::identity() * k,
+        None => matrix::<N, N>(o, name)?,
     };
     check_gain(&k, name).map_err(value_error)
 }

@@ -3,9 +3,9 @@
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
-use super::convert::{bad, element, out_mat, out_vec, quat, value_error, vec3, vec4};
-use crate::s3;
+use super::convert::{bad, element, matrix, out_mat, out_vec, quat, value_error, vec3, vec4};
 use crate::ts3::{Ts3, Ts3Element};
+use crate::{s3, so3};
 
 type Arr1<'py> = Bound<'py, PyArray1<f64>>;
 type Arr2<'py> = Bound<'py, PyArray2<f64>>;
@@ -82,6 +82,40 @@ fn qlog<'py>(q: &Bound<'py, PyAny>) -> PyResult<Arr1<'py>> {
     out_vec(q.py(), &s3::log(&u))
 }
 
+/// The cross-product matrix u^ (3×3) with u^ v = u × v (§1.1; the hat map of so(3)).
+#[pyfunction]
+fn hat<'py>(u: &Bound<'py, PyAny>) -> PyResult<Arr2<'py>> {
+    out_mat(u.py(), &s3::hat(&vec3(u, "u")?))
+}
+
+/// The vee map of so(3), the inverse of hat: the vector of the skew part of a 3×3 matrix,
+/// ((A − Aᵀ)/2)^∨.
+#[pyfunction]
+fn vee<'py>(a: &Bound<'py, PyAny>) -> PyResult<Arr1<'py>> {
+    out_vec(a.py(), &so3::vee(&matrix::<3, 3>(a, "a")?))
+}
+
+/// A rotation matrix argument: 3×3, checked by the core (orthogonal, det +1, to 1e-9).
+fn rotation_matrix(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<nalgebra::Matrix3<f64>> {
+    so3::checked_rotation(&matrix::<3, 3>(obj, name)?, name).map_err(value_error)
+}
+
+/// The unit quaternion (q0 ≥ 0) of a rotation matrix of SO(3), by Shepperd's method (accurate
+/// at every angle); rotation(from_rotation(R)) = R. R must be orthogonal with det +1 to within
+/// 1e-9.
+#[pyfunction]
+fn from_rotation<'py>(r: &Bound<'py, PyAny>) -> PyResult<Arr1<'py>> {
+    out_vec(r.py(), &so3::from_rotation(&rotation_matrix(r, "r")?))
+}
+
+/// Lee's attitude error on SO(3), e_R = ½(R_dᵀR − RᵀR_d)^∨ (ACC 2011), of the attitudes R and
+/// R_d (3×3 rotation matrices).
+#[pyfunction]
+fn attitude_error<'py>(r: &Bound<'py, PyAny>, r_d: &Bound<'py, PyAny>) -> PyResult<Arr1<'py>> {
+    let (m, m_d) = (rotation_matrix(r, "r")?, rotation_matrix(r_d, "r_d")?);
+    out_vec(r.py(), &so3::attitude_error(&m, &m_d))
+}
+
 fn pair<'py>(py: Python<'py>, g: &Ts3Element<f64>) -> PyResult<Pair<'py>> {
     Ok((out_vec(py, &g.q)?, out_vec(py, &g.p)?))
 }
@@ -136,5 +170,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(tangent_mul, m)?)?;
     m.add_function(wrap_pyfunction!(tangent_inv, m)?)?;
     m.add_function(wrap_pyfunction!(sliding_variable, m)?)?;
+    m.add_function(wrap_pyfunction!(hat, m)?)?;
+    m.add_function(wrap_pyfunction!(vee, m)?)?;
+    m.add_function(wrap_pyfunction!(from_rotation, m)?)?;
+    m.add_function(wrap_pyfunction!(attitude_error, m)?)?;
     Ok(())
 }

@@ -1,0 +1,152 @@
+//! Hysteretic hybrid quaternion feedback (Mayhew, Sanfelice & Teel, "Quaternion-based hybrid
+//! control for robust global attitude tracking", IEEE TAC 56(11), 2011):
+//!
+//! `τ = −k_p h q⃗_e − k_d ω_e + FF` ([`feed_forward`]),
+//!
+//! with the sign `h ∈ {+1, −1}` starting at `+1` and flipping only when `h q0,e < −δ` — the
+//! same rule and state as the GSMC's hysteresis mode ([`sign`](super::sign)). It drives `q_e`
+//! to whichever of `±1̄` is nearer (no unwinding) and, unlike a memoryless switch, it does not
+//! chatter under measurement noise smaller than δ.
+
+use nalgebra::{Matrix3, RealField, Vector3, Vector4};
+
+use super::feedforward::feed_forward;
+use super::quaternion_pd::QuaternionPd;
+use super::sign::{Sign, SignMode};
+use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value};
+use crate::error::ParamError;
+use crate::inertia::Inertia;
+use crate::tracking::TrackingError;
+
+/// The hybrid law: the PD feedback on `h q_e` with a hysteretic sign.
+///
+/// # Examples
+/// ```
+/// use geosmc::{controllers::HybridQuaternion, ControlLaw, Controller, Desired, Inertia};
+/// use nalgebra::{Matrix3, Vector3, Vector4};
+/// let mut c = HybridQuaternion::<f64>::table1(Inertia::new(Matrix3::identity() * 6.0)?);
+/// let d = Desired::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::zeros(), Vector3::zeros(), 0.0);
+/// let far = Vector4::new(-0.8, 0.6, 0.0, 0.0); // q0,e = −0.8 < −δ: flip to h = −1
+/// let tau = c.command(&far, &Vector3::zeros(), &d).tau;
+/// assert_eq!(c.h(), -1.0);
+/// assert!(tau[0] > 0.0); // the short way, towards −1̄
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HybridQuaternion<T: RealField + Copy> {
+    pd: QuaternionPd<T>,
+    sign: Sign<T>,
+}
+
+impl<T: RealField + Copy> HybridQuaternion<T> {
+    /// The law with model `M̂`, `k_p`, `k_d` and the hysteresis width `δ` (`delta`).
+    ///
+    /// # Errors
+    /// `k_p`, `k_d` as for the PD law; `delta` must lie in (0, 1).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{controllers::HybridQuaternion, Inertia};
+    /// use nalgebra::Matrix3;
+    /// let m = Inertia::new(Matrix3::<f64>::identity())?;
+    /// assert!(HybridQuaternion::new(m, 1.0, Matrix3::identity(), 0.1).is_ok());
+    /// assert_eq!(HybridQuaternion::new(m, 1.0, Matrix3::identity(), 0.0).unwrap_err().param, "delta");
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn new(inertia: Inertia<T>, k_p: T, k_d: Matrix3<T>, delta: T) -> Result<Self, ParamError> {
+        Ok(Self {
+            pd: QuaternionPd::new(inertia, k_p, k_d)?,
+            sign: Sign::new(SignMode::Hysteresis, delta).map_err(|e| e.named("delta"))?,
+        })
+    }
+
+    /// The current sign `h`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{controllers::HybridQuaternion, ControlLaw, Inertia};
+    /// assert_eq!(HybridQuaternion::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?).h(), 1.0);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn h(&self) -> T {
+        self.sign.h()
+    }
+
+    /// The hysteresis width δ.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{controllers::HybridQuaternion, ControlLaw, Inertia};
+    /// assert_eq!(HybridQuaternion::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?).delta(), 0.1);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn delta(&self) -> T {
+        self.sign.delta()
+    }
+}
+
+impl<T: RealField + Copy> Controller<T> for HybridQuaternion<T> {
+    /// Updates `h` from the measured `q0,e`, then `τ = −k_p h q⃗_e − k_d ω_e + FF`.
+    fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Command<T> {
+        let e = TrackingError::new(q, omega, &d.q_d, &d.omega_d);
+        let h = self.sign.update(e.q_e[0]);
+        let tau = self.pd.feedback(&e, h) + feed_forward(self.pd.inertia(), omega, &e, &d.omega_d_dot);
+        Command {
+            tau,
+            diagnostics: Some(Diagnostics { s: None, h: Some(h) }),
+            error: Some(e),
+        }
+    }
+
+    /// The current sign; the law has no sliding variable.
+    fn diagnostics(&self, _q: &Vector4<T>, _omega: &Vector3<T>, _d: &Desired<T>) -> Diagnostics<T> {
+        Diagnostics {
+            s: None,
+            h: Some(self.sign.h()),
+        }
+    }
+
+    fn reset(&mut self) {
+        self.sign.reset();
+    }
+}
+
+impl<T: RealField + Copy> ControlLaw<T> for HybridQuaternion<T> {
+    const NAME: &'static str = "hybrid_quaternion";
+    const LABEL: &'static str = "Hybrid quaternion (Mayhew, Sanfelice & Teel 2011)";
+
+    /// The PD law's matched gains ([`matched`](super::matched)) and δ = 0.1, the GSMC's
+    /// default hysteresis.
+    fn table1(inertia: Inertia<T>) -> Self {
+        Self {
+            pd: QuaternionPd::table1(inertia),
+            sign: Sign::paper().with_mode(SignMode::Hysteresis),
+        }
+    }
+
+    fn inertia(&self) -> &Inertia<T> {
+        self.pd.inertia()
+    }
+
+    fn with_inertia(&self, inertia: Inertia<T>) -> Self {
+        Self {
+            pd: self.pd.with_inertia(inertia),
+            sign: self.sign,
+        }
+    }
+
+    fn visit_params(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
+        self.pd.visit_params(visit);
+        visit("delta", Value::Scalar(self.sign.delta()));
+    }
+
+    fn visit_state(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
+        self.sign.visit_state(visit);
+    }
+
+    fn set_state(&mut self, name: &str, value: Value<T>) -> Result<(), ParamError> {
+        self.sign.set_state(name, value)
+    }
+}

@@ -1,0 +1,296 @@
+//! MRP feedback with optional integral action (Schaub & Junkins, *Analytical Mechanics of Space
+//! Systems*, ch. 8, Example 8.14; the law of Basilisk's `mrpFeedback` module, without reaction
+//! wheels and with no known external torque):
+//!
+//! `σ = h q⃗_e / (1 + h q0,e)`, `h = sign(q0,e)` (the shadow set: `‖σ‖ ≤ 1`),
+//! `z = K ∫σ dt + M̂ ω_e` (the integral limited entrywise to `integral_limit`),
+//! `τ = −Kσ − P(ω_e + K_i z) + (v + K_i z) × (M̂ω) − M̂(ω × v − R_eᵀ ω̇_d)`.
+//!
+//! Written with the shared feed-forward ([`feed_forward`]) this is
+//! `τ = −Kσ − P(ω_e + K_i z) + FF − (ω_e − K_i z) × (M̂ω)`: Schaub's gyroscopic term uses the
+//! reference rate `v` where FF uses ω. The difference `−ω_e × M̂ω` does no work on `ω_e`
+//! (`ω_eᵀ(ω_e × M̂ω) = 0`), so Schaub's Lyapunov function
+//! `V = ½ ω_eᵀ M ω_e + 2K ln(1 + σᵀσ)` still has `V̇ = −ω_eᵀ P ω_e` without integral action.
+//! The integral term is the only one among the laws here that rejects a constant disturbance.
+//!
+//! The integral advances by `Δt = t − t_prev` between commands (the sample times of
+//! [`Desired::t`]); the first command after a reset only records `t` (Basilisk's `dt = 0` on
+//! its first update).
+
+use nalgebra::{Matrix3, RealField, Vector3, Vector4};
+
+use super::feedforward::feed_forward;
+use super::sign::{Sign, SignMode};
+use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value, matched};
+use crate::error::{ParamError, Rule, finite, finite_all, positive};
+use crate::inertia::{Inertia, check_gain};
+use crate::s3::vec_part;
+use crate::tracking::TrackingError;
+
+/// The MRP feedback law with its model `M̂`, `K > 0`, `P` (3×3 SPD), an optional integral gain
+/// `K_i > 0` with an optional limit, the shadow-set sign and the integral state.
+///
+/// # Examples
+/// ```
+/// use geosmc::{controllers::MrpFeedback, ControlLaw, Controller, Desired, Inertia};
+/// use nalgebra::{Matrix3, Vector3, Vector4};
+/// let mut c = MrpFeedback::<f64>::table1(Inertia::new(Matrix3::identity() * 6.0)?);
+/// let d = Desired::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::zeros(), Vector3::zeros(), 0.0);
+/// // 90° about x: σ = [0.414…, 0, 0], τ = −K σ at rest.
+/// let q = Vector4::new(0.5f64.sqrt(), 0.5f64.sqrt(), 0.0, 0.0);
+/// let tau = c.command(&q, &Vector3::zeros(), &d).tau;
+/// assert!((tau[0] + 1.2 * (2f64.sqrt() - 1.0)).abs() < 1e-15);
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MrpFeedback<T: RealField + Copy> {
+    inertia: Inertia<T>,
+    k: T,
+    p: Matrix3<T>,
+    ki: Option<T>,
+    integral_limit: Option<T>,
+    sign: Sign<T>,
+    /// `K ∫σ dt`, limited entrywise.
+    integral: Vector3<T>,
+    /// The time of the previous command, if any since the last reset.
+    t_prev: Option<T>,
+}
+
+impl<T: RealField + Copy> MrpFeedback<T> {
+    /// The law with model `M̂`, `K` and `P`, without integral action.
+    ///
+    /// # Errors
+    /// `K` not finite or not positive; `P` not finite, symmetric or positive definite.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{controllers::MrpFeedback, Inertia};
+    /// use nalgebra::Matrix3;
+    /// let m = Inertia::new(Matrix3::<f64>::identity())?;
+    /// assert_eq!(MrpFeedback::new(m, -1.0, Matrix3::identity()).unwrap_err().param, "K");
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn new(inertia: Inertia<T>, k: T, p: Matrix3<T>) -> Result<Self, ParamError> {
+        Ok(Self {
+            inertia,
+            k: positive(k, "K")?,
+            p: check_gain(&p, "P")?,
+            ki: None,
+            integral_limit: None,
+            sign: Sign::paper().with_mode(SignMode::Memoryless),
+            integral: Vector3::zeros(),
+            t_prev: None,
+        })
+    }
+
+    /// The same law with integral action of gain `K_i` (`Ki`), its integral `K ∫σ dt` limited
+    /// entrywise to `±limit` (`integral_limit`; `None`: no limit), starting from zero.
+    ///
+    /// # Errors
+    /// `Ki` and `integral_limit` must be finite and positive.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{controllers::MrpFeedback, ControlLaw, Inertia};
+    /// let c = MrpFeedback::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
+    /// assert!(c.with_integral(0.01, Some(0.5)).is_ok());
+    /// assert_eq!(c.with_integral(0.01, Some(0.0)).unwrap_err().param, "integral_limit");
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn with_integral(mut self, ki: T, limit: Option<T>) -> Result<Self, ParamError> {
+        self.ki = Some(positive(ki, "Ki")?);
+        self.integral_limit = limit.map(|l| positive(l, "integral_limit")).transpose()?;
+        self.integral = Vector3::zeros();
+        self.t_prev = None;
+        Ok(self)
+    }
+
+    /// `K`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{controllers::MrpFeedback, ControlLaw, Inertia};
+    /// let c = MrpFeedback::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
+    /// assert!((c.k() - 1.2).abs() < 1e-15); // 4 λ K, matched to Table 1's GSMC
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn k(&self) -> T {
+        self.k
+    }
+
+    /// `P`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{controllers::MrpFeedback, ControlLaw, Inertia};
+    /// use nalgebra::Matrix3;
+    /// let c = MrpFeedback::<f64>::table1(Inertia::new(Matrix3::identity() * 10.0)?);
+    /// assert_eq!(*c.p(), Matrix3::identity() * 4.0);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn p(&self) -> &Matrix3<T> {
+        &self.p
+    }
+
+    /// `K_i`, if the law has integral action.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{controllers::MrpFeedback, ControlLaw, Inertia};
+    /// let c = MrpFeedback::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
+    /// assert_eq!(c.ki(), None);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn ki(&self) -> Option<T> {
+        self.ki
+    }
+
+    /// The integral `K ∫σ dt` so far.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{controllers::MrpFeedback, ControlLaw, Inertia};
+    /// let c = MrpFeedback::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
+    /// assert_eq!(c.integral(), nalgebra::Vector3::zeros());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn integral(&self) -> Vector3<T> {
+        self.integral
+    }
+
+    /// σ of an error for the sign `h` (the shadow set for `h = −1`): `‖σ‖ ≤ 1` when
+    /// `h q0,e ≥ 0`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::controllers::MrpFeedback;
+    /// use geosmc::TrackingError;
+    /// use nalgebra::{Vector3, Vector4};
+    /// let one = Vector4::new(1.0, 0.0, 0.0, 0.0);
+    /// let e = TrackingError::new(&Vector4::new(0.0, 1.0, 0.0, 0.0), &Vector3::zeros(), &one, &Vector3::zeros());
+    /// assert_eq!(MrpFeedback::sigma(&e, 1.0), Vector3::new(1.0, 0.0, 0.0)); // 180°: ‖σ‖ = 1
+    /// ```
+    #[must_use]
+    pub fn sigma(e: &TrackingError<T>, h: T) -> Vector3<T> {
+        vec_part(&e.q_e) * h / (T::one() + h * e.q_e[0])
+    }
+}
+
+impl<T: RealField + Copy> Controller<T> for MrpFeedback<T> {
+    /// Picks the MRP set from the measured `q0,e`, advances the integral, then
+    /// `τ = −Kσ − P(ω_e + K_i z) + FF − (ω_e − K_i z) × (M̂ω)`.
+    fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Command<T> {
+        let e = TrackingError::new(q, omega, &d.q_d, &d.omega_d);
+        let h = self.sign.update(e.q_e[0]);
+        let sigma = Self::sigma(&e, h);
+        let m = self.inertia.matrix();
+        let m_omega = m * omega;
+        // z = K ∫σ dt + M̂ ω_e, with K_i applied (zero without integral action).
+        let ki_z = match self.ki {
+            Some(ki) => {
+                let dt = self.t_prev.map_or(T::zero(), |t0| (d.t - t0).max(T::zero()));
+                self.integral += sigma * (self.k * dt);
+                if let Some(limit) = self.integral_limit {
+                    self.integral = self.integral.map(|x| x.clamp(-limit, limit));
+                }
+                (self.integral + m * e.omega_e) * ki
+            }
+            None => Vector3::zeros(),
+        };
+        self.t_prev = Some(d.t);
+        let tau = -sigma * self.k - self.p * (e.omega_e + ki_z)
+            + feed_forward(&self.inertia, omega, &e, &d.omega_d_dot)
+            - (e.omega_e - ki_z).cross(&m_omega);
+        Command {
+            tau,
+            diagnostics: Some(Diagnostics { s: None, h: Some(h) }),
+            error: Some(e),
+        }
+    }
+
+    /// The MRP set in use (`h = −1`: the shadow set); the law has no sliding variable.
+    fn diagnostics(&self, _q: &Vector4<T>, _omega: &Vector3<T>, _d: &Desired<T>) -> Diagnostics<T> {
+        Diagnostics {
+            s: None,
+            h: Some(self.sign.h()),
+        }
+    }
+
+    /// Back to the primary set, a zero integral and no previous sample.
+    fn reset(&mut self) {
+        self.sign.reset();
+        self.integral = Vector3::zeros();
+        self.t_prev = None;
+    }
+}
+
+impl<T: RealField + Copy> ControlLaw<T> for MrpFeedback<T> {
+    const NAME: &'static str = "mrp_feedback";
+    const LABEL: &'static str = "MRP feedback (Schaub & Junkins; Basilisk mrpFeedback)";
+
+    /// Matched to Table 1's GSMC ([`matched`]): `K = 4λK = 1.2`, `P = K I3 + λ M̂`, no
+    /// integral action.
+    fn table1(inertia: Inertia<T>) -> Self {
+        Self {
+            inertia,
+            k: matched::attitude_gain(4.0),
+            p: matched::rate_gain(&inertia),
+            ki: None,
+            integral_limit: None,
+            sign: Sign::paper().with_mode(SignMode::Memoryless),
+            integral: Vector3::zeros(),
+            t_prev: None,
+        }
+    }
+
+    fn inertia(&self) -> &Inertia<T> {
+        &self.inertia
+    }
+
+    fn with_inertia(&self, inertia: Inertia<T>) -> Self {
+        Self { inertia, ..*self }
+    }
+
+    fn visit_params(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
+        visit("K", Value::Scalar(self.k));
+        visit("P", Value::Matrix3(self.p));
+        if let Some(ki) = self.ki {
+            visit("Ki", Value::Scalar(ki));
+        }
+        if let Some(limit) = self.integral_limit {
+            visit("integral_limit", Value::Scalar(limit));
+        }
+    }
+
+    /// `h`, the integral `K ∫σ dt` and the time of the previous command (NaN: none).
+    fn visit_state(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
+        self.sign.visit_state(visit);
+        visit("integral", Value::Vector3(self.integral));
+        visit(
+            "t_prev",
+            Value::Scalar(self.t_prev.unwrap_or(T::zero() / T::zero())),
+        );
+    }
+
+    fn set_state(&mut self, name: &str, value: Value<T>) -> Result<(), ParamError> {
+        match (name, value) {
+            ("integral", Value::Vector3(v)) => {
+                self.integral = finite_all(&v, "integral")?;
+                Ok(())
+            }
+            ("t_prev", Value::Scalar(t)) => {
+                // NaN (`t != t`) is "no previous sample".
+                #[allow(clippy::eq_op)]
+                let none = t != t;
+                self.t_prev = if none { None } else { Some(finite(t, "t_prev")?) };
+                Ok(())
+            }
+            ("integral" | "t_prev", _) => Err(ParamError::new("state", Rule::WrongKind)),
+            _ => self.sign.set_state(name, value),
+        }
+    }
+}
