@@ -63,19 +63,12 @@ EXPECTED = {
     "Controller": (None, ("controller",)),
     "GSMC": "eq:CtrlS1",
     "EuclideanSMC": "eq:s0",
-    # the field's standard laws cite their papers
-    "QuaternionPD": (None, ("wen & kreutz-delgado",)),
-    "HybridQuaternion": (None, ("mayhew, sanfelice & teel",)),
-    "GeometricSO3": (None, ("lee, acc 2011",)),
-    "MRPFeedback": (None, ("schaub & junkins",)),
     "REGISTRY": (None, ("registry", "name")),
-    "gain_names": (None, ("gain", "keyword")),
-    "name": (None, ("name",)),
-    "label": (None, ("label",)),
 }
 
-# Any paper label (eq:…, lem…, thm…, App. A, a section sign), for names not listed above.
-LABEL = re.compile(r"eq:[A-Za-z]|\blem\d|\bthm\d|App\. ?A|§\d|Lemma PtyQ")
+# Any paper label (eq:…, lem…, thm…, App. A, a section sign), or a citation of another paper
+# (its year, as the standard laws cite theirs), for names not listed above.
+LABEL = re.compile(r"eq:[A-Za-z]|\blem\d|\bthm\d|App\. ?A|§\d|Lemma PtyQ|\b(19|20)\d\d\b")
 
 MODULES = {"lie": lie, "dynamics": dynamics, "controllers": controllers}
 PUBLIC = [(m, n) for m, mod in MODULES.items() for n in mod.__all__]

@@ -19,18 +19,9 @@ A Rust core with numpy bindings. Public API:
 Quaternions are Hamilton, scalar first.
 """
 
-from geosmc import dynamics, lie
+from geosmc import controllers, dynamics, lie
 from geosmc._core import RigidBody, SimulationError, __version__
-from geosmc.controllers import (
-    GSMC,
-    REGISTRY,
-    Controller,
-    EuclideanSMC,
-    GeometricSO3,
-    HybridQuaternion,
-    MRPFeedback,
-    QuaternionPD,
-)
+from geosmc.controllers import *  # noqa: F403 — every law's class, by controllers.__all__
 from geosmc.monte_carlo import MonteCarloResult, monte_carlo
 from geosmc.simulation import (
     PAPER_INERTIA,
@@ -41,18 +32,10 @@ from geosmc.simulation import (
 )
 
 __all__ = [
-    "GSMC",
     "PAPER_INERTIA",
-    "REGISTRY",
     "SCENARIOS",
     "TABLE1",
-    "Controller",
-    "EuclideanSMC",
-    "GeometricSO3",
-    "HybridQuaternion",
-    "MRPFeedback",
     "MonteCarloResult",
-    "QuaternionPD",
     "RigidBody",
     "SimulationError",
     "SimulationResult",
@@ -62,3 +45,4 @@ __all__ = [
     "monte_carlo",
     "simulate",
 ]
+__all__ += controllers.__all__

@@ -51,9 +51,6 @@ __all__ = [
     "HybridQuaternion",
     "MRPFeedback",
     "QuaternionPD",
-    "gain_names",
-    "label",
-    "name",
 ]
 
 

@@ -1,6 +1,6 @@
 //! MRP feedback with optional integral action (Schaub & Junkins, *Analytical Mechanics of Space
-//! Systems*, ch. 8, Example 8.14; the law of Basilisk's `mrpFeedback` module, without reaction
-//! wheels and with no known external torque):
+//! Systems*, AIAA, 4th ed. 2018, ch. 8, Example 8.14; the law of Basilisk's `mrpFeedback`
+//! module, without reaction wheels and with no known external torque):
 //!
 //! `σ = h q⃗_e / (1 + h q0,e)`, `h = sign(q0,e)` (the shadow set: `‖σ‖ ≤ 1`),
 //! `z = K ∫σ dt + M̂ ω_e` (the integral limited entrywise to `integral_limit`),
