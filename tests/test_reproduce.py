@@ -206,6 +206,8 @@ def _result(t: np.ndarray, q_err: np.ndarray, s_norm: np.ndarray, tau_norm: np.n
         s=s,
         s_measured=2.0 * s,
         h=None,
+        q_e=zeros4,
+        omega_e=np.zeros((n, 3)),
         q_err=q_err,
         q_err_measured=q_err + 1.0,
         energy=np.linspace(0.0, 7.0, n),

@@ -10,7 +10,7 @@ from helpers import q_e_of
 from strategies import EPS, IDENTITY_Q, PAPER_M, assert_close
 
 import geosmc
-from geosmc import REGISTRY, TABLE1, simulate
+from geosmc import REGISTRY, TABLE1, lie, simulate
 from geosmc.metrics import PAPER_CONTROLLERS as CONTROLLERS
 from geosmc.simulation import SimulationResult
 
@@ -29,6 +29,8 @@ def test_result_shapes_dtypes_and_time_grid(controller):
         "s": (n, 4),
         "s_measured": (n, 4),
         "h": (n,) if controller == "gsmc" else None,
+        "q_e": (n, 4),
+        "omega_e": (n, 3),
         "q_err": (n,),
         "q_err_measured": (n,),
         "energy": (n,),
@@ -73,6 +75,13 @@ def test_record_is_self_consistent(paper_runs, controller):
     sub = slice(None, None, 97)
     q_e = q_e_of(r.q[sub], r.q_d[sub])
     assert_close(r.q_err[sub], np.linalg.norm(q_e - IDENTITY_Q, axis=1), 8 * EPS, "q_err")
+    # The recorded q_e is that product, and q_err its distance to 1̄ (the same numbers).
+    assert_close(r.q_e[sub], q_e, 8 * EPS, "q_e")
+    assert_close(r.q_err, np.linalg.norm(r.q_e - IDENTITY_Q, axis=1), 2 * EPS, "q_err of q_e")
+    # ω_e = ω − Rᵀ(q_e) ω_d: a rotation of a 0.1 rad/s vector, a few EPS of it.
+    for k in range(0, len(r.t), 997):
+        w_e = r.omega[k] - lie.rotation(r.q_e[k]).T @ r.omega_d[k]
+        assert_close(r.omega_e[k], w_e, 8 * EPS, f"omega_e at t = {r.t[k]}")
     # E_k = (Σ_{j<k} ‖τ_j‖² dt)^½; a running sum of N terms carries a relative error of at
     # most N EPS (both sides sum in the same order; measured ~2 EPS).
     e_sq = np.concatenate([[0.0], np.cumsum(np.sum(r.tau[:-1] ** 2, axis=1) * 1e-3)])

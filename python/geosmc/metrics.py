@@ -24,6 +24,11 @@ LABELS: dict[str, tuple[str, str]] = {
     "q_err_at_50s": ("‖q_e−1̄‖ @50 s", ""),
     "q_err_final": ("final ‖q_e−1̄‖", ""),
     "attitude_err_final": ("final min ‖q_e∓1̄‖", ""),
+    "angle_final_deg": ("final error angle", "°"),
+    "t_last_angle_above_2deg": ("last error angle >2°", "s"),
+    "steady_angle_p99": ("error angle p99, last 50 s", "°"),
+    "angle_offset": ("mean error angle, last 50 s", "°"),
+    "unsettled_share": ("share ending >2°", ""),
     "t_last_q_err_above_0.05": ("last ‖q_e−1̄‖ >0.05", "s"),
     "t_last_q_err_above_0.01": ("last ‖q_e−1̄‖ >0.01", "s"),
     "t_settle_2pct_q_err": ("‖q_e−1̄‖ 2 % settle", "s"),
@@ -38,10 +43,28 @@ LABELS: dict[str, tuple[str, str]] = {
 }
 
 
+#: The statistics over runs a name may append to a metric (``travel_p99``).
+RUN_STATISTICS = ("_p50", "_p99", "_max")
+
+
+def _split(name: str) -> tuple[str, str]:
+    for stat in RUN_STATISTICS:
+        if name.endswith(stat) and name.removesuffix(stat) in LABELS:
+            return name.removesuffix(stat), stat[1:]
+    return name, ""
+
+
+def unit(name: str) -> str:
+    """The unit of the metric ``name`` (or of a statistic over runs of it, ``<metric>_p99``)."""
+    return LABELS[_split(name)[0]][1]
+
+
 def header(name: str) -> str:
-    """A table header for the metric ``name``: its label and unit."""
-    text, unit = LABELS[name]
-    return f"{text} ({unit})" if unit else text
+    """A table header for the metric ``name`` (or ``<metric>_p50/_p99/_max``): its label, the
+    statistic and the unit."""
+    base, stat = _split(name)
+    text = f"{LABELS[base][0]} {stat}".rstrip()
+    return f"{text} ({unit(name)})" if unit(name) else text
 
 
 #: Steady-state window for the noisy case (s): statistics are taken over t ≥ this.
@@ -58,6 +81,13 @@ def last_time_above(t: np.ndarray, x: np.ndarray, level: float) -> float:
     """The last recorded time at which ``x > level`` (0.0 if never)."""
     idx = np.flatnonzero(x > level)
     return float(t[idx[-1]]) if idx.size else 0.0
+
+
+def angle_deg(r: SimulationResult) -> np.ndarray:
+    """The sign-free attitude error angle ``2 acos|q0,e|`` of every recorded sample (degrees):
+    the laws that accept ``q_e = −1̄`` are not penalised, unlike ``‖q_e − 1̄‖``."""
+    # 2 atan2(‖q⃗_e‖, |q0,e|): the same angle, without arccos's loss of precision near 0.
+    return np.degrees(2.0 * np.arctan2(np.linalg.norm(r.q_e[:, 1:], axis=1), np.abs(r.q_e[:, 0])))
 
 
 def value_at(t: np.ndarray, x: np.ndarray, when: float) -> float:

@@ -79,6 +79,7 @@ class SimulationResult:
     ``q_err_measured`` and ``s_measured`` at the measurement the controller saw (equal
     without noise). ``s`` is the controller's sliding variable (the GSMC's eq:s1, the
     baseline's eq:s0) and ``h`` its sign; each is ``None`` for a controller without one.
+    ``q_e = q_d⁻¹ ⊗ q`` (eq:qErr) and ``ω_e = ω − Rᵀ(q_e) ω_d`` are the true tracking errors.
     """
 
     controller: str
@@ -92,6 +93,8 @@ class SimulationResult:
     s: NDArray[np.float64] | None
     s_measured: NDArray[np.float64] | None
     h: NDArray[np.float64] | None
+    q_e: NDArray[np.float64]
+    omega_e: NDArray[np.float64]
     q_err: NDArray[np.float64]
     q_err_measured: NDArray[np.float64]
     energy: NDArray[np.float64]

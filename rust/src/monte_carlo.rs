@@ -261,6 +261,11 @@ pub struct Metrics<T: RealField + Copy> {
     pub q_err_final: T,
     /// `attitude_err_final`: `min(‖q_e − 1̄‖, ‖q_e + 1̄‖)` at the end, whatever the sign.
     pub attitude_err_final: T,
+    /// `angle_final_deg`: the attitude error angle `2 acos|q0,e|` at the end, whatever the
+    /// sign (degrees).
+    pub angle_final_deg: T,
+    /// `t_last_angle_above_2deg`: the last time that angle exceeds 2° (0 if never), s.
+    pub t_last_angle_above_2deg: T,
     /// `t_last_q_err_above_0.05`: the last time `‖q_e − 1̄‖ > 0.05` (0 if never), s.
     pub t_last_q_err_above_005: T,
     /// `t_last_q_err_above_0.01`: the last time `‖q_e − 1̄‖ > 0.01` (0 if never), s.
@@ -279,6 +284,10 @@ pub struct Metrics<T: RealField + Copy> {
     /// `tau_variation`: the total variation of the torque, `Σ ‖τ_k − τ_{k−1}‖` (N m).
     pub tau_variation: T,
 }
+
+/// `cos 1°`: the sign-free attitude error `2 acos|q0,e|` exceeds 2° exactly when
+/// `|q0,e| < cos 1°`.
+const COS_1_DEG: f64 = 0.999_847_695_156_391_3;
 
 /// The previous sample, for the differences and integrals.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -319,6 +328,8 @@ impl<T: RealField + Copy> Default for MetricsRecorder<T> {
             m: Metrics {
                 q_err_final: T::zero(),
                 attitude_err_final: T::zero(),
+                angle_final_deg: T::zero(),
+                t_last_angle_above_2deg: T::zero(),
                 t_last_q_err_above_005: T::zero(),
                 t_last_q_err_above_001: T::zero(),
                 t_last_s_above_001: None,
@@ -348,6 +359,12 @@ impl<T: RealField + Copy> MetricsRecorder<T> {
         let mut m = self.m;
         m.peak_tau = self.peak_tau_sq.sqrt();
         m.attitude_err_final = m.q_err_final.min((self.last_q_e + identity::<T>()).norm());
+        // 2 atan2(‖q⃗_e‖, |q0,e|) = 2 acos|q0,e|, without acos's loss of precision near 0.
+        let (q0e, v) = (
+            self.last_q_e[0].abs(),
+            self.last_q_e.fixed_rows::<3>(1).norm(),
+        );
+        m.angle_final_deg = v.atan2(q0e) * convert::<f64, T>(360.0 / core::f64::consts::PI);
         m
     }
 }
@@ -361,6 +378,10 @@ impl<T: RealField + Copy> Recorder<T> for MetricsRecorder<T> {
         }
         if x.q_err > c001 {
             m.t_last_q_err_above_001 = x.t;
+        }
+        // 2 acos|q0,e| > 2° ⇔ |q0,e| < cos 1°: no arccosine per sample.
+        if x.q_e[0].abs() < convert::<f64, T>(COS_1_DEG) {
+            m.t_last_angle_above_2deg = x.t;
         }
         if let Some(s) = x.diagnostics.s {
             let last = m.t_last_s_above_001.unwrap_or(T::zero());

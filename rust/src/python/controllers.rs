@@ -724,8 +724,8 @@ law_class! {
 law_class! {
     /// MRP feedback (Schaub & Junkins, Analytical Mechanics of Space Systems, AIAA, 4th ed. 2018,
     /// ch. 8; the law of Basilisk's mrpFeedback, without reaction wheels): σ = q⃗_e/(1 + q0,e)
-    /// after the shadow switch, τ = −Kσ − P(ω_e + Ki z) + (v + Ki z) × (M̂ω) − M̂(ω × v − R_eᵀ ω̇_d), with
-    /// z = K∫σ dt + M̂ ω_e when integral action is on.
+    /// after the shadow switch, τ = −Kσ − P(ω_e + Ki z) + (v + Ki z) × (M̂ω)
+    /// − M̂(ω × v − R_eᵀ ω̇_d), with z = K∫σ dt + M̂ ω_e when integral action is on.
     ///
     /// `K` (> 0) and `P` (a positive scalar or a 3×3 SPD matrix) default to the gains matched to
     /// Table 1's GSMC: K = 4λK = 1.2, P = K I3 + λ M̂. `Ki` (> 0) turns integral action on; its

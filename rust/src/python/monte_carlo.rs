@@ -28,6 +28,8 @@ type Metric = (&'static str, fn(&Metrics<f64>) -> f64);
 const METRICS: &[Metric] = &[
     ("q_err_final", |x| x.q_err_final),
     ("attitude_err_final", |x| x.attitude_err_final),
+    ("angle_final_deg", |x| x.angle_final_deg),
+    ("t_last_angle_above_2deg", |x| x.t_last_angle_above_2deg),
     ("t_last_q_err_above_0.05", |x| x.t_last_q_err_above_005),
     ("t_last_q_err_above_0.01", |x| x.t_last_q_err_above_001),
     ("t_last_s_above_0.01", |x| {

@@ -103,6 +103,8 @@ columns! {
     s[4] = |x| x.diagnostics.s.map(<[f64; 4]>::from),
     s_measured[4] = |x| x.diagnostics_measured.s.map(<[f64; 4]>::from),
     h[0] = |x| x.diagnostics.h.map(|h| [h]),
+    q_e[4] = |x| Some(<[f64; 4]>::from(x.q_e)),
+    omega_e[3] = |x| Some(<[f64; 3]>::from(x.omega_e)),
     q_err[0] = |x| Some([x.q_err]),
     q_err_measured[0] = |x| Some([x.q_err_measured]),
     energy[0] = |x| Some([x.energy]),
