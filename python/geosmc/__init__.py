@@ -14,6 +14,8 @@ A Rust core with numpy bindings. Public API:
 - :func:`simulate` — the paper's sampled-data closed loop, scenarios of Table 1, for a
   controller object, a name, or a controller written in Python;
 - :func:`monte_carlo` — batch studies in parallel (rayon, or any executor / dask);
+- :func:`benchmark` — every controller on every scenario, one set of metrics (the module
+  ``geosmc.benchmark`` holds its scenarios, controllers and metrics);
 - :mod:`geosmc.metrics` — the metrics of a run and the claims of §5.
 
 Quaternions are Hamilton, scalar first.
@@ -21,6 +23,7 @@ Quaternions are Hamilton, scalar first.
 
 from geosmc import controllers, dynamics, lie
 from geosmc._core import RigidBody, SimulationError, __version__
+from geosmc.benchmark import benchmark
 from geosmc.controllers import *  # noqa: F403 — every law's class, by controllers.__all__
 from geosmc.monte_carlo import MonteCarloResult, monte_carlo
 from geosmc.simulation import (
@@ -40,6 +43,7 @@ __all__ = [
     "SimulationError",
     "SimulationResult",
     "__version__",
+    "benchmark",
     "dynamics",
     "lie",
     "monte_carlo",

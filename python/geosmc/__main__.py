@@ -1,4 +1,5 @@
-"""The ``geosmc`` command line: ``geosmc reproduce --out DIR`` and ``geosmc demo``."""
+"""The ``geosmc`` command line: ``geosmc reproduce --out DIR``, ``geosmc benchmark --out DIR``
+and ``geosmc demo``."""
 
 from __future__ import annotations
 
@@ -50,6 +51,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     p_rep.add_argument("--dt", type=float, default=1e-3)
     p_rep.add_argument("--seed", type=int, default=0, help="seed of the measurement noise")
     p_rep.add_argument("--no-plots", action="store_true", help="skip the figures")
+    p_bench = sub.add_parser(
+        "benchmark", help="every controller on every scenario: tables, verdicts, figures"
+    )
+    p_bench.add_argument("--out", default="benchmark", help="output folder (default: benchmark)")
+    p_bench.add_argument(
+        "--runs", type=int, default=None, help="random starts (default: 200, 32 with --quick)"
+    )
+    p_bench.add_argument(
+        "--controllers", default=None, help="comma-separated names (default: all of them)"
+    )
+    p_bench.add_argument("--quick", action="store_true", help="fewer random starts, short GIF")
+    p_bench.add_argument("--seed", type=int, default=0, help="seed of noise and random starts")
+    p_bench.add_argument("--no-plots", action="store_true", help="skip the figures")
     p_demo = sub.add_parser("demo", help="integrate the torque-free body and check invariants")
     p_demo.add_argument("--t-final", type=float, default=10.0)
     p_demo.add_argument("--dt", type=float, default=1e-3)
@@ -59,6 +73,32 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         reproduce(
             args.out, t_final=args.t_final, dt=args.dt, seed=args.seed, plots=not args.no_plots
+        )
+        return 0
+    if args.command == "benchmark":
+        from geosmc.benchmark import benchmark
+
+        names = None if args.controllers is None else args.controllers.split(",")
+        try:
+            summary = benchmark(
+                args.out,
+                runs=args.runs,
+                controllers=names,
+                quick=args.quick,
+                seed=args.seed,
+                plots=not args.no_plots,
+            )
+        except ValueError as e:
+            parser.error(str(e))
+        meta = summary["meta"]
+        for scenario, lines in summary["verdicts"].items():
+            print(f"{scenario}:")
+            for line in lines:
+                print("  " + line.replace("**", ""))
+        print(
+            f"geosmc benchmark: {len(meta['controllers'])} controllers × "
+            f"{len(summary['tables'])} scenarios in {meta['total_seconds']:.1f} s "
+            f"(simulation {meta['simulation_seconds']:.1f} s); wrote {args.out}/benchmark.md"
         )
         return 0
     if args.command == "demo":

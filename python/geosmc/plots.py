@@ -1,44 +1,68 @@
-"""The figures of ``geosmc reproduce`` (the paper's Fig. 1–4 arrangement), for any number of
+"""The figures of ``geosmc reproduce`` (the paper's Fig. 1–4 arrangement, for any number of
 controllers: each gets its own colour, and the sliding-variable panels show only the
-controllers that have one."""
+controllers that have one) and of ``geosmc benchmark`` (overlays per scenario, one chart per
+metric, the random starts' settling times and an animation of the unwinding start)."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from geosmc.controllers import label
+from geosmc.metrics import angle_deg, header
 from geosmc.simulation import SimulationResult
 
 #: One colour per controller, in order (the paper's pair first: GSMC red, baseline blue).
-COLORS = ("tab:red", "tab:blue", "tab:green", "tab:orange", "tab:purple", "tab:brown")
+COLORS = (
+    "tab:red",
+    "tab:blue",
+    "tab:green",
+    "tab:orange",
+    "tab:purple",
+    "tab:brown",
+    "tab:pink",
+    "tab:gray",
+    "tab:olive",
+    "tab:cyan",
+)
+
+
+def _pyplot(command: str) -> Any:
+    """matplotlib.pyplot on the Agg backend, or a ``SystemExit`` that says how to get it."""
+    try:
+        import matplotlib
+    except ImportError:
+        raise SystemExit(
+            f"geosmc {command}: the figures need matplotlib: pip install 'geosmc[plot]' "
+            "(or run with --no-plots for the tables only)"
+        ) from None
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(plt: Any, fig: Any, path: Path, written: list[Path]) -> None:
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    written.append(path)
 
 
 def figures(results: dict[str, dict[str, SimulationResult]], out: Path) -> list[Path]:
     """Writes Fig. 1–4 of the runs ``results[scenario][controller]`` into ``out``; returns
     the paths. Needs matplotlib (a ``SystemExit`` says how to install it)."""
-    try:
-        import matplotlib
-    except ImportError:
-        raise SystemExit(
-            "geosmc reproduce: the figures need matplotlib: pip install 'geosmc[plot]' "
-            "(or run with --no-plots for the summaries only)"
-        ) from None
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = _pyplot("reproduce")
 
     controllers = list(next(iter(results.values())))
     colors = {c: COLORS[i % len(COLORS)] for i, c in enumerate(controllers)}
     written = []
 
     def save(fig, name: str) -> None:
-        fig.tight_layout()
-        path = out / name
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
-        written.append(path)
+        _save(plt, fig, out / name, written)
 
     def four_panels(cases: list[tuple[str, str]], title: str, name: str) -> None:
         fig, axes = plt.subplots(2, 2, figsize=(11, 7.5), sharex=True)
@@ -90,3 +114,183 @@ def figures(results: dict[str, dict[str, SimulationResult]], out: Path) -> list[
     )
     four_panels([("noisy", "-")], "Fig. 4 — noisy measurements (true state)", "fig4_noisy.png")
     return written
+
+
+def benchmark_figures(
+    summary: dict[str, Any],
+    records: dict[str, dict[str, SimulationResult]],
+    settling: dict[str, np.ndarray],
+    out: Path,
+    *,
+    quick: bool = False,
+) -> list[Path]:
+    """Writes the figures of :func:`geosmc.benchmark.benchmark` into ``out``; returns the paths.
+
+    - ``bench_<scenario>.png``: the attitude-error angle and ‖τ‖ of every controller;
+    - ``bench_metric_<metric>.png``: one grouped bar chart per metric over the scenarios;
+    - ``bench_random_starts.png``: the random starts' settling-time distributions and metrics;
+    - ``bench_unwinding.gif``: each controller's body attitude from the unwinding start.
+    """
+    plt = _pyplot("benchmark")
+    names = summary["meta"]["controllers"]
+    labels = summary["meta"]["labels"]
+    colors = {c: COLORS[i % len(COLORS)] for i, c in enumerate(names)}
+    written: list[Path] = []
+
+    for scenario, runs in records.items():
+        fig, (ax_a, ax_t) = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
+        for c in names:
+            r = runs[c]
+            angle = np.maximum(angle_deg(r), 1e-4)
+            ax_a.plot(r.t, angle, color=colors[c], lw=0.9, label=labels[c])
+            ax_t.plot(r.t, np.linalg.norm(r.tau, axis=1), color=colors[c], lw=0.9)
+        ax_a.axhline(2.0, color="k", lw=0.6, ls=":")
+        ax_a.set_yscale("log")
+        ax_a.set_ylabel("2 acos|q0,e| (°)")
+        ax_t.set_ylabel("‖τ‖ (N m)")
+        ax_t.set_xlabel("t (s)")
+        for ax in (ax_a, ax_t):
+            ax.grid(True, alpha=0.3)
+        ax_a.legend(fontsize=7, ncol=2)
+        ax_a.set_title(f"{scenario}: {summary['meta']['scenarios'][scenario]}", fontsize=10)
+        _save(plt, fig, out / f"bench_{scenario}.png", written)
+
+    tables = summary["tables"]
+    single = list(records)
+    for metric in tables[single[0]][names[0]]:
+        fig, ax = plt.subplots(figsize=(12, 4.2))
+        width = 0.8 / len(names)
+        x = np.arange(len(single))
+        values = np.array([[tables[s][c][metric] for s in single] for c in names])
+        for i, c in enumerate(names):
+            ax.bar(
+                x + (i - (len(names) - 1) / 2) * width, values[i], width, color=colors[c], label=c
+            )
+        positive = values[values > 0]
+        if positive.size and positive.max() > 100 * positive.min():
+            ax.set_yscale("log")
+        ax.set_xticks(x, single, rotation=20, fontsize=8)
+        ax.set_ylabel(header(metric))
+        ax.grid(True, axis="y", alpha=0.3)
+        ax.legend(fontsize=7, ncol=4)
+        ax.set_title(f"{header(metric)} per scenario ({metric}; lower is better)", fontsize=10)
+        _save(plt, fig, out / f"bench_metric_{metric}.png", written)
+
+    written.append(_random_starts(plt, summary, settling, names, colors, out))
+    written.append(
+        _unwinding_gif(plt, records["unwinding"], names, labels, out, frames=30 if quick else 120)
+    )
+    return written
+
+
+def _random_starts(
+    plt: Any,
+    summary: dict[str, Any],
+    settling: dict[str, np.ndarray],
+    names: Sequence[str],
+    colors: dict[str, str],
+    out: Path,
+) -> Path:
+    table = summary["tables"]["random_starts"]
+    metrics = list(table[names[0]])
+    fig = plt.figure(figsize=(14, 8))
+    grid = fig.add_gridspec(3, 5)
+    ax = fig.add_subplot(grid[0:2, 0:2])
+    for c in names:
+        t = np.sort(settling[c])
+        ax.step(t, np.arange(1, t.size + 1) / t.size, where="post", color=colors[c], label=c)
+    ax.set_xlabel("settling time: last 2acos|q0,e| > 2° (s)")
+    ax.set_ylabel("share of runs settled")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title(summary["meta"]["scenarios"]["random_starts"], fontsize=9)
+    cells = [(r, k) for r in range(3) for k in range(5) if not (r < 2 and k < 2)]
+    for metric, (row, col) in zip(metrics, cells, strict=False):
+        a = fig.add_subplot(grid[row, col])
+        a.bar(
+            range(len(names)), [table[c][metric] for c in names], color=[colors[c] for c in names]
+        )
+        a.set_xticks(range(len(names)), names, rotation=70, fontsize=6)
+        a.set_title(header(metric), fontsize=8)
+        a.tick_params(axis="y", labelsize=7)
+        a.grid(True, axis="y", alpha=0.3)
+    path = out / "bench_random_starts.png"
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+#: The body drawn in the animation: a box of half-sizes along the body axes.
+_BOX = np.array([0.9, 0.6, 0.35])
+
+
+def _box_edges() -> list[np.ndarray]:
+    corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]) * _BOX
+    return [
+        np.stack([corners[i], corners[j]])
+        for i in range(8)
+        for j in range(i + 1, 8)
+        if np.count_nonzero(corners[i] != corners[j]) == 1
+    ]
+
+
+def _unwinding_gif(
+    plt: Any,
+    runs: dict[str, SimulationResult],
+    names: Sequence[str],
+    labels: dict[str, str],
+    out: Path,
+    *,
+    frames: int,
+) -> Path:
+    """Each controller's body (a box and its axes, in the inertial frame R(q)) beside the
+    desired frame R(q_d) (dashed), from the unwinding start; one frame every
+    ``t_final / frames`` seconds."""
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    from geosmc import lie
+
+    cols = min(4, len(names))
+    rows = -(-len(names) // cols)
+    fig = plt.figure(figsize=(3.2 * cols, 3.4 * rows))
+    t = runs[names[0]].t
+    index = np.linspace(0, t.size - 1, frames).round().astype(int)
+    edges = _box_edges()
+    axis_colors = ("tab:red", "tab:green", "tab:blue")
+    artists = []
+    for i, c in enumerate(names):
+        ax = fig.add_subplot(rows, cols, i + 1, projection="3d")
+        ax.set(xlim=(-1, 1), ylim=(-1, 1), zlim=(-1, 1), xticks=[], yticks=[], zticks=[])
+        ax.set_box_aspect((1, 1, 1))
+        ax.set_title(labels[c], fontsize=7)
+        box = [ax.plot([], [], [], color="0.3", lw=0.8)[0] for _ in edges]
+        body = [ax.plot([], [], [], color=k, lw=2.0)[0] for k in axis_colors]
+        desired = [ax.plot([], [], [], color=k, lw=1.0, ls="--")[0] for k in axis_colors]
+        text = ax.text2D(0.02, 0.02, "", transform=ax.transAxes, fontsize=7)
+        artists.append((runs[c], box, body, desired, text))
+    stamp = fig.suptitle("")
+    angles = {id(r): angle_deg(r) for r, *_ in artists}
+
+    def draw(frame: int) -> list[Any]:
+        k = index[frame]
+        stamp.set_text(f"unwinding start (q0,e = −0.9): t = {t[k]:.1f} s")
+        changed = [stamp]
+        for r, box, body, desired, text in artists:
+            rot, rot_d = lie.rotation(r.q[k]), lie.rotation(r.q_d[k])
+            for line, edge in zip(box, edges, strict=True):
+                p = edge @ rot.T
+                line.set_data_3d(p[:, 0], p[:, 1], p[:, 2])
+            for j in range(3):
+                for line, m, scale in ((body[j], rot, 1.2), (desired[j], rot_d, 1.4)):
+                    end = m[:, j] * scale
+                    line.set_data_3d([0, end[0]], [0, end[1]], [0, end[2]])
+            text.set_text(f"error {angles[id(r)][k]:5.1f}°")
+            changed += [*box, *body, *desired, text]
+        return changed
+
+    anim = FuncAnimation(fig, draw, frames=frames, blit=False)
+    path = out / "bench_unwinding.gif"
+    anim.save(path, writer=PillowWriter(fps=10), dpi=70)
+    plt.close(fig)
+    return path
