@@ -121,16 +121,17 @@ RANDOM_STARTS = "random_starts"
 #: The single runs' metrics use every step; the figures keep every this many samples (10 ms).
 FIGURE_EVERY = 10
 
-#: The settling band of the sign-free attitude error (degrees).
+#: The settling band of the sign-free attitude error (degrees; the core's Monte Carlo metric
+#: ``t_last_angle_above_2deg`` uses the same band).
 SETTLE_DEG = 2.0
-
 
 #: The final window of the steady-state statistics (s).
 STEADY_WINDOW = 50.0
 
 
 def run_metrics(r: SimulationResult) -> dict[str, float]:
-    """The metrics of one run (see the module documentation), under :data:`LABELS` names."""
+    """The metrics of one run (see the module documentation), under the names of
+    :data:`geosmc.metrics.LABELS`."""
     angle = angle_deg(r)
     rate = np.linalg.norm(r.omega_e, axis=1)
     out = {

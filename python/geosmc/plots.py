@@ -214,11 +214,9 @@ def _random_starts(
         a.set_title(header(metric), fontsize=8)
         a.tick_params(axis="y", labelsize=7)
         a.grid(True, axis="y", alpha=0.3)
-    path = out / "bench_random_starts.png"
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    written: list[Path] = []
+    _save(plt, fig, out / "bench_random_starts.png", written)
+    return written[0]
 
 
 #: The body drawn in the animation: a box of half-sizes along the body axes.
