@@ -70,16 +70,22 @@ impl<T: RealField + Copy> Options<T> {
         })
     }
 
-    /// The run `[0, t_final]` in steps of `dt`: `N = round(t_final / dt)` steps.
+    /// The run `[0, t_final]` in `N = t_final / dt` steps of `dt`. `t_final` must be a whole
+    /// number of steps: `t_final / dt` within 1e-9 (relative) of an integer, which allows the
+    /// rounding of decimal values (100 / 0.001 = 100000.00000000001) and nothing else; a run
+    /// never silently ends at another time than asked.
     ///
     /// # Errors
-    /// `dt` finite and positive; `t_final` finite and non-negative, with at most 10¹⁵ steps.
+    /// `dt` finite and positive; `t_final` finite, non-negative, a whole number of steps
+    /// ([`Rule::NotAMultipleOfDt`]), with at most 10¹⁵ steps.
     ///
     /// # Examples
     /// ```
-    /// use geosmc::Options;
+    /// use geosmc::{Options, error::Rule};
     /// assert_eq!(Options::from_duration(100.0, 1e-3)?.steps(), 100_000);
     /// assert_eq!(Options::from_duration(-1.0, 1e-3).unwrap_err().param, "t_final");
+    /// let e = Options::from_duration(0.0015, 1e-3).unwrap_err();
+    /// assert_eq!((e.param, e.rule), ("t_final", Rule::NotAMultipleOfDt { dt: 1e-3 }));
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     pub fn from_duration(t_final: T, dt: T) -> Result<Self, ParamError> {
@@ -89,16 +95,21 @@ impl<T: RealField + Copy> Options<T> {
         if t_final < T::zero() {
             return Err(ParamError::new("t_final", Rule::Negative).got(as_f64(t_final)));
         }
-        let n = libm::round(as_f64(t_final / dt));
+        let ratio = as_f64(t_final / dt);
+        let n = libm::round(ratio);
         // A NaN quotient cannot happen for finite inputs; refuse it anyway.
         if n.is_nan() || n > 1e15 {
             return Err(ParamError::new("t_final", Rule::TooManySteps).got(as_f64(t_final)));
         }
+        if libm::fabs(ratio - n) > 1e-9 * n.max(1.0) {
+            let rule = Rule::NotAMultipleOfDt { dt: as_f64(dt) };
+            return Err(ParamError::new("t_final", rule).got(as_f64(t_final)));
+        }
         Self::new(dt, n as usize)
     }
 
-    /// Records every `k`-th sample: `0, k, 2k, …` up to `N` (any `k ≥ 1`; a `k` beyond `N`
-    /// records only `t = 0`).
+    /// Records every `k`-th sample, `0, k, 2k, …`, and always the last, `N` (any `k ≥ 1`; a
+    /// `k` beyond `N` records `t = 0` and `t_final`).
     ///
     /// # Errors
     /// `record_every` must be at least 1.
@@ -256,17 +267,19 @@ impl<T: RealField + Copy> Options<T> {
         self.tau_max
     }
 
-    /// The number of samples [`run`] records: `⌊N / k⌋ + 1`.
+    /// The number of samples [`run`] records: `⌊N / k⌋ + 1`, plus the last one when `k`
+    /// does not divide `N`.
     ///
     /// # Examples
     /// ```
     /// use geosmc::Options;
-    /// assert_eq!(Options::new(1e-3, 1000)?.with_record_every(7)?.recorded_samples(), 143);
+    /// assert_eq!(Options::new(1e-3, 1000)?.with_record_every(7)?.recorded_samples(), 144);
+    /// assert_eq!(Options::new(1e-3, 1000)?.with_record_every(10)?.recorded_samples(), 101);
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     #[must_use]
     pub fn recorded_samples(&self) -> usize {
-        self.steps / self.record_every + 1
+        self.steps / self.record_every + 1 + usize::from(self.steps % self.record_every != 0)
     }
 }
 
@@ -333,13 +346,37 @@ pub struct Sample<T: RealField + Copy> {
 pub trait Recorder<T: RealField + Copy> {
     /// Called for each recorded sample, in order.
     fn record(&mut self, sample: &Sample<T>);
+
+    /// Asked before every step `k`: `true` stops the run there with
+    /// [`Failure::Stopped`] (a caller's interrupt). The default never stops, at no cost.
+    fn stop(&mut self, _step: usize) -> bool {
+        false
+    }
 }
 
-/// The state of the loop became non-finite.
+/// Why a run ended early.
 ///
 /// # Examples
 /// ```
-/// let e = geosmc::SimulationError { step: 3, t: 0.003 };
+/// assert_ne!(geosmc::closed_loop::Failure::Torque, geosmc::closed_loop::Failure::State);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Failure {
+    /// The controller's torque was not finite (its gains or model overflow the precision).
+    Torque,
+    /// The state (q, ω) became non-finite after a step (dt too large for the dynamics).
+    State,
+    /// The recorder asked to stop ([`Recorder::stop`]).
+    Stopped,
+}
+
+/// A run ended before `t_final`: its torque or its state became non-finite, or it was
+/// stopped.
+///
+/// # Examples
+/// ```
+/// use geosmc::closed_loop::Failure;
+/// let e = geosmc::SimulationError { step: 3, t: 0.003, failure: Failure::State };
 /// assert_eq!(e.step, 3);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -348,6 +385,8 @@ pub struct SimulationError<T> {
     pub step: usize,
     /// Its time (s).
     pub t: T,
+    /// What happened.
+    pub failure: Failure,
 }
 
 /// `‖q_e − 1̄‖` of `(q, q_d)`, `q_e = q_d⁻¹ ⊗ q`.
@@ -414,6 +453,13 @@ where
     let mut energy_sq = T::zero();
     for k in 0..=options.steps {
         let t: T = convert::<f64, T>(k as f64) * dt;
+        if recorder.stop(k) {
+            return Err(SimulationError {
+                step: k,
+                t,
+                failure: Failure::Stopped,
+            });
+        }
         let desired = reference.desired();
         let (q_m, omega_m) = match noise.as_mut() {
             Some(noise) => noise.measure(&q, &omega),
@@ -425,9 +471,13 @@ where
             tau = tau.map(|v| v.clamp(-limit, limit));
         }
         if !finite_vec(&tau) {
-            return Err(SimulationError { step: k, t });
+            return Err(SimulationError {
+                step: k,
+                t,
+                failure: Failure::Torque,
+            });
         }
-        if k % every == 0 {
+        if k % every == 0 || k == options.steps {
             let noisy = noise.is_some();
             let truth = match cmd.error {
                 Some(e) if !noisy => e,
@@ -471,6 +521,7 @@ where
             return Err(SimulationError {
                 step: k + 1,
                 t: convert::<f64, T>((k + 1) as f64) * dt,
+                failure: Failure::State,
             });
         }
         energy_sq += tau.norm_squared() * dt;

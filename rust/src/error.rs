@@ -59,6 +59,19 @@ pub enum Rule {
     NotOneOf(&'static [&'static str]),
     /// A matrix that must be a rotation (orthogonal, det +1) is not.
     NotARotation,
+    /// An inertia whose principal moments no rigid body has: the largest exceeds the sum of
+    /// the other two (beyond `√ε` relative).
+    NotARigidBody {
+        /// The principal moments, ascending.
+        moments: [f64; 3],
+    },
+    /// A positive-definite matrix so small that its inverse overflows.
+    InverseOverflows,
+    /// A duration that is not a whole number of steps `dt` (beyond 1e-9 relative).
+    NotAMultipleOfDt {
+        /// The step.
+        dt: f64,
+    },
 }
 
 impl fmt::Display for Rule {
@@ -84,6 +97,18 @@ impl fmt::Display for Rule {
             Self::NotARotation => {
                 f.write_str("must be a rotation matrix (orthogonal, det +1, to 1e-9)")
             }
+            Self::NotARigidBody { moments: [a, b, c] } => write!(
+                f,
+                "must be a rigid body's inertia: its principal moments {a:.6e}, {b:.6e}, \
+                 {c:.6e} break the triangle inequality (the largest must not exceed the sum \
+                 of the other two)"
+            ),
+            Self::InverseOverflows => f.write_str("is too small: its inverse overflows float64"),
+            Self::NotAMultipleOfDt { dt } => write!(
+                f,
+                "must be a whole number of steps of dt = {dt} (to 1e-9 relative): round it, \
+                 or choose dt that divides it"
+            ),
             Self::NotOneOf(choices) => {
                 f.write_str("must be one of ")?;
                 for (i, c) in choices.iter().enumerate() {

@@ -66,11 +66,14 @@ pub struct Inertia<T: RealField + Copy> {
 
 impl<T: RealField + Copy> Inertia<T> {
     /// Validates `M`: every entry finite, symmetric to within `√ε · max|Mij|` (then
-    /// symmetrized exactly), and positive definite (`λmin(M) > 0`).
+    /// symmetrized exactly), positive definite (`λmin(M) > 0`), a rigid body's (the principal
+    /// moments satisfy the triangle inequality `λ3 ≤ λ1 + λ2`, to `√ε` relative: a flat plate
+    /// has equality), and invertible in this precision.
     ///
     /// # Errors
-    /// A [`ParamError`] naming `inertia`: not finite, not symmetric, or not positive
-    /// definite (which includes a condition number beyond `1/(16ε)`).
+    /// A [`ParamError`] naming `inertia`: not finite, not symmetric, not positive definite
+    /// (which includes a condition number beyond `1/(16ε)`), not a rigid body's
+    /// ([`Rule::NotARigidBody`]), or so small that `M⁻¹` overflows.
     ///
     /// # Examples
     /// ```
@@ -79,6 +82,13 @@ impl<T: RealField + Copy> Inertia<T> {
     /// assert!(Inertia::new(Matrix3::<f64>::identity()).is_ok());
     /// let e = Inertia::new(-Matrix3::<f64>::identity()).unwrap_err();
     /// assert_eq!((e.param, e.rule), ("inertia", Rule::NotPositiveDefinite));
+    /// // diag(1, 1, 3) is positive definite, but no body has it (3 > 1 + 1); a flat plate,
+    /// // diag(1, 2, 3), and a tiny but well-conditioned inertia are fine.
+    /// let rod = Matrix3::from_diagonal(&nalgebra::Vector3::new(1.0, 1.0, 3.0));
+    /// assert!(matches!(Inertia::new(rod).unwrap_err().rule, Rule::NotARigidBody { .. }));
+    /// assert!(Inertia::new(Matrix3::from_diagonal(&nalgebra::Vector3::new(1.0, 2.0, 3.0))).is_ok());
+    /// assert_eq!(Inertia::new(Matrix3::<f64>::identity() * 1e-200)?.inverse()[(0, 0)], 1e200);
+    /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     pub fn new(m: Matrix3<T>) -> Result<Self, ParamError> {
         const P: &str = "inertia";
@@ -92,14 +102,31 @@ impl<T: RealField + Copy> Inertia<T> {
             return Err(ParamError::new(P, Rule::NotSymmetric));
         }
         let m = symmetrized(&m);
-        let [lambda_min, _, lambda_max] = symmetric_eigenvalues(&m).ok_or(pd)?;
+        let [lambda_min, lambda_mid, lambda_max] = symmetric_eigenvalues(&m).ok_or(pd)?;
         // Positive definite, and well enough conditioned that M⁻¹ exists in this precision.
         // Written as a negated `>` so that a NaN eigenvalue is refused too.
         let floor = lambda_max * T::default_epsilon() * convert(16.0);
         if lambda_min.partial_cmp(&floor) != Some(core::cmp::Ordering::Greater) {
             return Err(pd);
         }
-        let m_inv = m.try_inverse().ok_or(pd)?;
+        // λ3 ≤ λ1 + λ2: each principal moment is ∫(r² − x_i²) dm, so any two sum to at least
+        // the third (equality for a planar body).
+        let slack = T::default_epsilon().sqrt() * lambda_max;
+        if lambda_max > lambda_min + lambda_mid + slack {
+            let f = |x: T| x.to_subset().unwrap_or(f64::NAN);
+            return Err(ParamError::new(
+                P,
+                Rule::NotARigidBody {
+                    moments: [f(lambda_min), f(lambda_mid), f(lambda_max)],
+                },
+            ));
+        }
+        // Inverted at unit scale, so that a tiny but well-conditioned M (1e-200 I) does not
+        // underflow its determinant; refused only if M⁻¹ itself overflows.
+        let m_inv = (m / lambda_max).try_inverse().ok_or(pd)? / lambda_max;
+        if m_inv.iter().any(|v| !v.is_finite()) {
+            return Err(ParamError::new(P, Rule::InverseOverflows));
+        }
         Ok(Self {
             m,
             m_inv,

@@ -12,7 +12,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::SeedableRng;
 use rand_distr::{Distribution, StandardNormal, StandardUniform};
 
-use crate::closed_loop::{Options, Recorder, Sample, SimulationError, run};
+use crate::closed_loop::{Failure, Options, Recorder, Sample, SimulationError, run};
 use crate::controllers::AnyController;
 use crate::error::{ParamError, finite_all, in_unit_interval, non_negative};
 use crate::inertia::Inertia;
@@ -244,6 +244,22 @@ impl<T: RealField + Copy> Spread<T> {
             q_d0,
             inertia_model,
         }
+    }
+}
+
+/// A [`MetricsRecorder`] that stops its run once `halt()` says so (asked every 1024 steps).
+struct Halting<'a, T: RealField + Copy> {
+    inner: MetricsRecorder<T>,
+    halt: &'a (dyn Fn() -> bool + Sync),
+}
+
+impl<T: RealField + Copy> Recorder<T> for Halting<'_, T> {
+    fn record(&mut self, sample: &Sample<T>) {
+        self.inner.record(sample);
+    }
+
+    fn stop(&mut self, step: usize) -> bool {
+        step % 1024 == 0 && (self.halt)()
     }
 }
 
@@ -539,6 +555,26 @@ impl<T: RealField + Copy> Study<T> {
     /// ```
     #[must_use]
     pub fn run(&self, index: u64) -> Outcome<T> {
+        self.run_until(index, &|| false)
+    }
+
+    /// [`Study::run`], stopped early ([`Failure::Stopped`]) once `halt()` says so; it is
+    /// asked every 1024 steps (a caller's interrupt).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{closed_loop::Failure, monte_carlo::{Draw, Spread, Study}};
+    /// use geosmc::{AnyController, Inertia, Options, Profile};
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let m = Inertia::new(Matrix3::identity() * 6.0)?;
+    /// let s = Study::new(m, AnyController::table1("gsmc", m).unwrap(),
+    ///     Spread::new(Draw::Uniform, Draw::Uniform)?, Profile::constant(Vector3::zeros())?,
+    ///     Options::new(1e-2, 10)?, 0);
+    /// assert_eq!(s.run_until(0, &|| true).metrics.unwrap_err().failure, Failure::Stopped);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn run_until(&self, index: u64, halt: &(dyn Fn() -> bool + Sync)) -> Outcome<T> {
         let spec = self
             .spread
             .draw(self.controller.inertia(), self.seed, index);
@@ -547,10 +583,14 @@ impl<T: RealField + Copy> Study<T> {
             .map_err(|_| SimulationError {
                 step: 0,
                 t: T::zero(),
+                failure: Failure::State,
             })
             .and_then(|reference| {
                 let options = self.options.with_noise_stream(index);
-                let mut rec = MetricsRecorder::default();
+                let mut rec = Halting {
+                    inner: MetricsRecorder::default(),
+                    halt,
+                };
                 run(
                     &RigidBody::new(self.plant),
                     &mut controller,
@@ -560,7 +600,7 @@ impl<T: RealField + Copy> Study<T> {
                     &options,
                     &mut rec,
                 )
-                .map(|_| rec.metrics())
+                .map(|_| rec.inner.metrics())
             });
         Outcome {
             index,

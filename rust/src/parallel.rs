@@ -7,7 +7,9 @@ use rayon::prelude::*;
 
 use crate::monte_carlo::{Outcome, Study};
 
-/// Runs `study` for the indices `start..stop` on `threads` threads (`None`: all cores).
+/// Runs `study` for the indices `start..stop` on `threads` threads (`None`: all cores);
+/// once `halt()` says so, the runs in flight stop within 1024 steps and the rest at their
+/// first ([`Failure::Stopped`](crate::closed_loop::Failure::Stopped)).
 ///
 /// # Errors
 /// The thread pool could not be built.
@@ -20,8 +22,8 @@ use crate::monte_carlo::{Outcome, Study};
 /// let study = Study::new(m, AnyController::table1("gsmc", m).unwrap(),
 ///     Spread::new(Draw::Uniform, Draw::Uniform)?, Profile::constant(Vector3::zeros())?,
 ///     Options::new(1e-2, 10)?, 0);
-/// let one = run_batch(&study, 0, 4, Some(1)).unwrap();
-/// let two = run_batch(&study, 0, 4, Some(2)).unwrap();
+/// let one = run_batch(&study, 0, 4, Some(1), &|| false).unwrap();
+/// let two = run_batch(&study, 0, 4, Some(2), &|| false).unwrap();
 /// assert_eq!(one, two); // the thread count never changes a result
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
@@ -30,6 +32,7 @@ pub fn run_batch<T>(
     start: u64,
     stop: u64,
     threads: Option<usize>,
+    halt: &(dyn Fn() -> bool + Sync),
 ) -> Result<Vec<Outcome<T>>, rayon::ThreadPoolBuildError>
 where
     T: RealField + Copy + Send + Sync,
@@ -42,7 +45,7 @@ where
     Ok(pool.install(|| {
         (start..stop)
             .into_par_iter()
-            .map(|i| study.run(i))
+            .map(|i| study.run_until(i, halt))
             .collect()
     }))
 }

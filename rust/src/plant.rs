@@ -38,7 +38,7 @@ pub fn kinematics<T: RealField + Copy>(q: &Vector4<T>, omega: &Vector3<T>) -> Ve
 /// ```
 /// use geosmc::{plant::euler_dynamics, Inertia};
 /// use nalgebra::{Matrix3, Vector3};
-/// let m = Inertia::new(Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 4.0)))?;
+/// let m = Inertia::new(Matrix3::from_diagonal(&Vector3::new(2.0, 3.0, 4.0)))?;
 /// // Spinning about a principal axis with no torque: no angular acceleration.
 /// assert_eq!(euler_dynamics(&m, &Vector3::new(0.0, 0.0, 1.0), &Vector3::zeros()), Vector3::zeros());
 /// # Ok::<(), geosmc::ParamError>(())

@@ -5,7 +5,7 @@
 use numpy::PyArray2;
 use pyo3::prelude::*;
 
-use super::convert::{bad, inertia, out_mat, value_error, vec3};
+use super::convert::{Real, bad, inertia, out_mat, real_opt, value_error, vec3};
 use crate::closed_loop::Options;
 use crate::error::Rule;
 use crate::inertia::Inertia;
@@ -14,9 +14,9 @@ use crate::noise::NoiseLevel;
 use crate::plant::{LagrangeBody, Plant, RigidBody};
 use crate::reference::Profile;
 
-/// The most samples one run may record (each is 31 float64 values, 248 bytes): 2 GiB.
+/// The most bytes one run's record may take: 2 GiB.
 const MAX_RECORD_BYTES: usize = 2 << 30;
-const BYTES_PER_SAMPLE: usize = 31 * 8;
+const BYTES_PER_SAMPLE: usize = super::record::FLOATS_PER_SAMPLE * 8;
 
 /// The plants `simulate` can integrate.
 pub const PLANTS: &[&str] = &["euler", "lagrange"];
@@ -35,6 +35,13 @@ pub fn profile(
     Profile::sinusoid(offset, amplitude, frequency).map_err(value_error)
 }
 
+/// A `noise` argument's pair `(n1_max, n2_max)` as numbers (each checked as a [`Real`]).
+pub fn noise_pair(noise: Option<(Real, Real)>) -> PyResult<Option<(f64, f64)>> {
+    noise
+        .map(|(a, b)| Ok((a.get("noise")?, b.get("noise")?)))
+        .transpose()
+}
+
 /// The noise amplitudes `(n1_max, n2_max)` of a `noise` argument, or `None`.
 pub fn noise_level(noise: Option<(f64, f64)>) -> PyResult<Option<NoiseLevel>> {
     noise
@@ -49,13 +56,13 @@ pub fn noise_level(noise: Option<(f64, f64)>) -> PyResult<Option<NoiseLevel>> {
 pub fn options(
     t_final: f64,
     dt: f64,
-    record_every: i64,
+    record_every: u64,
     noise: Option<(f64, f64)>,
     seed: u64,
     tau_max: Option<f64>,
     disturbance: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Options<f64>> {
-    let every = usize::try_from(record_every).unwrap_or(0);
+    let every = usize::try_from(record_every).unwrap_or(usize::MAX);
     let mut options = Options::from_duration(t_final, dt)
         .and_then(|o| o.with_record_every(every))
         .map_err(value_error)?;
@@ -104,8 +111,9 @@ pub fn plant(name: &str, m: Inertia<f64>) -> PyResult<Box<dyn Plant<f64> + Send 
 pub fn model_inertia<'py>(
     inertia: &Bound<'py, PyAny>,
     inertia_model: Option<&Bound<'py, PyAny>>,
-    inertia_scale: Option<f64>,
+    inertia_scale: Option<Real>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let inertia_scale = real_opt(inertia_scale, "inertia_scale")?;
     let py = inertia.py();
     let m = self::inertia(inertia, "inertia")?;
     let m_hat = match inertia_model {

@@ -22,7 +22,8 @@ use pyo3::pyclass::CompareOp;
 use pyo3::types::{PyDict, PyTuple};
 
 use super::convert::{
-    bad, gain, gain_or, inertia, out_mat, out_vec, quat, value_error, vec3, vec4,
+    Real, Text, bad, gain, gain_or, inertia, out_mat, out_vec, quat, real_opt, value_error, vec3,
+    vec4,
 };
 use crate::controllers::sign::SignMode;
 use crate::controllers::{
@@ -65,8 +66,9 @@ fn desired(
     q_d: &Bound<'_, PyAny>,
     omega_d: &Bound<'_, PyAny>,
     omega_d_dot: Option<&Bound<'_, PyAny>>,
-    t: f64,
+    t: Real,
 ) -> PyResult<Desired<f64>> {
+    let t = t.get("t")?;
     Ok(Desired::new(
         quat(q_d, "q_d")?,
         vec3(omega_d, "omega_d")?,
@@ -117,6 +119,13 @@ fn repr_value(py: Python<'_>, v: Value<f64>) -> PyResult<String> {
 /// to a body torque. The compiled laws (GSMC, EuclideanSMC, …) derive from it; so may a
 /// Python class that defines `torque(q, omega, q_d, omega_d, omega_d_dot)`, which
 /// `geosmc.simulate` then calls back every sample.
+///
+/// Thread safety: one compiled controller may be shared between threads; each call holds
+/// its internal state (a sign h, an integral) for the arithmetic only, after converting the
+/// arguments, so calls are serialized and never fail with a borrow error. A law with state
+/// then sees the calls in whichever order they came: for reproducible runs give each thread
+/// its own copy (`copy.copy`, `with_inertia`). `simulate` and `monte_carlo` always run
+/// copies.
 #[pyclass(name = "Controller", module = "geosmc._core", subclass, frozen)]
 pub struct PyController {
     law: Option<Mutex<AnyController<f64>>>,
@@ -228,7 +237,10 @@ impl PyController {
     /// omega_d, omega_d_dot = 0) at time t (s, default 0; only a law with integral action
     /// uses it: its integral advances by the time since the previous call). Updates the
     /// internal state (a sign h, an integral). Quaternions off unit norm are normalized.
-    #[pyo3(signature = (q, omega, q_d, omega_d, omega_d_dot=None, t=0.0))]
+    #[pyo3(
+        signature = (q, omega, q_d, omega_d, omega_d_dot=None, t=Real::of(0.0)),
+        text_signature = "($self, q, omega, q_d, omega_d, omega_d_dot=None, t=0.0)"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn torque<'py>(
         &self,
@@ -237,7 +249,7 @@ impl PyController {
         q_d: &Bound<'py, PyAny>,
         omega_d: &Bound<'py, PyAny>,
         omega_d_dot: Option<&Bound<'py, PyAny>>,
-        t: f64,
+        t: Real,
     ) -> PyResult<Arr1<'py>> {
         let (qv, w) = (quat(q, "q")?, vec3(omega, "omega")?);
         let d = desired(q_d, omega_d, omega_d_dot, t)?;
@@ -260,7 +272,7 @@ impl PyController {
             return Ok(PyDict::new(py));
         }
         let (qv, w) = (quat(q, "q")?, vec3(omega, "omega")?);
-        let d = desired(q_d, omega_d, None, 0.0)?;
+        let d = desired(q_d, omega_d, None, Real::of(0.0))?;
         let diag = self.lock("diagnostics")?.diagnostics(&qv, &w, &d);
         diagnostics_dict(py, &diag)
     }
@@ -564,9 +576,9 @@ impl Controller<f64> for Callback<'_> {
 
 /// The model of a law: the validated `M̂` and `m0` (default: Table 1's 6, clamped into
 /// `[λmin(M̂), λmax(M̂)]`; an explicit value outside the range is refused).
-fn model(inertia: &Bound<'_, PyAny>, m0: Option<f64>) -> PyResult<Lagrangian<f64>> {
+fn model(inertia: &Bound<'_, PyAny>, m0: Option<Real>) -> PyResult<Lagrangian<f64>> {
     let m_hat: Inertia<f64> = self::inertia(inertia, "inertia")?;
-    match m0 {
+    match real_opt(m0, "m0")? {
         None => Ok(Lagrangian::clamped(m_hat, 6.0)),
         Some(m0) => Lagrangian::new(m_hat, m0).map_err(value_error),
     }
@@ -621,15 +633,23 @@ law_class! {
     /// Table 1's. `sign_mode` is "none" (the paper's law, target +1̄), "memoryless" (Remark 1
     /// corrected: h = sign(q0,e)) or "hysteresis" (h flips only when h·q0,e < −hysteresis).
     PyGsmc = "GSMC" for Gsmc,
-    #[pyo3(signature = (inertia, *, m0=None, lam=0.1, k_r=None, sign_mode="none", hysteresis=0.1))]
+    #[pyo3(signature = (
+        inertia, *, m0=None, lam=Real::of(0.1), k_r=None, sign_mode=Text::of("none"),
+        hysteresis=Real::of(0.1)
+    ))]
+    #[pyo3(text_signature = "(inertia, *, m0=None, lam=0.1, k_r=None, sign_mode='none', \
+                             hysteresis=0.1)")]
     fn new(
         inertia: &Bound<'_, PyAny>,
-        m0: Option<f64>,
-        lam: f64,
+        m0: Option<Real>,
+        lam: Real,
         k_r: Option<&Bound<'_, PyAny>>,
-        sign_mode: &str,
-        hysteresis: f64,
+        sign_mode: Text,
+        hysteresis: Real,
     ) {
+        let (lam, hysteresis) = (lam.get("lam")?, hysteresis.get("hysteresis")?);
+        let sign_mode = sign_mode.get("sign_mode")?;
+        let sign_mode = sign_mode.as_str();
         let model = model(inertia, m0)?;
         let k_r: Matrix4<f64> = gain(k_r, "k_r", 3.0)?;
         let mode = SignMode::from_name(sign_mode)
@@ -652,7 +672,7 @@ law_class! {
     #[pyo3(signature = (inertia, *, m0=None, lam=None, k_s=None))]
     fn new(
         inertia: &Bound<'_, PyAny>,
-        m0: Option<f64>,
+        m0: Option<Real>,
         lam: Option<&Bound<'_, PyAny>>,
         k_s: Option<&Bound<'_, PyAny>>,
     ) {
@@ -672,7 +692,8 @@ law_class! {
     /// default to the gains matched to Table 1's GSMC: k_p = 2λK = 0.6, k_d = K I3 + λ M̂.
     PyQuaternionPd = "QuaternionPD" for QuaternionPd,
     #[pyo3(signature = (inertia, *, k_p=None, k_d=None))]
-    fn new(inertia: &Bound<'_, PyAny>, k_p: Option<f64>, k_d: Option<&Bound<'_, PyAny>>) {
+    fn new(inertia: &Bound<'_, PyAny>, k_p: Option<Real>, k_d: Option<&Bound<'_, PyAny>>) {
+        let k_p = real_opt(k_p, "k_p")?;
         let m_hat = self::inertia(inertia, "inertia")?;
         let matched = QuaternionPd::table1(m_hat);
         let k_d: Matrix3<f64> = gain_or(k_d, "k_d", *matched.k_d())?;
@@ -688,13 +709,15 @@ law_class! {
     ///
     /// `k_p`, `k_d` as for QuaternionPD (matched defaults); `delta` in (0, 1), default 0.1.
     PyHybridQuaternion = "HybridQuaternion" for HybridQuaternion,
-    #[pyo3(signature = (inertia, *, k_p=None, k_d=None, delta=0.1))]
+    #[pyo3(signature = (inertia, *, k_p=None, k_d=None, delta=Real::of(0.1)))]
+    #[pyo3(text_signature = "(inertia, *, k_p=None, k_d=None, delta=0.1)")]
     fn new(
         inertia: &Bound<'_, PyAny>,
-        k_p: Option<f64>,
+        k_p: Option<Real>,
         k_d: Option<&Bound<'_, PyAny>>,
-        delta: f64,
+        delta: Real,
     ) {
+        let (k_p, delta) = (real_opt(k_p, "k_p")?, delta.get("delta")?);
         let m_hat = self::inertia(inertia, "inertia")?;
         let matched = QuaternionPd::table1(m_hat);
         let k_d: Matrix3<f64> = gain_or(k_d, "k_d", *matched.k_d())?;
@@ -713,7 +736,8 @@ law_class! {
     PyGeometricSo3 = "GeometricSO3" for GeometricSo3,
     #[pyo3(signature = (inertia, *, k_R=None, k_Omega=None))]
     #[allow(non_snake_case)]
-    fn new(inertia: &Bound<'_, PyAny>, k_R: Option<f64>, k_Omega: Option<&Bound<'_, PyAny>>) {
+    fn new(inertia: &Bound<'_, PyAny>, k_R: Option<Real>, k_Omega: Option<&Bound<'_, PyAny>>) {
+        let k_R = real_opt(k_R, "k_R")?;
         let m_hat = self::inertia(inertia, "inertia")?;
         let matched = GeometricSo3::table1(m_hat);
         let k_omega: Matrix3<f64> = gain_or(k_Omega, "k_Omega", *matched.k_omega())?;
@@ -736,11 +760,13 @@ law_class! {
     #[allow(non_snake_case)]
     fn new(
         inertia: &Bound<'_, PyAny>,
-        K: Option<f64>,
+        K: Option<Real>,
         P: Option<&Bound<'_, PyAny>>,
-        Ki: Option<f64>,
-        integral_limit: Option<f64>,
+        Ki: Option<Real>,
+        integral_limit: Option<Real>,
     ) {
+        let (K, Ki) = (real_opt(K, "K")?, real_opt(Ki, "Ki")?);
+        let integral_limit = real_opt(integral_limit, "integral_limit")?;
         let m_hat = self::inertia(inertia, "inertia")?;
         let matched = MrpFeedback::table1(m_hat);
         let p: Matrix3<f64> = gain_or(P, "P", *matched.p())?;

@@ -10,14 +10,164 @@
 use nalgebra::{SMatrix, Vector3, Vector4};
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyBool, PyFloat, PyInt};
 
 use crate::error::ParamError;
 use crate::inertia::{Inertia, check_gain};
 use crate::s3::unit;
 use crate::ts3::tangent_part;
+
+/// What was wrong with a scalar argument, kept until its name is known.
+#[derive(Clone, Debug)]
+enum ScalarError {
+    /// Not a number of the accepted kinds (a `TypeError`).
+    Type(String),
+    /// A number out of the representable range (a `ValueError`).
+    Value(String),
+}
+
+impl ScalarError {
+    fn named(self, name: &str) -> PyErr {
+        match self {
+            Self::Type(why) => PyTypeError::new_err(format!("{name}: {why}")),
+            Self::Value(why) => PyValueError::new_err(format!("{name}: {why}")),
+        }
+    }
+}
+
+/// The numpy dtype kind of a numpy scalar or 0-d array (`None` for anything else).
+fn numpy_scalar_kind(obj: &Bound<'_, PyAny>) -> Option<char> {
+    let ndim: usize = obj.getattr("ndim").ok()?.extract().ok()?;
+    if ndim != 0 {
+        return None;
+    }
+    obj.getattr("dtype")
+        .ok()?
+        .getattr("kind")
+        .ok()?
+        .extract()
+        .ok()
+}
+
+fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map_or_else(|_| "?".to_owned(), |n| n.to_string())
+}
+
+/// The one rule for numeric scalars: a Python int or float, or a numpy integer or floating
+/// scalar; never a bool (Python's or numpy's), a string or anything else.
+fn classify_real(obj: &Bound<'_, PyAny>) -> Result<f64, ScalarError> {
+    let kind = numpy_scalar_kind(obj);
+    if obj.is_instance_of::<PyBool>() || kind == Some('b') {
+        return Err(ScalarError::Type(
+            "must be a real number, not a bool".into(),
+        ));
+    }
+    let numeric = obj.is_instance_of::<PyFloat>()
+        || obj.is_instance_of::<PyInt>()
+        || matches!(kind, Some('i' | 'u' | 'f'));
+    if !numeric {
+        return Err(ScalarError::Type(format!(
+            "must be a real number (an int, a float or a numpy integer or floating scalar), got {}",
+            type_name(obj)
+        )));
+    }
+    obj.extract::<f64>()
+        .map_err(|_| ScalarError::Value("must be a real number within float64's range".into()))
+}
+
+/// As [`classify_real`] for a non-negative integer: a Python int or a numpy integer scalar.
+fn classify_count(obj: &Bound<'_, PyAny>) -> Result<u64, ScalarError> {
+    let kind = numpy_scalar_kind(obj);
+    if obj.is_instance_of::<PyBool>() || kind == Some('b') {
+        return Err(ScalarError::Type("must be an integer, not a bool".into()));
+    }
+    if !(obj.is_instance_of::<PyInt>() || matches!(kind, Some('i' | 'u'))) {
+        return Err(ScalarError::Type(format!(
+            "must be an integer (an int or a numpy integer scalar), got {}",
+            type_name(obj)
+        )));
+    }
+    obj.extract::<u64>().map_err(|_| {
+        ScalarError::Value(format!(
+            "must be a non-negative integer below 2**64, got {}",
+            obj.str().map_or_else(|_| "?".to_owned(), |s| s.to_string())
+        ))
+    })
+}
+
+/// An argument whose conversion error waits until its name is known: extraction never fails,
+/// `get(name)` returns the value or the error naming `name` (pyo3's own note naming the
+/// argument exists only on Python ≥ 3.11).
+macro_rules! deferred {
+    ($(#[$doc:meta])* $name:ident($ty:ty) = $classify:expr) => {
+        $(#[$doc])*
+        #[derive(Clone, Debug)]
+        pub struct $name(Result<$ty, ScalarError>);
+
+        impl $name {
+            /// The value, or a `TypeError` / `ValueError` naming `name`.
+            pub fn get(self, name: &str) -> PyResult<$ty> {
+                self.0.map_err(|e| e.named(name))
+            }
+        }
+
+        impl<'a, 'py> FromPyObject<'a, 'py> for $name {
+            type Error = PyErr;
+
+            fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+                Ok(Self($classify(&obj)))
+            }
+        }
+    };
+}
+
+deferred! {
+    /// A real scalar argument (the rule of [`classify_real`]).
+    Real(f64) = classify_real
+}
+
+deferred! {
+    /// A non-negative integer argument (the rule of [`classify_count`]).
+    Count(u64) = classify_count
+}
+
+deferred! {
+    /// A string argument (a choice such as `sign_mode` or `plant`).
+    Text(String) = |obj: &Bound<'_, PyAny>| obj.extract::<String>().map_err(|_| {
+        ScalarError::Type(format!("must be a string, got {}", type_name(obj)))
+    })
+}
+
+impl Real {
+    /// A default value.
+    pub const fn of(x: f64) -> Self {
+        Self(Ok(x))
+    }
+}
+
+impl Count {
+    /// A default value.
+    pub const fn of(n: u64) -> Self {
+        Self(Ok(n))
+    }
+}
+
+impl Text {
+    /// A default value.
+    pub fn of(s: &str) -> Self {
+        Self(Ok(s.to_owned()))
+    }
+}
+
+/// An optional [`Real`] (`None` stays `None`).
+pub fn real_opt(x: Option<Real>, name: &str) -> PyResult<Option<f64>> {
+    x.map(|r| r.get(name)).transpose()
+}
 
 /// A `ValueError` whose message starts with the argument's name.
 pub fn bad(name: &str, rule: impl core::fmt::Display) -> PyErr {

@@ -5,7 +5,7 @@ use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
-use super::convert::{inertia, out_mat, out_vec, quat, value_error, vec3, vec4};
+use super::convert::{Real, inertia, out_mat, out_vec, quat, value_error, vec3, vec4};
 use crate::error::positive;
 use crate::lagrange::Lagrangian;
 use crate::lagrange::tau_bar;
@@ -23,10 +23,11 @@ type Arr2<'py> = Bound<'py, PyArray2<f64>>;
 fn inertia_matrix<'py>(
     q: &Bound<'py, PyAny>,
     inertia: &Bound<'py, PyAny>,
-    m0: f64,
+    m0: Real,
 ) -> PyResult<Arr2<'py>> {
     let q = quat(q, "q")?;
-    let model = Lagrangian::new(self::inertia(inertia, "inertia")?, m0).map_err(value_error)?;
+    let model =
+        Lagrangian::new(self::inertia(inertia, "inertia")?, m0.get("m0")?).map_err(value_error)?;
     out_mat(inertia.py(), &model.d(&q))
 }
 
@@ -38,12 +39,13 @@ fn coriolis_matrix<'py>(
     q: &Bound<'py, PyAny>,
     qdot: &Bound<'py, PyAny>,
     inertia: &Bound<'py, PyAny>,
-    m0: f64,
+    m0: Real,
     h: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Arr2<'py>> {
     let q = quat(q, "q")?;
     let qd = vec4(qdot, "qdot")?;
-    let model = Lagrangian::new(self::inertia(inertia, "inertia")?, m0).map_err(value_error)?;
+    let model =
+        Lagrangian::new(self::inertia(inertia, "inertia")?, m0.get("m0")?).map_err(value_error)?;
     let c = match h {
         Some(h) => model.c(&q, &qd, &vec3(h, "h")?),
         None => model.c_plant(&q, &qd),
@@ -79,12 +81,13 @@ fn lagrange_qddot<'py>(
     qdot: &Bound<'py, PyAny>,
     tau: &Bound<'py, PyAny>,
     inertia: &Bound<'py, PyAny>,
-    m0: f64,
+    m0: Real,
 ) -> PyResult<Arr1<'py>> {
     let q = quat(q, "q")?;
     let qd = vec4(qdot, "qdot")?;
     let tau = vec3(tau, "tau")?;
-    let model = Lagrangian::new(self::inertia(inertia, "inertia")?, m0).map_err(value_error)?;
+    let model =
+        Lagrangian::new(self::inertia(inertia, "inertia")?, m0.get("m0")?).map_err(value_error)?;
     out_vec(inertia.py(), &model.plant_qddot(&q, &qd, &tau))
 }
 
@@ -105,10 +108,15 @@ fn body_torque<'py>(q: &Bound<'py, PyAny>, tau_bar: &Bound<'py, PyAny>) -> PyRes
     )
 }
 
-/// The intrinsic tracking error of eq:gErr … eq:Tff at one instant.
+/// The intrinsic tracking error of eq:gErr … eq:Tff at one instant. Made by
+/// `dynamics.tracking_error`; `TrackingError(q_e, omega_e, qdot_e, p_e, w_r, tau_c)` rebuilds
+/// one from its fields (what pickle and copy use). Immutable, so safe to share between
+/// threads.
 #[pyclass(frozen, module = "geosmc._core")]
 pub struct TrackingError {
-    err: CoreError<f64>,
+    q_e: nalgebra::Vector4<f64>,
+    omega_e: Vector3<f64>,
+    qdot_e: nalgebra::Vector4<f64>,
     p_e: nalgebra::Vector4<f64>,
     w_r: Vector3<f64>,
     tau_c: Vector3<f64>,
@@ -116,20 +124,38 @@ pub struct TrackingError {
 
 #[pymethods]
 impl TrackingError {
+    #[new]
+    fn new(
+        q_e: &Bound<'_, PyAny>,
+        omega_e: &Bound<'_, PyAny>,
+        qdot_e: &Bound<'_, PyAny>,
+        p_e: &Bound<'_, PyAny>,
+        w_r: &Bound<'_, PyAny>,
+        tau_c: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
+        Ok(Self {
+            q_e: vec4(q_e, "q_e")?,
+            omega_e: vec3(omega_e, "omega_e")?,
+            qdot_e: vec4(qdot_e, "qdot_e")?,
+            p_e: vec4(p_e, "p_e")?,
+            w_r: vec3(w_r, "w_r")?,
+            tau_c: vec3(tau_c, "tau_c")?,
+        })
+    }
     /// eq:qErr: q_e = Qᵀ(q_d) q = q_d⁻¹ ⊗ q.
     #[getter]
     fn q_e<'py>(&self, py: Python<'py>) -> PyResult<Arr1<'py>> {
-        out_vec(py, &self.err.q_e)
+        out_vec(py, &self.q_e)
     }
     /// ω_e = ω − Rᵀ(q_e) ω_d.
     #[getter]
     fn omega_e<'py>(&self, py: Python<'py>) -> PyResult<Arr1<'py>> {
-        out_vec(py, &self.err.omega_e)
+        out_vec(py, &self.omega_e)
     }
     /// eq:qErrp: q̇_e = ½ J(q_e) ω_e.
     #[getter]
     fn qdot_e<'py>(&self, py: Python<'py>) -> PyResult<Arr1<'py>> {
-        out_vec(py, &self.err.qdot_e)
+        out_vec(py, &self.qdot_e)
     }
     /// eq:gErr: p_e, the tangent part of g_e = g_d⁻¹ · g on TS³ (parameter lam).
     #[getter]
@@ -146,11 +172,33 @@ impl TrackingError {
     fn tau_c<'py>(&self, py: Python<'py>) -> PyResult<Arr1<'py>> {
         out_vec(py, &self.tau_c)
     }
+    /// The constructor's arguments (pickle, copy).
+    #[allow(clippy::type_complexity)]
+    fn __getnewargs__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(
+        Arr1<'py>,
+        Arr1<'py>,
+        Arr1<'py>,
+        Arr1<'py>,
+        Arr1<'py>,
+        Arr1<'py>,
+    )> {
+        Ok((
+            self.q_e(py)?,
+            self.omega_e(py)?,
+            self.qdot_e(py)?,
+            self.p_e(py)?,
+            self.w_r(py)?,
+            self.tau_c(py)?,
+        ))
+    }
     fn __repr__(&self) -> String {
         format!(
             "TrackingError(q_e={:?}, omega_e={:?})",
-            self.err.q_e.as_slice(),
-            self.err.omega_e.as_slice()
+            self.q_e.as_slice(),
+            self.omega_e.as_slice()
         )
     }
 }
@@ -159,7 +207,12 @@ impl TrackingError {
 /// is the TS³ parameter of p_e; tau and omega_d_dot (default 0) enter τ_c. Quaternions
 /// are normalized.
 #[pyfunction]
-#[pyo3(signature = (q, omega, q_d, omega_d, inertia, *, lam=0.1, tau=None, omega_d_dot=None))]
+#[pyo3(
+    signature = (
+        q, omega, q_d, omega_d, inertia, *, lam=Real::of(0.1), tau=None, omega_d_dot=None
+    ),
+    text_signature = "(q, omega, q_d, omega_d, inertia, *, lam=0.1, tau=None, omega_d_dot=None)"
+)]
 #[allow(clippy::too_many_arguments)]
 fn tracking_error<'py>(
     q: &Bound<'py, PyAny>,
@@ -167,7 +220,7 @@ fn tracking_error<'py>(
     q_d: &Bound<'py, PyAny>,
     omega_d: &Bound<'py, PyAny>,
     inertia: &Bound<'py, PyAny>,
-    lam: f64,
+    lam: Real,
     tau: Option<&Bound<'py, PyAny>>,
     omega_d_dot: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<TrackingError> {
@@ -176,7 +229,7 @@ fn tracking_error<'py>(
     let q_d = quat(q_d, "q_d")?;
     let w_d = vec3(omega_d, "omega_d")?;
     let m = self::inertia(inertia, "inertia")?;
-    let group = Ts3::new(lam).map_err(value_error)?;
+    let group = Ts3::new(lam.get("lam")?).map_err(value_error)?;
     let tau = tau.map(|t| vec3(t, "tau")).transpose()?.unwrap_or_default();
     let wd_dot = omega_d_dot
         .map(|t| vec3(t, "omega_d_dot"))
@@ -184,7 +237,9 @@ fn tracking_error<'py>(
         .unwrap_or_default();
     let err = CoreError::new(&q, &w, &q_d, &w_d);
     let out = TrackingError {
-        err,
+        q_e: err.q_e,
+        omega_e: err.omega_e,
+        qdot_e: err.qdot_e,
         p_e: tracking::motion_group_error(&group, &q, &w, &q_d, &w_d).p,
         w_r: err.w_r(&m),
         tau_c: err.tau_c(&m, &tau, &wd_dot),
@@ -199,7 +254,8 @@ fn tracking_error<'py>(
     Ok(out)
 }
 
-/// A rigid body with inertia M (3×3, symmetric positive definite), integrated with RK4.
+/// A rigid body with inertia M (3×3, symmetric positive definite, a rigid body's), integrated
+/// with RK4. Immutable, so safe to share between threads; picklable.
 #[pyclass(frozen, module = "geosmc._core")]
 pub struct RigidBody {
     body: plant::RigidBody<f64>,
@@ -227,15 +283,20 @@ impl RigidBody {
         q: &Bound<'py, PyAny>,
         omega: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
-        dt: f64,
+        dt: Real,
     ) -> PyResult<(Arr1<'py>, Arr1<'py>)> {
         let py = q.py();
         let q = quat(q, "q")?;
         let w = vec3(omega, "omega")?;
         let tau = vec3(tau, "tau")?;
-        let dt = positive(dt, "dt").map_err(value_error)?;
+        let dt = positive(dt.get("dt")?, "dt").map_err(value_error)?;
         let (q1, w1) = self.body.step(&q, &w, &tau, dt);
         Ok((out_vec(py, &q1)?, out_vec(py, &w1)?))
+    }
+
+    /// The constructor's argument (pickle, copy).
+    fn __getnewargs__<'py>(&self, py: Python<'py>) -> PyResult<(Arr2<'py>,)> {
+        Ok((self.inertia(py)?,))
     }
 
     fn __repr__(&self) -> String {

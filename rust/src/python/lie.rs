@@ -3,7 +3,7 @@
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
-use super::convert::{bad, element, matrix, out_mat, out_vec, quat, value_error, vec3, vec4};
+use super::convert::{Real, bad, element, matrix, out_mat, out_vec, quat, value_error, vec3, vec4};
 use crate::ts3::{Ts3, Ts3Element};
 use crate::{s3, so3};
 
@@ -126,11 +126,11 @@ fn pair<'py>(py: Python<'py>, g: &Ts3Element<f64>) -> PyResult<Pair<'py>> {
 fn tangent_mul<'py>(
     g1: &Bound<'py, PyAny>,
     g2: &Bound<'py, PyAny>,
-    lam: f64,
+    lam: Real,
 ) -> PyResult<Pair<'py>> {
     let (q1, p1) = element(g1, "g1")?;
     let (q2, p2) = element(g2, "g2")?;
-    let group = Ts3::new(lam).map_err(value_error)?;
+    let group = Ts3::new(lam.get("lam")?).map_err(value_error)?;
     let g = group.mul(&Ts3Element::new(q1, p1), &Ts3Element::new(q2, p2));
     pair(g1.py(), &g)
 }
@@ -148,9 +148,9 @@ fn tangent_inv<'py>(g: &Bound<'py, PyAny>) -> PyResult<Pair<'py>> {
 
 /// eq:s: the sliding variable s(g) = p + lam (q0 q − 1̄) of g = (q, p); H = {s = 0}.
 #[pyfunction]
-fn sliding_variable<'py>(g: &Bound<'py, PyAny>, lam: f64) -> PyResult<Arr1<'py>> {
+fn sliding_variable<'py>(g: &Bound<'py, PyAny>, lam: Real) -> PyResult<Arr1<'py>> {
     let (q, p) = element(g, "g")?;
-    let s = Ts3::new(lam)
+    let s = Ts3::new(lam.get("lam")?)
         .map_err(value_error)?
         .sliding_variable(&Ts3Element::new(q, p));
     out_vec(g.py(), &s)

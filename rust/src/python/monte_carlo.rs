@@ -6,10 +6,11 @@ use numpy::{PyArray1, PyArray2, PyArray3};
 use pyo3::exceptions::{PyRuntimeError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::sync::atomic::{AtomicBool, Ordering};
 
-use super::args::{options, profile};
+use super::args::{noise_pair, options, profile};
 use super::controllers::compiled_law;
-use super::convert::{bad, inertia, quat, value_error, vec3};
+use super::convert::{Count, Real, bad, inertia, quat, real_opt, value_error, vec3};
 use crate::monte_carlo::{Draw, Metrics, Outcome, Spread, Study};
 use crate::parallel::run_batch;
 
@@ -20,11 +21,73 @@ fn draw(obj: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Draw<f64>> {
     }
 }
 
+/// Set by `halt_studies()` (the Python side's Ctrl-C on an executor): every study in this
+/// process stops, including chunks running on worker threads, where no signal arrives.
+static HALT: AtomicBool = AtomicBool::new(false);
+
+/// Stops every study running in this process (their runs end as stopped); the Python side
+/// calls it when a study it waits for is interrupted.
+#[pyfunction]
+fn halt_studies() {
+    HALT.store(true, Ordering::SeqCst);
+}
+
+/// Lets studies run again after [`halt_studies`] (the Python side calls it as a study starts).
+#[pyfunction]
+fn resume_studies() {
+    HALT.store(false, Ordering::SeqCst);
+}
+
+/// Runs `work` on a worker thread with the GIL released while this thread checks for
+/// signals every 10 ms; on one (Ctrl-C), `work`'s `halt()` turns true, the work winds down
+/// (within 1024 steps of each run in flight) and the signal's error is returned.
+fn interruptible<R: Send>(
+    py: Python<'_>,
+    work: impl FnOnce(&(dyn Fn() -> bool + Sync)) -> R + Send,
+) -> PyResult<R> {
+    let stop = AtomicBool::new(false);
+    let halt = || stop.load(Ordering::Relaxed) || HALT.load(Ordering::Relaxed);
+    let mut interrupt = None;
+    let result = py.detach(|| {
+        std::thread::scope(|scope| {
+            let (done, finished) = std::sync::mpsc::channel();
+            let worker = scope.spawn(move || {
+                let out = work(&halt);
+                // The receiver lives until the join below; a panic drops `done` instead,
+                // which ends the wait as well.
+                let _ = done.send(());
+                out
+            });
+            // Wakes at once when the work ends, else every 10 ms to look for a signal.
+            while finished
+                .recv_timeout(std::time::Duration::from_millis(10))
+                .is_err_and(|e| e == std::sync::mpsc::RecvTimeoutError::Timeout)
+            {
+                if interrupt.is_none() {
+                    if let Err(e) = Python::attach(|py| py.check_signals()) {
+                        interrupt = Some(e);
+                        stop.store(true, Ordering::Relaxed);
+                    }
+                }
+            }
+            worker.join()
+        })
+    });
+    if let Some(e) = interrupt {
+        return Err(e);
+    }
+    result.map_err(|_| PyRuntimeError::new_err("a Monte Carlo worker thread panicked"))
+}
+
+/// The most threads one study may ask for: more only adds start-up cost (results do not
+/// depend on the thread count).
+const MAX_THREADS: u64 = 256;
+
+type Metric = (&'static str, fn(&Metrics<f64>) -> f64);
+
 /// The metric columns, written once: (name, value of a run's metrics). NaN for a run whose
 /// state became non-finite, and for `t_last_s_above_0.01` of a law without a sliding
 /// variable.
-type Metric = (&'static str, fn(&Metrics<f64>) -> f64);
-
 const METRICS: &[Metric] = &[
     ("q_err_final", |x| x.q_err_final),
     ("attitude_err_final", |x| x.attitude_err_final),
@@ -81,43 +144,55 @@ fn outcomes_dict<'py>(py: Python<'py>, outcomes: &[Outcome<f64>]) -> PyResult<Bo
 /// Releases the GIL while it runs.
 #[pyfunction]
 #[pyo3(signature = (
-    controller, *, start, stop, threads=None, inertia, inertia_spread=0.0, q0=None,
-    omega0=None, omega0_max=0.0, q_d0=None, omega_d, omega_d_amplitude=None,
-    omega_d_frequency=0.0, noise=None, seed=0, tau_max=None, disturbance=None, t_final=100.0,
-    dt=1e-3
-))]
+    controller, *, start, stop, threads=None, inertia, inertia_spread=Real::of(0.0), q0=None,
+    omega0=None, omega0_max=Real::of(0.0), q_d0=None, omega_d, omega_d_amplitude=None,
+    omega_d_frequency=Real::of(0.0), noise=None, seed=Count::of(0), tau_max=None,
+    disturbance=None, t_final=Real::of(100.0), dt=Real::of(1e-3)
+), text_signature = "(controller, *, start, stop, threads=None, inertia, \
+    inertia_spread=0.0, q0=None, omega0=None, omega0_max=0.0, q_d0=None, omega_d, \
+    omega_d_amplitude=None, omega_d_frequency=0.0, noise=None, seed=0, tau_max=None, \
+    disturbance=None, t_final=100.0, dt=0.001)")]
 #[allow(clippy::too_many_arguments)]
 fn monte_carlo<'py>(
     py: Python<'py>,
     controller: &Bound<'py, PyAny>,
-    start: u64,
-    stop: u64,
-    threads: Option<usize>,
+    start: Count,
+    stop: Count,
+    threads: Option<Count>,
     inertia: &Bound<'py, PyAny>,
-    inertia_spread: f64,
+    inertia_spread: Real,
     q0: Option<&Bound<'py, PyAny>>,
     omega0: Option<&Bound<'py, PyAny>>,
-    omega0_max: f64,
+    omega0_max: Real,
     q_d0: Option<&Bound<'py, PyAny>>,
     omega_d: &Bound<'py, PyAny>,
     omega_d_amplitude: Option<&Bound<'py, PyAny>>,
-    omega_d_frequency: f64,
-    noise: Option<(f64, f64)>,
-    seed: u64,
-    tau_max: Option<f64>,
+    omega_d_frequency: Real,
+    noise: Option<(Real, Real)>,
+    seed: Count,
+    tau_max: Option<Real>,
     disturbance: Option<&Bound<'py, PyAny>>,
-    t_final: f64,
-    dt: f64,
+    t_final: Real,
+    dt: Real,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let (start, stop) = (start.get("start")?, stop.get("stop")?);
+    let threads = threads.map(|n| n.get("threads")).transpose()?;
+    let seed = seed.get("seed")?;
     if stop < start {
         return Err(bad(
             "stop",
             format!("must be >= start = {start}, got {stop}"),
         ));
     }
-    if threads == Some(0) {
-        return Err(bad("threads", "must be >= 1 (or None for all cores)"));
+    if threads.is_some_and(|n| !(1..=MAX_THREADS).contains(&n)) {
+        return Err(bad(
+            "threads",
+            format!("must be None (all cores) or an integer in [1, {MAX_THREADS}]"),
+        ));
     }
+    let threads = threads.and_then(|n| usize::try_from(n).ok());
+    let inertia_spread = inertia_spread.get("inertia_spread")?;
+    let omega0_max = omega0_max.get("omega0_max")?;
     let law = compiled_law(controller)?.ok_or_else(|| {
         PyTypeError::new_err(
             "controller: monte_carlo runs compiled controllers only (a name or a law of the \
@@ -139,12 +214,23 @@ fn monte_carlo<'py>(
         self::inertia(inertia, "inertia")?,
         law,
         spread,
-        profile(omega_d, omega_d_amplitude, omega_d_frequency)?,
-        options(t_final, dt, 1, noise, seed, tau_max, disturbance)?,
+        profile(
+            omega_d,
+            omega_d_amplitude,
+            omega_d_frequency.get("omega_d_frequency")?,
+        )?,
+        options(
+            t_final.get("t_final")?,
+            dt.get("dt")?,
+            1,
+            noise_pair(noise)?,
+            seed,
+            real_opt(tau_max, "tau_max")?,
+            disturbance,
+        )?,
         seed,
     );
-    let outcomes = py
-        .detach(|| run_batch(&study, start, stop, threads))
+    let outcomes = interruptible(py, |halt| run_batch(&study, start, stop, threads, halt))?
         .map_err(|e| PyRuntimeError::new_err(format!("could not start the thread pool: {e}")))?;
     outcomes_dict(py, &outcomes)
 }
@@ -152,6 +238,8 @@ fn monte_carlo<'py>(
 /// Registers `monte_carlo` and the metric names.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(monte_carlo, m)?)?;
+    m.add_function(wrap_pyfunction!(halt_studies, m)?)?;
+    m.add_function(wrap_pyfunction!(resume_studies, m)?)?;
     let names: Vec<&str> = METRICS.iter().map(|(n, _)| *n).collect();
     m.add("MONTE_CARLO_METRICS", names)?;
     Ok(())

@@ -67,6 +67,19 @@ macro_rules! columns {
         /// The names of the record's columns, in order.
         pub const NAMES: &[&str] = &[$( stringify!($name) ),+];
 
+        /// Each column's width: 0 for a 1-D array, else the `(n, width)` array's.
+        pub const WIDTHS: &[usize] = &[$( $width ),+];
+
+        /// The float64 values one recorded sample holds.
+        pub const FLOATS_PER_SAMPLE: usize = {
+            let (mut n, mut i) = (0, 0);
+            while i < WIDTHS.len() {
+                n += if WIDTHS[i] == 0 { 1 } else { WIDTHS[i] };
+                i += 1;
+            }
+            n
+        };
+
         impl Columns {
             /// Buffers for `rows` samples.
             pub fn with_capacity(rows: usize) -> Self {
