@@ -6,6 +6,7 @@ several modules. Test modules import from here, never from each other.
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable
 from typing import Any
 
@@ -273,6 +274,38 @@ LAW_CASES: dict[str, Callable[[np.ndarray], geosmc.Controller]] = {
     "gsmc/hysteresis": lambda m: geosmc.GSMC(m, sign_mode="hysteresis"),
     "mrp_feedback/integral": lambda m: geosmc.MRPFeedback(m, Ki=0.01, integral_limit=1.0),
 }
+
+
+class SlowArray:
+    """An array-like whose ``__array__`` runs Python code (as pandas and xarray objects do),
+    so the GIL can switch threads in the middle of an argument's conversion."""
+
+    def __init__(self, values):
+        self.values = np.asarray(values, dtype=float)
+
+    def __array__(self, dtype=None, copy=None):
+        total = 0.0
+        for _ in range(50):
+            total += 1.0
+        return self.values if dtype is None else self.values.astype(dtype)
+
+
+def errors_in_threads(work: Callable[[], None], threads: int = 8) -> list[BaseException]:
+    """Runs ``work`` on ``threads`` threads at once; returns what any of them raised."""
+    errors: list[BaseException] = []
+
+    def guarded() -> None:
+        try:
+            work()
+        except BaseException as exc:  # noqa: BLE001 — any error fails the caller's test
+            errors.append(exc)
+
+    pool = [threading.Thread(target=guarded) for _ in range(threads)]
+    for t in pool:
+        t.start()
+    for t in pool:
+        t.join()
+    return errors
 
 
 def same_state(a: dict[str, Any], b: dict[str, Any]) -> bool:

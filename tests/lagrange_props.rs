@@ -181,11 +181,13 @@ fn lagrangian_rejects_m0_out_of_range() {
 fn lem2_inertia_eigenvalues_accurate_for_near_repeated_spectra() {
     use geosmc::s3::rotation;
     use nalgebra::{Matrix3, Vector3};
+    // Rigid bodies' spectra (λ3 ≤ λ1 + λ2), with a repeated or nearly repeated pair at
+    // either end; the flat plates (equality) included.
     let spectra = [
-        [1.0, 1.0, 10.0],
+        [5.0, 5.0, 10.0],
         [1.0, 10.0, 10.0],
-        [3.6, 3.6, 9.3],
-        [1.0, 1.0 + 1e-4, 10.0],
+        [3.6, 3.6, 7.2],
+        [5.0, 5.0 + 1e-4, 10.0],
         [1.0, 10.0 - 1e-3, 10.0],
     ];
     let mut worst = 0.0f64;

@@ -154,10 +154,13 @@ def rotation_from_quaternion(q: np.ndarray) -> np.ndarray:
 
 @st.composite
 def spd_inertias(draw, lo: float = 0.5, hi: float = 20.0) -> tuple[np.ndarray, float]:
-    """A random symmetric positive-definite M = R diag(a, b, c) Rᵀ with a, b, c ∈ [lo, hi]
-    (condition number ≤ hi/lo = 40), and m0 ∈ [λmin(M), λmax(M)] (lem2), endpoints included."""
+    """A random rigid body's inertia M = R diag(a, b, c) Rᵀ and m0 ∈ [λmin(M), λmax(M)]
+    (lem2), endpoints included. The principal moments come from mass second moments
+    x, y, z ∈ [lo/2, hi/2]: a = y + z, b = x + z, c = x + y, so a, b, c ∈ [lo, hi] (condition
+    number ≤ hi/lo = 40) and they satisfy the triangle inequality, as every body's do."""
     r = rotation_from_quaternion(draw(unit_quaternions()))
-    eig = np.array([draw(floats(lo, hi)) for _ in range(3)])
+    x, y, z = (draw(floats(lo / 2, hi / 2)) for _ in range(3))
+    eig = np.array([y + z, x + z, x + y])
     m = r @ np.diag(eig) @ r.T
     m = 0.5 * (m + m.T)
     lmin, lmax = np.linalg.eigvalsh(m)[[0, 2]]

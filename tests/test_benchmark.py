@@ -182,20 +182,20 @@ def test_cli_writes_the_tables_and_prints_the_verdicts(tmp_path, capsys):
 
 
 @pytest.mark.parametrize(
-    ("kwargs", "message"),
+    ("kwargs", "error", "message"),
     [
-        ({"controllers": ["gsmc", "nope"]}, "controllers: must be distinct names"),
-        ({"controllers": ["gsmc", "gsmc"]}, "controllers: must be distinct names"),
-        ({"controllers": []}, "controllers: must be distinct names"),
-        ({"controllers": "gsmc"}, "controllers: must be a sequence of names"),
-        ({"runs": 0}, "runs: must be an integer >= 1"),
-        ({"runs": 2.5}, "runs: must be an integer >= 1"),
-        ({"runs": True}, "runs: must be an integer >= 1"),
-        ({"seed": -1}, "seed: must be an integer"),
+        ({"controllers": ["gsmc", "nope"]}, ValueError, "controllers: must be distinct names"),
+        ({"controllers": ["gsmc", "gsmc"]}, ValueError, "controllers: must be distinct names"),
+        ({"controllers": []}, ValueError, "controllers: must be distinct names"),
+        ({"controllers": "gsmc"}, ValueError, "controllers: must be a sequence of names"),
+        ({"runs": 0}, ValueError, "runs: must be an integer >= 1"),
+        ({"runs": 2.5}, TypeError, "runs: must be an integer"),
+        ({"runs": True}, TypeError, "runs: must be an integer"),
+        ({"seed": -1}, ValueError, "seed: must be an integer"),
     ],
 )
-def test_bad_arguments_name_themselves(kwargs, message):
-    with pytest.raises(ValueError, match=message):
+def test_bad_arguments_name_themselves(kwargs, error, message):
+    with pytest.raises(error, match=message):
         bm.benchmark(None, plots=False, progress=False, **kwargs)
 
 

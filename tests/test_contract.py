@@ -17,11 +17,17 @@ from __future__ import annotations
 
 import copy
 import pickle
-import threading
 
 import numpy as np
 import pytest
-from helpers import LAW_CASES, Q0_NEGATIVE, python_loop, same_state
+from helpers import (
+    LAW_CASES,
+    Q0_NEGATIVE,
+    SlowArray,
+    errors_in_threads,
+    python_loop,
+    same_state,
+)
 from hypothesis import given
 from strategies import EPS, IDENTITY_Q, PAPER_M, assert_close, inertias, unit_quaternions, vectors3
 
@@ -145,41 +151,19 @@ def test_with_inertia_replaces_the_model_and_keeps_gains_and_state(case):
         assert lo - 1e-12 <= small.params["m0"] <= hi + 1e-12
 
 
-class SlowArray:
-    """An array-like whose ``__array__`` runs Python code (as pandas and xarray objects do),
-    so the GIL can switch threads in the middle of an argument's conversion."""
-
-    def __init__(self, values):
-        self.values = np.asarray(values, dtype=float)
-
-    def __array__(self, dtype=None, copy=None):
-        total = 0.0
-        for _ in range(50):
-            total += 1.0
-        return self.values if dtype is None else self.values.astype(dtype)
-
-
 @pytest.mark.parametrize("case", CASES)
 def test_concurrent_calls_on_one_object_are_serialized(case):
     c = make(case)
     q, w = SlowArray([0.6, 0.0, 0.8, 0.0]), SlowArray([0.1, -0.2, 0.3])
     q_d, w_d = SlowArray(IDENTITY_Q), SlowArray([0.0, 0.0, 0.1])
-    errors: list[BaseException] = []
 
     def work():
-        try:
-            for _ in range(200):
-                c.torque(q, w, q_d, w_d)
-                c.diagnostics(q, w, q_d, w_d)
-                _ = c.state, c.params, c.inertia
-        except BaseException as exc:  # noqa: BLE001 — any error fails the test
-            errors.append(exc)
+        for _ in range(200):
+            c.torque(q, w, q_d, w_d)
+            c.diagnostics(q, w, q_d, w_d)
+            _ = c.state, c.params, c.inertia
 
-    threads = [threading.Thread(target=work) for _ in range(8)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
+    errors = errors_in_threads(work)
     assert not errors, errors[:3]
 
 

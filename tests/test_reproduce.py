@@ -184,7 +184,9 @@ def test_last_time_above_and_value_at():
     assert mx.last_time_above(t, x, 0.05) == 4.0
     assert mx.last_time_above(t, x, 10.0) == 0.0  # never
     assert mx.value_at(t, x, 2.2) == 0.5
-    assert mx.value_at(t, x, 100.0) == 0.0
+    assert mx.value_at(t, x, 5.4) == 0.0  # within half a sample of the end
+    # Beyond the record there is no value (a 10 s run has no "value at 50 s").
+    assert np.isnan(mx.value_at(t, x, 100.0))
 
 
 def _result(t: np.ndarray, q_err: np.ndarray, s_norm: np.ndarray, tau_norm: np.ndarray):

@@ -246,14 +246,14 @@ SIM_BADS: list[tuple[str, dict[str, Any], str, bool]] = [
     ("t_final-too-many-steps", {"t_final": 1e10, "dt": 1e-6}, "t_final", False),
     ("record_every-zero", {"record_every": 0}, "record_every", False),
     ("record_every-negative", {"record_every": -3}, "record_every", False),
-    ("record_every-float", {"record_every": 1.5}, "record_every", False),
-    ("record_every-str", {"record_every": "2"}, "record_every", False),
-    ("record_every-bool", {"record_every": True}, "record_every", False),
-    ("record_every-None", {"record_every": None}, "record_every", False),
+    ("record_every-float", {"record_every": 1.5}, "record_every", True),
+    ("record_every-str", {"record_every": "2"}, "record_every", True),
+    ("record_every-bool", {"record_every": True}, "record_every", True),
+    ("record_every-None", {"record_every": None}, "record_every", True),
     ("seed-negative", {"seed": -1}, "seed", False),
-    ("seed-float", {"seed": 1.5}, "seed", False),
-    ("seed-bool", {"seed": True}, "seed", False),
-    ("seed-str", {"seed": "0"}, "seed", False),
+    ("seed-float", {"seed": 1.5}, "seed", True),
+    ("seed-bool", {"seed": True}, "seed", True),
+    ("seed-str", {"seed": "0"}, "seed", True),
     ("seed-beyond-u64", {"seed": 2**64}, "seed", False),
     ("noise-negative-n1", {"noise": (-0.1, 0.1)}, "noise", False),
     ("noise-negative-n2", {"noise": (0.1, -0.1)}, "noise", False),
@@ -329,14 +329,14 @@ def test_a_run_too_long_for_memory_is_refused_before_it_starts():
     expect_error(lambda: simulate("gsmc", t_final=1e6, dt=1e-6), "record_every")
 
 
-def test_huge_record_every_records_only_the_start():
-    """Any integer k ≥ 1 is a valid record_every (only sample 0 is recorded when k > N); a
-    value beyond the core's integer type must not surface as OverflowError."""
+def test_huge_record_every_records_the_start_and_the_end():
+    """Any integer k ≥ 1 is a valid record_every (only samples 0 and N are recorded when
+    k > N); a value beyond the core's integer type must not surface as OverflowError."""
     try:
         r = simulate("gsmc", t_final=0.01, record_every=2**63)
     except ValueError as exc:
         assert str(exc).startswith("record_every:"), exc
     else:
-        assert len(r.t) == 1
+        np.testing.assert_array_equal(r.t, [0.0, 0.01])
     r = simulate("gsmc", t_final=0.01, record_every=10**6)
-    assert len(r.t) == 1
+    np.testing.assert_array_equal(r.t, [0.0, 0.01])

@@ -59,9 +59,15 @@ def test_result_shapes_dtypes_and_time_grid(controller):
     assert np.abs(np.linalg.norm(r.q_d, axis=1) - 1.0).max() < 4 * EPS
 
 
-def test_run_covers_round_t_final_over_dt_steps():
-    assert len(simulate("gsmc", t_final=0.0104).t) == 11  # N = round(10.4) = 10
-    assert len(simulate("gsmc", t_final=0.0096).t) == 11  # N = round(9.6) = 10
+def test_t_final_must_be_a_whole_number_of_steps():
+    """A run ends at t_final exactly: t_final/dt must be within 1e-9 (relative) of an integer
+    (decimal rounding, 100/0.001 = 100000.00000000001, passes); anything else is refused
+    rather than rounded (it used to end 0.0015 at 0.002, and t_final=1 at dt=3 at 0)."""
+    for t_final, dt in ((0.0015, 1e-3), (0.0104, 1e-3), (1.0, 3.0), (0.0096, 1e-3)):
+        with pytest.raises(ValueError, match=r"^t_final: must be a whole number of steps"):
+            simulate("gsmc", t_final=t_final, dt=dt)
+    assert simulate("gsmc", t_final=0.1 + 1e-13).t[-1] == pytest.approx(0.1, abs=1e-15)
+    assert len(simulate("gsmc", t_final=0.3, dt=0.1).t) == 4  # 0.3/0.1 = 2.9999999999999996
     r = simulate("gsmc", t_final=0.0)
     assert len(r.t) == 1 and r.energy[0] == 0.0
 
@@ -104,9 +110,12 @@ def test_record_every_takes_every_kth_row(every):
     full = simulate("gsmc", "noisy", t_final=1.0, seed=5)
     r = simulate("gsmc", "noisy", t_final=1.0, seed=5, record_every=every)
     n_steps = 1000
-    assert len(r.t) == n_steps // every + 1
+    # Every k-th sample, and always the last one (t_final), whatever k.
+    rows = sorted({*range(0, n_steps + 1, every), n_steps})
+    assert len(r.t) == n_steps // every + 1 + (n_steps % every != 0)
+    assert r.t[-1] == 1.0
     for name in SimulationResult.columns():
-        np.testing.assert_array_equal(getattr(r, name), getattr(full, name)[::every], name)
+        np.testing.assert_array_equal(getattr(r, name), getattr(full, name)[rows], name)
 
 
 def test_record_every_accepts_numpy_integers():

@@ -331,10 +331,11 @@ def test_m0_at_the_bounds_of_random_inertias_is_accepted(mm):
     expect_error(lambda: dy.inertia_matrix(QUAT, m, float(hi) * (1 + 1e-6)), "m0")
 
 
+# Rigid bodies' inertias (λ3 ≤ λ1 + λ2) with two eigenvalues nearly coinciding.
 NEAR_DEGENERATE = {
-    "close-low-pair": [[1.0, 1e-8, 0.0], [1e-8, 1.0, 0.0], [0.0, 0.0, 10.0]],
+    "close-low-pair": [[5.0, 1e-8, 0.0], [1e-8, 5.0, 0.0], [0.0, 0.0, 9.0]],
     "close-high-pair": [[10.0, 1e-7, 0.0], [1e-7, 10.0, 0.0], [0.0, 0.0, 1.0]],
-    "tiny-off-diagonal": [[9.0, 0.0, 0.0], [0.0, 0.5, 1e-9], [0.0, 1e-9, 0.5]],
+    "tiny-off-diagonal": [[0.9, 0.0, 0.0], [0.0, 0.5, 1e-9], [0.0, 1e-9, 0.5]],
 }
 
 

@@ -10,6 +10,7 @@ __version__: str
 __all__ = [
     "MONTE_CARLO_METRICS",
     "RECORD_COLUMNS",
+    "RECORD_WIDTHS",
     "Controller",
     "EuclideanSMC",
     "GSMC",
@@ -31,6 +32,7 @@ __all__ = [
     "euler_rhs",
     "from_rotation",
     "generalized_torque",
+    "halt_studies",
     "hat",
     "inertia_matrix",
     "lagrange_qddot",
@@ -40,6 +42,7 @@ __all__ = [
     "qinv",
     "qlog",
     "qmul",
+    "resume_studies",
     "rotation",
     "simulate",
     "sliding_variable",
@@ -96,6 +99,16 @@ def tracking_error(
 
 @final
 class TrackingError:
+    def __new__(
+        cls,
+        q_e: ArrayLike,
+        omega_e: ArrayLike,
+        qdot_e: ArrayLike,
+        p_e: ArrayLike,
+        w_r: ArrayLike,
+        tau_c: ArrayLike,
+    ) -> TrackingError: ...
+    def __getnewargs__(self) -> tuple[_F, _F, _F, _F, _F, _F]: ...
     @property
     def q_e(self) -> _F: ...
     @property
@@ -112,6 +125,7 @@ class TrackingError:
 @final
 class RigidBody:
     def __new__(cls, inertia: ArrayLike) -> RigidBody: ...
+    def __getnewargs__(self) -> tuple[_F]: ...
     @property
     def inertia(self) -> _F: ...
     def step(self, q: ArrayLike, omega: ArrayLike, tau: ArrayLike, dt: float) -> _Pair: ...
@@ -217,6 +231,7 @@ class MRPFeedback(Controller):
 class SimulationError(RuntimeError): ...
 
 RECORD_COLUMNS: list[str]
+RECORD_WIDTHS: list[int]
 MONTE_CARLO_METRICS: list[str]
 
 def model_inertia(
@@ -263,3 +278,5 @@ def monte_carlo(
     t_final: float = 100.0,
     dt: float = 1e-3,
 ) -> dict[str, Any]: ...
+def halt_studies() -> None: ...
+def resume_studies() -> None: ...

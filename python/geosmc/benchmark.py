@@ -45,9 +45,9 @@ import numpy as np
 from geosmc import _core
 from geosmc.controllers import REGISTRY, Controller
 from geosmc.controllers import label as law_label
-from geosmc.metrics import angle_deg, header, last_time_above, unit
+from geosmc.metrics import angle_deg, header, json_safe, last_time_above, unit
 from geosmc.monte_carlo import MonteCarloResult, monte_carlo
-from geosmc.simulation import PAPER_INERTIA, SimulationResult, check_seed, simulate
+from geosmc.simulation import PAPER_INERTIA, SimulationResult, check_count, check_seed, simulate
 
 #: Configured variants, each listed after its law: the GSMC with the hysteretic sign of
 #: Remark 1, and the MRP law with integral action, Ki = 0.01 (0.05 and 0.1 did not settle
@@ -299,10 +299,7 @@ def benchmark(
             f"controllers: must be distinct names of {list(CONTROLLERS)}, got {unknown or names!r}"
         )
     seed = check_seed(seed)
-    if runs is None:
-        runs = 32 if quick else 200
-    if isinstance(runs, bool) or not isinstance(runs, int) or runs < 1:
-        raise ValueError(f"runs: must be an integer >= 1, got {runs!r}")
+    runs = check_count((32 if quick else 200) if runs is None else runs, "runs", low=1)
     horizon = 200.0
     start = time.perf_counter()
     bar = None
@@ -358,7 +355,7 @@ def benchmark(
     if out is not None:
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
-        (out / "benchmark.json").write_text(json.dumps(_json_safe(summary), indent=2))
+        (out / "benchmark.json").write_text(json.dumps(json_safe(summary), indent=2))
         (out / "benchmark.md").write_text(markdown(summary))
         if plots:
             from geosmc.plots import benchmark_figures
@@ -368,17 +365,6 @@ def benchmark(
             ]
     summary["meta"]["total_seconds"] = time.perf_counter() - start
     return summary
-
-
-def _json_safe(x: Any) -> Any:
-    """NaN and ±inf as null (JSON has neither)."""
-    if isinstance(x, dict):
-        return {k: _json_safe(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [_json_safe(v) for v in x]
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
 
 
 #: The overview's second table: (scenario, metric) pairs, each where the laws differ.

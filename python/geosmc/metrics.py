@@ -9,7 +9,9 @@ the one place the tables take their headers from.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -90,8 +92,23 @@ def angle_deg(r: SimulationResult) -> np.ndarray:
     return np.degrees(2.0 * np.arctan2(np.linalg.norm(r.q_e[:, 1:], axis=1), np.abs(r.q_e[:, 0])))
 
 
+def json_safe(x: Any) -> Any:
+    """``x`` with NaN and ±inf as None (JSON has neither), through dicts, lists and tuples."""
+    if isinstance(x, dict):
+        return {k: json_safe(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [json_safe(v) for v in x]
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
+
+
 def value_at(t: np.ndarray, x: np.ndarray, when: float) -> float:
-    """``x`` at the recorded time nearest to ``when``."""
+    """``x`` at the recorded time nearest to ``when``; NaN if the record ends before it (by
+    more than half a sample)."""
+    step = float(t[1] - t[0]) if len(t) > 1 else 0.0
+    if when > t[-1] + 0.5 * step:
+        return float("nan")
     return float(x[int(np.argmin(np.abs(t - when)))])
 
 

@@ -9,23 +9,40 @@ kept, never trajectories.
 
 from __future__ import annotations
 
+import inspect
 import math
 import os
+import warnings
 from collections.abc import Iterable
 from concurrent.futures import Executor
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from geosmc import _core
+from geosmc._core import SimulationError
 from geosmc.controllers import name as controller_name
-from geosmc.simulation import TABLE1, _noise_pair, check_seed, resolve
+from geosmc.simulation import (
+    TABLE1,
+    _noise_pair,
+    arrays_match,
+    check_count,
+    check_real,
+    check_seed,
+    npz_path,
+    resolve,
+)
 
 #: The per-run metric arrays a study returns (the core's names; the same names as in
 #: :func:`geosmc.metrics.run_metrics` and the summaries of ``reproduce``).
 METRICS = tuple(_core.MONTE_CARLO_METRICS)
+
+#: The most threads a study may ask for (results do not depend on the thread count; more
+#: only adds start-up cost). The core refuses more too.
+MAX_THREADS = 256
 
 #: The per-run parameters a study returns.
 PARAMETERS = ("index", "q0", "omega0", "q_d0", "inertia_model")
@@ -35,7 +52,11 @@ PARAMETERS = ("index", "q0", "omega0", "q_d0", "inertia_model")
 _PLANT_KEYS = tuple(k for k in TABLE1 if k not in ("plant", "q0", "q_d0", "noise"))
 
 
-@dataclass(frozen=True)
+#: The trailing shape of each per-run parameter array (one row per run).
+_PARAMETER_SHAPES = {"index": (), "q0": (4,), "omega0": (3,), "q_d0": (4,), "inertia_model": (3, 3)}
+
+
+@dataclass(frozen=True, eq=False)
 class MonteCarloResult:
     """One row per run. ``data`` holds the metric arrays (:data:`METRICS`), the parameters
     used (:data:`PARAMETERS`) and ``failed_step`` (−1 for a finite run, else the step at which
@@ -65,6 +86,97 @@ class MonteCarloResult:
     @property
     def attitude_converged(self) -> NDArray[np.bool_]:
         return np.asarray(self.data["attitude_err_final"] < self.tol)
+
+    @property
+    def failed(self) -> int:
+        """The number of runs whose state became non-finite (their metrics are NaN)."""
+        return int(np.count_nonzero(self.data["failed_step"] >= 0))
+
+    def __eq__(self, other: object) -> bool:
+        """Equal names and tolerance and bit-identical arrays (NaN matches NaN)."""
+        if not isinstance(other, MonteCarloResult):
+            return NotImplemented
+        return self.allclose(other, rtol=0.0, atol=0.0) and self.tol == other.tol
+
+    __hash__ = None  # type: ignore[assignment]  # the arrays are mutable
+
+    def allclose(self, other: MonteCarloResult, rtol: float = 1e-9, atol: float = 0.0) -> bool:
+        """The same controller, scenario and arrays, every value within ``atol + rtol·|b|``
+        (``numpy.allclose``; NaN matches NaN)."""
+        return (
+            self.controller == other.controller
+            and self.scenario == other.scenario
+            and self.data.keys() == other.data.keys()
+            and all(
+                arrays_match(a, other.data[k], rtol=rtol, atol=atol) for k, a in self.data.items()
+            )
+        )
+
+    def save(self, path: str | Path) -> Path:
+        """Writes the study to an ``.npz`` file; returns the path written (``path``, with
+        ``.npz`` appended when it has another suffix)."""
+        meta = {"controller": self.controller, "scenario": self.scenario, "tol": self.tol}
+        np.savez(npz_path(path), **meta, **self.data)
+        return npz_path(path)
+
+    @classmethod
+    def load(cls, path: str | Path) -> MonteCarloResult:
+        """Reads a study written by :meth:`save` (the path given to ``save`` or the one it
+        returned), checking the names, shapes, dtypes and finiteness (NaN only in metrics)."""
+        path = Path(path) if Path(path).exists() else npz_path(path)
+        with np.load(path, allow_pickle=False) as contents:
+            arrays = {n: np.array(contents[n]) for n in contents.files}
+
+        def bad(what: str) -> ValueError:
+            return ValueError(f"{path}: not a geosmc MonteCarloResult: {what}")
+
+        meta = ("controller", "scenario", "tol")
+        want = {*meta, *METRICS, *PARAMETERS, "failed_step"}
+        if sorted(arrays) != sorted(want):
+            raise bad(f"arrays {sorted(set(arrays) ^ want)} missing or unknown")
+        for key in meta[:2]:
+            if arrays[key].shape != () or arrays[key].dtype.kind != "U":
+                raise bad(f"{key} must be a string")
+        tol = arrays.pop("tol")
+        if tol.shape != () or tol.dtype != np.float64 or not (np.isfinite(tol) and tol > 0):
+            raise bad("tol must be a positive float")
+        runs = arrays["index"].shape[0] if arrays["index"].ndim == 1 else -1
+        for name, a in arrays.items():
+            if name in meta:
+                continue
+            trailing = _PARAMETER_SHAPES.get(name, ())
+            if a.shape != (runs, *trailing):
+                raise bad(f"{name} must have shape {(runs, *trailing)}, got {a.shape}")
+            integer = name in ("index", "failed_step")
+            if (a.dtype.kind in "iu") != integer or (not integer and a.dtype != np.float64):
+                raise bad(f"{name} must be {'integer' if integer else 'float64'}, got {a.dtype}")
+            if name in PARAMETERS and not np.isfinite(a).all():
+                raise bad(f"{name} must be finite")
+        return cls(
+            controller=str(arrays.pop("controller")),
+            scenario=str(arrays.pop("scenario")),
+            tol=float(tol),
+            data=arrays,
+        )
+
+    def to_pandas(self) -> Any:
+        """A ``pandas.DataFrame``, one row per run: the metrics, ``converged``,
+        ``attitude_converged``, ``failed_step`` and the parameters flattened (``q0_0`` …
+        ``q0_3``, ``inertia_model_0_0`` …). Needs pandas (``pip install 'geosmc[pandas]'``)."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ImportError(
+                "MonteCarloResult.to_pandas needs pandas: pip install 'geosmc[pandas]'"
+            ) from None
+        columns: dict[str, NDArray[Any]] = {}
+        for name, a in self.to_dict().items():
+            if a.ndim == 1:
+                columns[name] = a
+                continue
+            for idx in np.ndindex(*a.shape[1:]):
+                columns["_".join([name, *map(str, idx)])] = a[(slice(None), *idx)]
+        return pd.DataFrame(columns)
 
     def to_dict(self) -> dict[str, NDArray[Any]]:
         """A plain dict of every array, with ``converged`` and ``attitude_converged``."""
@@ -109,6 +221,7 @@ def monte_carlo(
     t_final: float = 100.0,
     dt: float = 1e-3,
     tol: float = 1e-3,
+    errors: str = "warn",
     **overrides: Any,
 ) -> MonteCarloResult:
     """Runs a Monte Carlo study of the closed loop of a Table 1 scenario.
@@ -136,6 +249,11 @@ def monte_carlo(
         chunk_size: runs per chunk (default: about 20 chunks, at least 8 runs each).
         t_final, dt: the length and sample time of each run (s).
         tol: the convergence threshold of ``converged`` / ``attitude_converged``.
+        errors: what a run whose state becomes non-finite does: ``"warn"`` (a
+            ``RuntimeWarning`` with the count and the first such run; the default),
+            ``"raise"`` (a :class:`geosmc.SimulationError` for the first such run, after the
+            study) or ``"ignore"``. Its metrics are NaN and ``failed_step`` says when;
+            :attr:`MonteCarloResult.failed` counts them.
         **overrides: the keys of :data:`geosmc.TABLE1` except ``plant``, ``q0``, ``q_d0`` and
             ``noise`` (arguments above); the model (``inertia_model`` or ``inertia_scale``);
             with a controller name, that law's gains.
@@ -143,11 +261,14 @@ def monte_carlo(
     Raises:
         TypeError: a keyword that does not apply (as for :func:`geosmc.simulate`).
         ValueError: a parameter breaks its rule (the message names it).
+        SimulationError: with ``errors="raise"``, a run became non-finite.
     """
-    if isinstance(runs, bool) or not isinstance(runs, int | np.integer) or runs < 0:
-        raise ValueError(f"runs: must be a non-negative integer, got {runs!r}")
+    if errors not in ("warn", "raise", "ignore"):
+        raise ValueError(f"errors: must be 'warn', 'raise' or 'ignore', got {errors!r}")
+    runs = check_count(runs, "runs")
     check_seed(seed)
-    if not (isinstance(tol, int | float) and math.isfinite(tol) and tol > 0):
+    tol = check_real(tol, "tol")
+    if tol <= 0:
         raise ValueError(f"tol: must be a positive number, got {tol!r}")
     for key in ("q0", "q_d0", "noise"):
         if key in overrides:
@@ -158,7 +279,12 @@ def monte_carlo(
             "use simulate(..., plant='lagrange') for the Lagrangian form"
         )
     ctrl, params = resolve(
-        controller, scenario, overrides, caller="monte_carlo", plant_keys=_PLANT_KEYS
+        controller,
+        scenario,
+        overrides,
+        caller="monte_carlo",
+        plant_keys=_PLANT_KEYS,
+        own=tuple(inspect.signature(monte_carlo).parameters),
     )
     if isinstance(q0, str):
         if q0 != "random":
@@ -183,18 +309,13 @@ def monte_carlo(
         t_final=t_final,
         dt=dt,
     )
-    if threads is not None and (
-        isinstance(threads, bool) or not isinstance(threads, int | np.integer) or threads < 1
-    ):
-        raise ValueError(f"threads: must be None or an integer >= 1, got {threads!r}")
-    runs = int(runs)
+    if threads is not None:
+        threads = check_count(threads, "threads", low=1, high=MAX_THREADS)
     workers = threads or os.cpu_count() or 1
     if chunk_size is None:
         size = max(8, math.ceil(runs / 20), workers)
-    elif isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
-        raise ValueError(f"chunk_size: must be an integer >= 1, got {chunk_size!r}")
     else:
-        size = chunk_size
+        size = check_count(chunk_size, "chunk_size", low=1)
     chunks = _chunks(runs, size) or [(0, 0)]
     name = controller_name(ctrl)
     bar = None
@@ -202,6 +323,8 @@ def monte_carlo(
         from tqdm.auto import tqdm
 
         bar = tqdm(total=runs, unit="run", desc=f"monte_carlo {name}/{scenario}")
+    _core.resume_studies()
+    futures: list[Any] = []
     try:
         if executor is None:
             parts = []
@@ -219,7 +342,34 @@ def monte_carlo(
                 parts.append(fut.result())
                 if bar is not None:
                     bar.update(b - a)
+    except KeyboardInterrupt:
+        # Ctrl-C: nothing may keep running. Pending chunks are cancelled; chunks running on
+        # this process's threads stop within 1024 steps (halt_studies); a remote worker's
+        # running chunk ends on its own, and its result is dropped.
+        for fut in futures:
+            fut.cancel()
+        _core.halt_studies()
+        raise
     finally:
         if bar is not None:
             bar.close()
-    return MonteCarloResult(controller=name, scenario=scenario, tol=tol, data=_concat(parts))
+    result = MonteCarloResult(controller=name, scenario=scenario, tol=tol, data=_concat(parts))
+    _report_failures(result, errors, dt)
+    return result
+
+
+def _report_failures(result: MonteCarloResult, errors: str, dt: float) -> None:
+    """Warns of (or raises for) the runs whose state became non-finite, as ``errors`` says."""
+    if errors == "ignore" or result.failed == 0:
+        return
+    steps = result.data["failed_step"]
+    first = int(np.flatnonzero(steps >= 0)[0])
+    step = int(steps[first])
+    message = (
+        f"{result.failed} of {len(result)} runs became non-finite; the first is run {first} "
+        f"(index {int(result.data['index'][first])}), at step {step} (t = {step * dt:g} s): try "
+        "a smaller dt or a torque limit"
+    )
+    if errors == "raise":
+        raise SimulationError(message, step, step * dt)
+    warnings.warn(message, RuntimeWarning, stacklevel=3)

@@ -52,6 +52,41 @@ def _save(plt: Any, fig: Any, path: Path, written: list[Path]) -> None:
     written.append(path)
 
 
+#: The window of the moving RMS of ‖τ‖ in Fig. 4(c) (s).
+RMS_WINDOW = 1.0
+
+
+def moving_rms(t: np.ndarray, x: np.ndarray, window: float = RMS_WINDOW) -> np.ndarray:
+    """The centred moving RMS of ``x`` over ``window`` seconds (shorter at the ends), on a
+    uniform grid ``t``."""
+    n = max(1, round(window / float(t[1] - t[0]))) if len(t) > 1 else 1
+    kernel = np.ones(n)
+    sums = np.convolve(x**2, kernel, mode="same")
+    counts = np.convolve(np.ones_like(x), kernel, mode="same")
+    return np.sqrt(sums / counts)
+
+
+def panels(smooth_torque: bool = False) -> list[tuple[str, str, Any, str]]:
+    """The four panels of Fig. 1, 3 and 4: (title, y label, the values of a run, y scale).
+    Under noise ‖τ‖ jumps every sample and the controllers' traces cover each other, so
+    Fig. 4(c) shows its moving RMS over :data:`RMS_WINDOW` instead."""
+    tau = (
+        (
+            "(c) ‖τ‖, moving RMS over 1 s",
+            "RMS ‖τ‖ (N m)",
+            lambda r: moving_rms(r.t, r.norms()["tau"]),
+        )
+        if smooth_torque
+        else ("(c) ‖τ‖", "‖τ‖ (N m)", lambda r: r.norms()["tau"])
+    )
+    return [
+        ("(a) ‖q_e − 1̄‖", "‖q_e − 1̄‖ (–)", lambda r: r.q_err, "log"),
+        ("(b) ‖s‖ of each sliding variable", "‖s‖ (1/s)", lambda r: r.norms().get("s"), "log"),
+        (*tau, "linear"),
+        ("(d) E(t) = (∫ τᵀτ dt)^½", "E (N m s^½)", lambda r: r.energy, "linear"),
+    ]
+
+
 def figures(results: dict[str, dict[str, SimulationResult]], out: Path) -> list[Path]:
     """Writes Fig. 1–4 of the runs ``results[scenario][controller]`` into ``out``; returns
     the paths. Needs matplotlib (a ``SystemExit`` says how to install it)."""
@@ -64,15 +99,11 @@ def figures(results: dict[str, dict[str, SimulationResult]], out: Path) -> list[
     def save(fig, name: str) -> None:
         _save(plt, fig, out / name, written)
 
-    def four_panels(cases: list[tuple[str, str]], title: str, name: str) -> None:
+    def four_panels(
+        cases: list[tuple[str, str]], title: str, name: str, smooth_torque: bool = False
+    ) -> None:
         fig, axes = plt.subplots(2, 2, figsize=(11, 7.5), sharex=True)
-        panels = [
-            ("(a) ‖q_e − 1̄‖", "‖q_e − 1̄‖ (–)", lambda r: r.q_err, "log"),
-            ("(b) ‖s‖ of each sliding variable", "‖s‖ (1/s)", lambda r: r.norms().get("s"), "log"),
-            ("(c) ‖τ‖", "‖τ‖ (N m)", lambda r: r.norms()["tau"], "linear"),
-            ("(d) E(t) = (∫ τᵀτ dt)^½", "E (N m s^½)", lambda r: r.energy, "linear"),
-        ]
-        for ax, (ptitle, ylabel, f, scale) in zip(axes.flat, panels, strict=True):
+        for ax, (ptitle, ylabel, f, scale) in zip(axes.flat, panels(smooth_torque), strict=True):
             for scenario, style in cases:
                 for c in controllers:
                     r = results[scenario][c]
@@ -112,7 +143,12 @@ def figures(results: dict[str, dict[str, SimulationResult]], out: Path) -> list[
         "Fig. 3 — uncertain inertia: M̂ = 1.3 M (solid), M̂ = 0.7 M (dashed)",
         "fig3_uncertain.png",
     )
-    four_panels([("noisy", "-")], "Fig. 4 — noisy measurements (true state)", "fig4_noisy.png")
+    four_panels(
+        [("noisy", "-")],
+        "Fig. 4 — noisy measurements (true state; (c) as a moving RMS over 1 s)",
+        "fig4_noisy.png",
+        smooth_torque=True,
+    )
     return written
 
 

@@ -48,6 +48,18 @@ def _markdown(m: dict, claims: list[Claim], meta: dict[str, Any]) -> str:
             x = m[sc][c]
             cells = " | ".join(format(x[k], spec) for k, spec in TABLE)
             lines.append(f"| {sc} | {c} | {cells} |")
+    if not claims:
+        lines += [
+            "",
+            "## The claims of §5",
+            "",
+            f"Not judged: a {meta['t_final']:g} s run is too short. The claims need ‖q_e − 1̄‖ "
+            f"at 50 s and the noisy steady state from {STEADY_FROM:g} s: run with "
+            f"t_final ≥ {STEADY_FROM:g} s (the paper's is 100 s). Values at times beyond the "
+            "run are NaN.",
+            "",
+        ]
+        return "\n".join(lines)
     lines += [
         "",
         f"## Noisy case, steady state (t ≥ {STEADY_FROM:g} s)",
@@ -110,9 +122,9 @@ def reproduce(
         "claims": [cl.__dict__ for cl in claims],
     }
     written = []
-    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    (out / "summary.json").write_text(json.dumps(mx.json_safe(summary), indent=2))
     written.append(out / "summary.json")
-    (out / "summary.md").write_text(_markdown(m, claims, meta) if claims else "")
+    (out / "summary.md").write_text(_markdown(m, claims, meta))
     written.append(out / "summary.md")
     if plots:
         from geosmc.plots import figures
@@ -125,6 +137,8 @@ def reproduce(
         )
         for cl in claims:
             print(f"  [{'held' if cl.held else 'NOT HELD'}] {cl.text}")
+        if not claims:
+            print(f"  the claims of §5 are not judged: they need t_final >= {STEADY_FROM:g} s")
         for p in written:
             print(f"wrote {p}")
     return summary

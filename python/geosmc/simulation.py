@@ -19,6 +19,9 @@ not have, a gain given beside a controller object, or two ways of setting the mo
 
 from __future__ import annotations
 
+import difflib
+import inspect
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from pathlib import Path
@@ -71,7 +74,30 @@ SCENARIOS: dict[str, dict[str, Any]] = {
 CONTROLLERS = tuple(REGISTRY)
 
 
-@dataclass(frozen=True)
+#: Each record column's width (0: a 1-D array), from the core.
+_WIDTHS = dict(zip(_core.RECORD_COLUMNS, _core.RECORD_WIDTHS, strict=True))
+
+
+def npz_path(path: str | Path) -> Path:
+    """The file ``np.savez`` writes for ``path`` (it appends ``.npz`` when missing)."""
+    path = Path(path)
+    return path if path.suffix == ".npz" else path.with_name(path.name + ".npz")
+
+
+def arrays_match(a: Any, b: Any, *, rtol: float = 0.0, atol: float = 0.0) -> bool:
+    """Two optional arrays agree: both None, or the same shape and values within
+    ``atol + rtol·|b|`` (exactly, by default), NaN matching NaN."""
+    if a is None or b is None:
+        return a is None and b is None
+    a, b = np.asarray(a), np.asarray(b)
+    if a.shape != b.shape:
+        return False
+    if rtol == 0.0 and atol == 0.0:
+        return bool(np.array_equal(a, b, equal_nan=True))
+    return bool(np.allclose(a, b, rtol=rtol, atol=atol, equal_nan=True))
+
+
+@dataclass(frozen=True, eq=False)
 class SimulationResult:
     """The record of one closed-loop run; every array has one row per recorded sample.
 
@@ -108,20 +134,48 @@ class SimulationResult:
         """A plain dict of the arrays (and the two names), e.g. for ``pandas.DataFrame``."""
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
+    @classmethod
+    def optional(cls) -> tuple[str, ...]:
+        """The columns that are None for a controller without them (s, s_measured, h)."""
+        return tuple(f.name for f in fields(cls) if "None" in str(f.type))
+
+    def __eq__(self, other: object) -> bool:
+        """Equal names and bit-identical arrays (NaN rows of an optional column match)."""
+        if not isinstance(other, SimulationResult):
+            return NotImplemented
+        return self.allclose(other, rtol=0.0, atol=0.0)
+
+    __hash__ = None  # type: ignore[assignment]  # the arrays are mutable
+
+    def allclose(self, other: SimulationResult, rtol: float = 1e-9, atol: float = 0.0) -> bool:
+        """The same controller, scenario and columns, every value within ``atol + rtol·|b|``
+        (``numpy.allclose``; NaN matches NaN, an absent column only an absent one)."""
+        return (
+            self.controller == other.controller
+            and self.scenario == other.scenario
+            and all(
+                arrays_match(getattr(self, n), getattr(other, n), rtol=rtol, atol=atol)
+                for n in self.columns()
+            )
+        )
+
     def save(self, path: str | Path) -> Path:
         """Writes the result to an ``.npz`` file (absent columns are left out); returns the
-        path written."""
-        path = Path(path)
+        path written (``path``, with ``.npz`` appended when it has another suffix)."""
         arrays = {n: getattr(self, n) for n in self.columns() if getattr(self, n) is not None}
-        np.savez(path, controller=self.controller, scenario=self.scenario, **arrays)
-        return path if path.suffix == ".npz" else path.with_name(path.name + ".npz")
+        np.savez(npz_path(path), controller=self.controller, scenario=self.scenario, **arrays)
+        return npz_path(path)
 
     @classmethod
     def load(cls, path: str | Path) -> SimulationResult:
-        """Reads a result written by :meth:`save`."""
-        with np.load(Path(path), allow_pickle=False) as data:
-            arrays = {n: np.array(data[n]) if n in data else None for n in cls.columns()}
-            return cls(controller=str(data["controller"]), scenario=str(data["scenario"]), **arrays)
+        """Reads a result written by :meth:`save`, given the path given to ``save`` or the one
+        it returned. The file is checked: the names, each column's shape, float64 values,
+        finite (NaN allowed only in the optional columns); a ``ValueError`` says what is wrong.
+        """
+        path = Path(path) if Path(path).exists() else npz_path(path)
+        with np.load(path, allow_pickle=False) as data:
+            contents = {n: np.array(data[n]) for n in data.files}
+        return cls(**_checked_record(contents, path, cls.columns(), cls.optional()))
 
     def norms(self) -> dict[str, NDArray[np.float64]]:
         """‖τ‖ per sample, and ‖s‖, ‖s_measured‖ where the controller has s."""
@@ -130,6 +184,46 @@ class SimulationResult:
             out["s"] = np.linalg.norm(self.s, axis=1)
             out["s_measured"] = np.linalg.norm(self.s_measured, axis=1)
         return out
+
+
+def _checked_record(
+    contents: dict[str, np.ndarray], path: Path, columns: tuple[str, ...], optional: tuple[str, ...]
+) -> dict[str, Any]:
+    """The arguments of a :class:`SimulationResult` from the arrays of a file, each rule
+    checked (a ``ValueError`` naming the file and the array)."""
+
+    def bad(what: str) -> ValueError:
+        return ValueError(f"{path}: not a geosmc SimulationResult: {what}")
+
+    names = {"controller", "scenario", *columns}
+    if unknown := sorted(set(contents) - names):
+        raise bad(f"unknown arrays {unknown}")
+    if missing := sorted(names - set(contents) - set(optional)):
+        raise bad(f"missing arrays {missing}")
+    out: dict[str, Any] = {}
+    for key in ("controller", "scenario"):
+        if contents[key].shape != () or contents[key].dtype.kind != "U":
+            raise bad(f"{key} must be a string")
+        out[key] = str(contents[key])
+    rows = contents["t"].shape[0] if contents["t"].ndim == 1 else -1
+    if rows < 1:
+        raise bad(f"t must be a 1-D array with at least one row, got shape {contents['t'].shape}")
+    for name in columns:
+        a = contents.get(name)
+        if a is None:
+            out[name] = None
+            continue
+        width = _WIDTHS[name]
+        shape = (rows,) if width == 0 else (rows, width)
+        if a.shape != shape:
+            raise bad(f"{name} must have shape {shape}, got {a.shape}")
+        if a.dtype != np.float64:
+            raise bad(f"{name} must be float64, got {a.dtype}")
+        finite = np.isfinite(a) | (np.isnan(a) if name in optional else False)
+        if not finite.all():
+            raise bad(f"{name} must be finite{' or NaN' if name in optional else ''}")
+        out[name] = a
+    return out
 
 
 def _noise_pair(noise: Any) -> tuple[float, float] | None:
@@ -153,16 +247,45 @@ def _noise_pair(noise: Any) -> tuple[float, float] | None:
     return (values[0], values[1])
 
 
+def check_count(value: Any, name: str, low: int = 0, high: int = 2**64 - 1) -> int:
+    """The one rule for integer arguments, as the core's: a Python int or a numpy integer
+    scalar (never a bool, a float or a string; a ``TypeError`` naming ``name``), in
+    ``[low, high]`` (a ``ValueError`` naming it)."""
+    if isinstance(value, bool | np.bool_) or not isinstance(value, int | np.integer):
+        raise TypeError(f"{name}: must be an integer, got {type(value).__name__} {value!r}")
+    if not low <= value <= high:
+        rule = f">= {low}" if high == 2**64 - 1 else f"in [{low}, {high}]"
+        raise ValueError(f"{name}: must be an integer {rule}, got {value!r}")
+    return int(value)
+
+
+def check_real(value: Any, name: str) -> float:
+    """The one rule for real arguments, as the core's: a Python int or float or a numpy
+    integer or floating scalar (never a bool or a string; a ``TypeError`` naming ``name``),
+    finite (a ``ValueError``)."""
+    if isinstance(value, bool | np.bool_) or not isinstance(
+        value, int | float | np.integer | np.floating
+    ):
+        raise TypeError(f"{name}: must be a real number, got {type(value).__name__} {value!r}")
+    try:
+        x = float(value)
+    except OverflowError:
+        x = math.inf
+    if not math.isfinite(x):
+        raise ValueError(f"{name}: must be finite, got {value!r}")
+    return x
+
+
 def check_seed(seed: Any) -> int:
-    """``seed`` as an int in ``[0, 2**64)``, or a ValueError naming it."""
-    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or not 0 <= seed < 2**64:
-        raise ValueError(f"seed: must be an integer in [0, 2**64), got {seed!r}")
-    return int(seed)
+    """``seed`` as an int in ``[0, 2**64)`` (:func:`check_count`)."""
+    return check_count(seed, "seed")
 
 
-def _unknown(caller: str, key: str, law: str | None) -> TypeError:
+def _unknown(
+    caller: str, key: str, law: str | None, plant_keys: tuple[str, ...], own: tuple[str, ...]
+) -> TypeError:
     """The TypeError of a keyword that applies to nothing of this call, saying where it
-    belongs."""
+    belongs (and, for a misspelling, what it is close to)."""
     owners = [n for n in REGISTRY if key in gain_names(n)]
     if law is not None and owners:
         return TypeError(
@@ -174,10 +297,13 @@ def _unknown(caller: str, key: str, law: str | None) -> TypeError:
             f"{caller}() got the gain {key!r} beside a controller object: set gains on the "
             f"controller (e.g. {REGISTRY[owners[0]].__name__}(M, {key}=...)), not here"
         )
-    gains = f"; gains of {law!r}: {', '.join(gain_names(law))}" if law is not None else ""
+    law_gains = gain_names(law) if law is not None else ()
+    close = difflib.get_close_matches(key, (*own, *plant_keys, *MODEL_KEYS, *law_gains), n=1)
+    hint = f" (did you mean {close[0]!r}?)" if close else ""
+    gains = f"; gains of {law!r}: {', '.join(law_gains)}" if law is not None else ""
     return TypeError(
-        f"{caller}() got an unexpected keyword argument {key!r}; plant and scenario: "
-        f"{', '.join(TABLE1)}; model: {', '.join(MODEL_KEYS)}{gains}"
+        f"{caller}() got an unexpected keyword argument {key!r}{hint}; plant and scenario: "
+        f"{', '.join(plant_keys)}; model: {', '.join(MODEL_KEYS)}{gains}"
     )
 
 
@@ -188,6 +314,7 @@ def resolve(
     *,
     caller: str = "simulate",
     plant_keys: tuple[str, ...] = tuple(TABLE1),
+    own: tuple[str, ...] = (),
 ) -> tuple[Any, dict[str, Any]]:
     """The controller object and the plant/scenario parameters of a run.
 
@@ -239,7 +366,7 @@ def resolve(
             )
         for key in gains:
             if key not in gain_names(controller):
-                raise _unknown(caller, key, controller)
+                raise _unknown(caller, key, controller, plant_keys, own)
         # The law with its gains for the plant's inertia (the default gains are tuned with
         # M̂ = M, the matched rule), then given the scenario's model as an object would be;
         # an explicit m0 is checked against that model (lem2).
@@ -255,7 +382,7 @@ def resolve(
             ctrl = cls(ctrl.inertia, **{**ctrl.params, "m0": gains["m0"]})
         return ctrl, plant
     for key in gains:
-        raise _unknown(caller, key, None)
+        raise _unknown(caller, key, None, plant_keys, own)
     if "inertia_model" in model:
         raise TypeError(
             f"{caller}(): inertia_model with a controller object: the object carries its own "
@@ -319,10 +446,11 @@ def simulate(
         ValueError: a parameter breaks its rule (the message names it).
         SimulationError: the state became non-finite (with the step and time).
     """
-    ctrl, plant = resolve(controller, scenario, overrides)
+    ctrl, plant = resolve(
+        controller, scenario, overrides, own=tuple(inspect.signature(simulate).parameters)
+    )
     check_seed(seed)
-    if isinstance(record_every, bool) or not isinstance(record_every, int | np.integer):
-        raise ValueError(f"record_every: must be an integer >= 1, got {record_every!r}")
+    record_every = check_count(record_every, "record_every", low=1, high=2**64 - 1)
     out = _core.simulate(
         ctrl,
         t_final=t_final,

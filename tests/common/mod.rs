@@ -62,13 +62,15 @@ pub fn quat_and_tangent(scale: f64) -> impl Strategy<Value = (Vector4<f64>, Vect
     (unit_quat(), vec4(scale)).prop_map(|(q, v)| (q, project_tangent(&q, &v)))
 }
 
-/// A random symmetric positive definite `R diag(a, b, c) Rᵀ` with `a, b, c ∈ [1, 10]` and a
-/// random rotation `R`, symmetrized exactly (so [`Inertia::new`] keeps it as it is), with its
-/// spectrum `[a, b, c]` sorted ascending. The floating-point matrix differs from the exact
-/// one by a symmetric E with ‖E‖ ≲ 8 ε max(a, b, c), so (Weyl) its eigenvalues are within
-/// that of the returned spectrum.
+/// A random rigid body's inertia `R diag(a, b, c) Rᵀ`: principal moments `a = y + z`,
+/// `b = x + z`, `c = x + y` of mass second moments `x, y, z ∈ [0.5, 5]` (so `a, b, c ∈ [1, 10]`
+/// and they satisfy the triangle inequality, as every body's do), a random rotation `R`,
+/// symmetrized exactly (so [`Inertia::new`] keeps it as it is), with its spectrum sorted
+/// ascending. The floating-point matrix differs from the exact one by a symmetric E with
+/// ‖E‖ ≲ 8 ε max(a, b, c), so (Weyl) its eigenvalues are within that of the spectrum.
 pub fn spd_with_spectrum() -> impl Strategy<Value = (Matrix3<f64>, [f64; 3])> {
-    (unit_quat(), prop::array::uniform3(1.0..=10.0f64)).prop_map(|(q, e)| {
+    (unit_quat(), prop::array::uniform3(0.5..=5.0f64)).prop_map(|(q, [x, y, z])| {
+        let e = [y + z, x + z, x + y];
         let r = rotation(&q);
         let m = r * Matrix3::from_diagonal(&Vector3::from(e)) * r.transpose();
         let mut e = e;
