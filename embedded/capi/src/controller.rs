@@ -1,0 +1,644 @@
+//! Every controller of the registry behind one opaque handle per precision: created from its
+//! gains (one `_init` per law, the parameters named as in the Python API) or by its registry
+//! name with the gains of Table 1; then `torque` and `reset`.
+
+use core::ffi::{CStr, c_char};
+
+use geosmc::controllers::{GeometricSo3, HybridQuaternion, MrpFeedback, QuaternionPd};
+use geosmc::s3::unit;
+use geosmc::{
+    AnyController, Controller, Desired, EuclideanSmc, Gsmc, Inertia, Lagrangian, ParamError,
+    SignMode,
+};
+use nalgebra::RealField;
+
+use crate::ffi::{Slot, matrix3, matrix4, slot, slot_of, status, vector, write};
+use crate::status::{GeosmcError, GeosmcStatus, Refusal, report};
+
+/// Storage for a controller in single precision. Initialize it with one of the
+/// `geosmc_*_init_f32` functions.
+#[repr(C)]
+pub struct GeosmcControllerF32 {
+    tag: u32,
+    storage: [u64; 40],
+}
+slot_of!(GeosmcControllerF32, AnyController<f32>, 0x6373_0432);
+
+/// Storage for a controller in double precision. Initialize it with one of the
+/// `geosmc_*_init_f64` functions.
+#[repr(C)]
+pub struct GeosmcControllerF64 {
+    tag: u32,
+    storage: [u64; 72],
+}
+slot_of!(GeosmcControllerF64, AnyController<f64>, 0x6373_0864);
+
+/// The sign rule of Remark 1 (`geosmc.SignMode`): the value passed as `sign_mode`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GeosmcSignMode {
+    /// `h = +1` always (the paper as written; it may unwind).
+    None = 0,
+    /// `h = sign(q0,e)` at every sample.
+    Memoryless = 1,
+    /// `h` flips only when `h q0,e < −δ` (δ = `hysteresis`).
+    Hysteresis = 2,
+}
+
+/// The scalar types of the C API.
+pub(crate) trait Real: RealField + Copy + Default {}
+impl Real for f32 {}
+impl Real for f64 {}
+
+/// A refused argument: its name and the status.
+pub(crate) fn arg<V>(r: Result<V, GeosmcStatus>, param: &'static str) -> Result<V, Refusal> {
+    r.map_err(|s| {
+        let msg = match s {
+            GeosmcStatus::NullPointer => "must not be NULL",
+            GeosmcStatus::NotInitialized => "is not initialized",
+            _ => "is refused",
+        };
+        Refusal::Arg(s, param, msg)
+    })
+}
+/// The model inertia `M̂` from a row-major `inertia[9]`.
+///
+/// # Safety
+/// `p` is `NULL` or points to 9 values.
+pub(crate) unsafe fn inertia<T: Real>(p: *const T) -> Result<Inertia<T>, Refusal> {
+    // SAFETY: forwarded contract.
+    Ok(Inertia::new(arg(unsafe { matrix3(p) }, "inertia")?)?)
+}
+
+/// Stores the controller `make` builds in `out`, or reports why it could not.
+///
+/// # Safety
+/// `out` and `err` are `NULL` or point to storage the caller owns.
+unsafe fn init<T: Real, H: Slot<AnyController<T>>>(
+    out: *mut H,
+    err: *mut GeosmcError,
+    make: impl FnOnce() -> Result<AnyController<T>, Refusal>,
+) -> GeosmcStatus {
+    let made = (|| {
+        // SAFETY: the function's contract.
+        let out = arg(unsafe { slot(out) }, "out")?;
+        out.put(make()?);
+        Ok(())
+    })();
+    report(err, made)
+}
+
+fn sign_mode(mode: i32) -> Result<SignMode, Refusal> {
+    match mode {
+        0 => Ok(SignMode::None),
+        1 => Ok(SignMode::Memoryless),
+        2 => Ok(SignMode::Hysteresis),
+        _ => Err(Refusal::Arg(
+            GeosmcStatus::NotOneOf,
+            "sign_mode",
+            "must be GEOSMC_SIGN_MODE_NONE, _MEMORYLESS or _HYSTERESIS",
+        )),
+    }
+}
+
+/// eq:CtrlS1 — the GSMC with model `(M̂, m0)`, `λ`, `K_r` (16, row-major) and a sign rule.
+///
+/// # Safety
+/// Pointers are `NULL` or point to arrays of the sizes named.
+unsafe fn gsmc<T: Real>(
+    m: *const T,
+    m0: T,
+    lam: T,
+    k_r: *const T,
+    mode: i32,
+    hysteresis: T,
+) -> Result<AnyController<T>, Refusal> {
+    // SAFETY: forwarded contract.
+    let (m, k_r) = unsafe { (inertia(m)?, arg(matrix4(k_r), "k_r")?) };
+    let law = (Gsmc::new((Lagrangian::new(m, m0))?, lam, k_r))?;
+    Ok((law.with_sign_mode(sign_mode(mode)?, hysteresis))?.into())
+}
+
+/// eq:s0 — the Euclidean baseline with model `(M̂, m0)`, `Λ` and `K_s` (16, row-major).
+///
+/// # Safety
+/// As [`gsmc`].
+unsafe fn euclidean_smc<T: Real>(
+    m: *const T,
+    m0: T,
+    lam: *const T,
+    k_s: *const T,
+) -> Result<AnyController<T>, Refusal> {
+    // SAFETY: forwarded contract.
+    let (m, lam, k_s) = unsafe {
+        (
+            inertia(m)?,
+            arg(matrix4(lam), "lam")?,
+            arg(matrix4(k_s), "k_s")?,
+        )
+    };
+    Ok((EuclideanSmc::new((Lagrangian::new(m, m0))?, lam, k_s))?.into())
+}
+
+/// Quaternion PD with model `M̂`, `k_p` and `K_d` (9, row-major).
+///
+/// # Safety
+/// As [`gsmc`].
+unsafe fn quaternion_pd<T: Real>(
+    m: *const T,
+    k_p: T,
+    k_d: *const T,
+) -> Result<AnyController<T>, Refusal> {
+    // SAFETY: forwarded contract.
+    let (m, k_d) = unsafe { (inertia(m)?, arg(matrix3(k_d), "k_d")?) };
+    Ok((QuaternionPd::new(m, k_p, k_d))?.into())
+}
+
+/// Hybrid quaternion feedback with model `M̂`, `k_p`, `K_d` (9) and hysteresis width δ.
+///
+/// # Safety
+/// As [`gsmc`].
+unsafe fn hybrid_quaternion<T: Real>(
+    m: *const T,
+    k_p: T,
+    k_d: *const T,
+    hysteresis: T,
+) -> Result<AnyController<T>, Refusal> {
+    // SAFETY: forwarded contract.
+    let (m, k_d) = unsafe { (inertia(m)?, arg(matrix3(k_d), "k_d")?) };
+    Ok((HybridQuaternion::new(m, k_p, k_d, hysteresis))?.into())
+}
+
+/// Lee's SO(3) law with model `M̂`, `k_R` and `K_Ω` (9).
+///
+/// # Safety
+/// As [`gsmc`].
+unsafe fn geometric_so3<T: Real>(
+    m: *const T,
+    k_r: T,
+    k_omega: *const T,
+) -> Result<AnyController<T>, Refusal> {
+    // SAFETY: forwarded contract.
+    let (m, k_omega) = unsafe { (inertia(m)?, arg(matrix3(k_omega), "k_omega")?) };
+    Ok((GeometricSo3::new(m, k_r, k_omega))?.into())
+}
+
+/// MRP feedback with model `M̂`, `K`, `P` (9); integral gain `K_i` (0: none) and its limit
+/// (0: none; ignored without integral action).
+///
+/// # Safety
+/// As [`gsmc`].
+unsafe fn mrp_feedback<T: Real>(
+    m: *const T,
+    k: T,
+    p: *const T,
+    ki: T,
+    integral_limit: T,
+) -> Result<AnyController<T>, Refusal> {
+    // SAFETY: forwarded contract.
+    let (m, p) = unsafe { (inertia(m)?, arg(matrix3(p), "P")?) };
+    let law = (MrpFeedback::new(m, k, p))?;
+    if ki == T::zero() {
+        return Ok(law.into());
+    }
+    let limit = (integral_limit != T::zero()).then_some(integral_limit);
+    Ok((law.with_integral(ki, limit))?.into())
+}
+
+/// The registry law `name` with the gains of Table 1 (matched gains for the standard laws).
+///
+/// # Safety
+/// `name` is `NULL` or a NUL-terminated string; `m` as [`gsmc`].
+unsafe fn table1<T: Real>(name: *const c_char, m: *const T) -> Result<AnyController<T>, Refusal> {
+    if name.is_null() {
+        return arg(Err(GeosmcStatus::NullPointer), "name");
+    }
+    // SAFETY: `name` is a NUL-terminated string (the function's contract).
+    let name = unsafe { CStr::from_ptr(name) }.to_str().unwrap_or("");
+    // SAFETY: forwarded contract.
+    let m = unsafe { inertia(m) }?;
+    AnyController::table1(name, m).ok_or(Refusal::Arg(
+        GeosmcStatus::Unknown,
+        "name",
+        "is not a controller of the registry (see geosmc_controller_name)",
+    ))
+}
+
+/// One evaluation: `τ` at the measured `(q, ω)` for the desired `(q_d, ω_d, ω̇_d)` at `t`.
+/// `q` and `q_d` are normalized as in the Python API (`geosmc.s3.unit`: kept as given within
+/// 8 ε of unit norm).
+///
+/// # Safety
+/// Pointers are `NULL` or point to arrays of 4 (quaternions) or 3 (vectors) values; `c`
+/// is not used by anybody else during the call.
+#[allow(clippy::too_many_arguments)]
+unsafe fn torque<T: Real, H: Slot<AnyController<T>>>(
+    c: *mut H,
+    q: *const T,
+    omega: *const T,
+    q_d: *const T,
+    omega_d: *const T,
+    omega_d_dot: *const T,
+    t: T,
+    tau: *mut T,
+) -> Result<(), GeosmcStatus> {
+    // SAFETY: the function's contract, for every pointer below.
+    let c = unsafe { slot(c) }?.get()?;
+    let rule = |e: ParamError| GeosmcStatus::from(e.rule);
+    let q = unit(&unsafe { vector::<T, 4>(q) }?, "q").map_err(rule)?;
+    let q_d = unit(&unsafe { vector::<T, 4>(q_d) }?, "q_d").map_err(rule)?;
+    let (omega, omega_d, omega_d_dot) = unsafe {
+        (
+            vector::<T, 3>(omega)?,
+            vector::<T, 3>(omega_d)?,
+            vector::<T, 3>(omega_d_dot)?,
+        )
+    };
+    let finite = |v: &[T]| v.iter().all(|x| x.is_finite());
+    let all = [
+        omega.as_slice(),
+        omega_d.as_slice(),
+        omega_d_dot.as_slice(),
+        &[t],
+    ];
+    if !all.iter().all(|v| finite(v)) {
+        return Err(GeosmcStatus::NotFinite);
+    }
+    let cmd = c.command(&q, &omega, &Desired::new(q_d, omega_d, omega_d_dot, t));
+    if !finite(cmd.tau.as_slice()) {
+        return Err(GeosmcStatus::TorqueNotFinite);
+    }
+    unsafe { write(tau, &cmd.tau) }
+}
+
+/// Restores the controller's state as after its `_init` (`h = +1`, a zero integral).
+///
+/// # Safety
+/// `c` is `NULL` or a handle the caller owns.
+unsafe fn reset<T: Real, H: Slot<AnyController<T>>>(c: *mut H) -> Result<(), GeosmcStatus> {
+    // SAFETY: the function's contract.
+    unsafe { slot(c) }?.get()?.reset();
+    Ok(())
+}
+
+/// The number of controllers in the registry.
+#[unsafe(no_mangle)]
+pub extern "C" fn geosmc_controller_count() -> usize {
+    AnyController::<f64>::NAMES.len()
+}
+
+/// Copies the registry name of controller `index` (`0 ≤ index < geosmc_controller_count()`)
+/// into `buf` of `len` bytes, NUL-terminated: `"gsmc"`, `"euclidean_smc"`, …
+/// `GEOSMC_STATUS_UNKNOWN` for an index beyond the registry, `GEOSMC_STATUS_ZERO` if `buf`
+/// cannot hold the name.
+///
+/// # Safety
+/// `buf` is `NULL` or points to `len` writable bytes.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn geosmc_controller_name(
+    index: usize,
+    buf: *mut c_char,
+    len: usize,
+) -> GeosmcStatus {
+    let Some(name) = AnyController::<f64>::NAMES.get(index) else {
+        return GeosmcStatus::Unknown;
+    };
+    if buf.is_null() {
+        return GeosmcStatus::NullPointer;
+    }
+    if name.len() >= len {
+        return GeosmcStatus::Zero;
+    }
+    // SAFETY: `buf` holds `len > name.len()` bytes (checked above and the contract).
+    unsafe {
+        core::ptr::copy_nonoverlapping(name.as_ptr().cast::<c_char>(), buf, name.len());
+        buf.add(name.len()).write(0);
+    }
+    GeosmcStatus::Ok
+}
+
+/// Table 1's GSMC (`"gsmc"`) or any registry law by name, with the gains of Table 1 and
+/// the model inertia `inertia[9]` (row-major), in single precision.
+///
+/// # Safety
+/// `out` and `err` are `NULL` or caller-owned; `name` is `NULL` or NUL-terminated;
+/// `inertia` is `NULL` or points to 9 floats.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn geosmc_table1_init_f32(
+    out: *mut GeosmcControllerF32,
+    name: *const c_char,
+    inertia: *const f32,
+    err: *mut GeosmcError,
+) -> GeosmcStatus {
+    // SAFETY: forwarded contract.
+    unsafe { init(out, err, || table1(name, inertia)) }
+}
+
+/// As [`geosmc_table1_init_f32`], in double precision.
+///
+/// # Safety
+/// As [`geosmc_table1_init_f32`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn geosmc_table1_init_f64(
+    out: *mut GeosmcControllerF64,
+    name: *const c_char,
+    inertia: *const f64,
+    err: *mut GeosmcError,
+) -> GeosmcStatus {
+    // SAFETY: forwarded contract.
+    unsafe { init(out, err, || table1(name, inertia)) }
+}
+
+/// eq:CtrlS1 — the GSMC: model `inertia[9]` and `m0` (in `[λmin, λmax]`, lem2), `lam > 0`,
+/// `k_r[16]` symmetric positive definite, `sign_mode` a `GeosmcSignMode` and
+/// `hysteresis` δ in (0, 1).
+///
+/// # Safety
+/// `out`, `err` `NULL` or caller-owned; arrays `NULL` or of the sizes named.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn geosmc_gsmc_init_f32(
+    out: *mut GeosmcControllerF32,
+    inertia: *const f32,
+    m0: f32,
+    lam: f32,
+    k_r: *const f32,
+    sign_mode: i32,
+    hysteresis: f32,
+    err: *mut GeosmcError,
+) -> GeosmcStatus {
+    // SAFETY: forwarded contract.
+    unsafe {
+        init(out, err, || {
+            gsmc(inertia, m0, lam, k_r, sign_mode, hysteresis)
+        })
+    }
+}
+
+/// As [`geosmc_gsmc_init_f32`], in double precision.
+///
+/// # Safety
+/// As [`geosmc_gsmc_init_f32`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn geosmc_gsmc_init_f64(
+    out: *mut GeosmcControllerF64,
+    inertia: *const f64,
+    m0: f64,
+    lam: f64,
+    k_r: *const f64,
+    sign_mode: i32,
+    hysteresis: f64,
+    err: *mut GeosmcError,
+) -> GeosmcStatus {
+    // SAFETY: forwarded contract.
+    unsafe {
+        init(out, err, || {
+            gsmc(inertia, m0, lam, k_r, sign_mode, hysteresis)
+        })
+    }
+}
+
+/// eq:s0 — the Euclidean baseline: model `inertia[9]` and `m0`, `lam[16]` and `k_s[16]`
+/// symmetric positive definite.
+///
+/// # Safety
+/// As [`geosmc_gsmc_init_f32`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn geosmc_euclidean_smc_init_f32(
+    out: *mut GeosmcControllerF32,
+    inertia: *const f32,
+    m0: f32,
+    lam: *const f32,
+    k_s: *const f32,
+    err: *mut GeosmcError,
+) -> GeosmcStatus {
+    // SAFETY: forwarded contract.
+    unsafe { init(out, err, || euclidean_smc(inertia, m0, lam, k_s)) }
+}
+
+/// As [`geosmc_euclidean_smc_init_f32`], in double precision.
+///
+/// # Safety
+/// As [`geosmc_gsmc_init_f32`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn geosmc_euclidean_smc_init_f64(
+    out: *mut GeosmcControllerF64,
+    inertia: *const f64,
+    m0: f64,
+    lam: *const f64,
+    k_s: *const f64,
+    err: *mut GeosmcError,
+) -> GeosmcStatus {
+    // SAFETY: forwarded contract.
+    unsafe { init(out, err, || euclidean_smc(inertia, m0, lam, k_s)) }
+}
+
+/// Quaternion PD (Wen & Kreutz-Delgado): model `inertia[9]`, `k_p > 0`, `k_d[9]` symmetric
+/// positive definite.
+///
+/// # Safety
+/// As [`geosmc_gsmc_init_f32`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn geosmc_quaternion_pd_init_f32(
+    out: *mut GeosmcControllerF32,
+    inertia: *const f32,
+    k_p: f32,
+    k_d: *const f32,
+    err: *mut GeosmcError,
+) -> GeosmcStatus {
+    // SAFETY: forwarded contract.
+    unsafe { init(out, err, || quaternion_pd(inertia, k_p, k_d)) }
+}
+
+/// As [`geosmc_quaternion_pd_init_f32`], in double precision.
+///
+/// # Safety
+/// As [`geosmc_gsmc_init_f32`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn geosmc_quaternion_pd_init_f64(
+    out: *mut GeosmcControllerF64,
+    inertia: *const f64,
+    k_p: f64,
+    k_d: *const f64,
+    err: *mut GeosmcError,
+) -> GeosmcStatus {
+    // SAFETY: forwarded contract.
+    unsafe { init(out, err, || quaternion_pd(inertia, k_p, k_d)) }
+}
+
+/// Hybrid quaternion feedback (Mayhew, Sanfelice & Teel): model `inertia[9]`, `k_p > 0`,
+/// `k_d[9]` symmetric positive definite, `hysteresis` δ in (0, 1).
+///
+/// # Safety
+/// As [`geosmc_gsmc_init_f32`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn geosmc_hybrid_quaternion_init_f32(
+    out: *mut GeosmcControllerF32,
+    inertia: *const f32,
+    k_p: f32,
+    k_d: *const f32,
+    hysteresis: f32,
+    err: *mut GeosmcError,
+) -> GeosmcStatus {
+    // SAFETY: forwarded contract.
+    unsafe {
+        init(out, err, || {
+            hybrid_quaternion(inertia, k_p, k_d, hysteresis)
+        })
+    }
+}
+
+/// As [`geosmc_hybrid_quaternion_init_f32`], in double precision.
+///
+/// # Safety
+/// As [`geosmc_gsmc_init_f32`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn geosmc_hybrid_quaternion_init_f64(
+    out: *mut GeosmcControllerF64,
+    inertia: *const f64,
+    k_p: f64,
+    k_d: *const f64,
+    hysteresis: f64,
+    err: *mut GeosmcError,
+) -> GeosmcStatus {
+    // SAFETY: forwarded contract.
+    unsafe {
+        init(out, err, || {
+            hybrid_quaternion(inertia, k_p, k_d, hysteresis)
+        })
+    }
+}
+
+/// Geometric tracking on SO(3) (Lee): model `inertia[9]`, `k_r > 0`, `k_omega[9]`
+/// symmetric positive definite.
+///
+/// # Safety
+/// As [`geosmc_gsmc_init_f32`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn geosmc_geometric_so3_init_f32(
+    out: *mut GeosmcControllerF32,
+    inertia: *const f32,
+    k_r: f32,
+    k_omega: *const f32,
+    err: *mut GeosmcError,
+) -> GeosmcStatus {
+    // SAFETY: forwarded contract.
+    unsafe { init(out, err, || geometric_so3(inertia, k_r, k_omega)) }
+}
+
+/// As [`geosmc_geometric_so3_init_f32`], in double precision.
+///
+/// # Safety
+/// As [`geosmc_gsmc_init_f32`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn geosmc_geometric_so3_init_f64(
+    out: *mut GeosmcControllerF64,
+    inertia: *const f64,
+    k_r: f64,
+    k_omega: *const f64,
+    err: *mut GeosmcError,
+) -> GeosmcStatus {
+    // SAFETY: forwarded contract.
+    unsafe { init(out, err, || geometric_so3(inertia, k_r, k_omega)) }
+}
+
+/// MRP feedback (Schaub & Junkins; Basilisk's mrpFeedback): model `inertia[9]`, `k > 0`,
+/// `p[9]` symmetric positive definite; integral gain `ki` (0: no integral action) and the
+/// limit of `K ∫σ dt` per axis (0: no limit; ignored when `ki` is 0).
+///
+/// # Safety
+/// As [`geosmc_gsmc_init_f32`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn geosmc_mrp_feedback_init_f32(
+    out: *mut GeosmcControllerF32,
+    inertia: *const f32,
+    k: f32,
+    p: *const f32,
+    ki: f32,
+    integral_limit: f32,
+    err: *mut GeosmcError,
+) -> GeosmcStatus {
+    // SAFETY: forwarded contract.
+    unsafe { init(out, err, || mrp_feedback(inertia, k, p, ki, integral_limit)) }
+}
+
+/// As [`geosmc_mrp_feedback_init_f32`], in double precision.
+///
+/// # Safety
+/// As [`geosmc_gsmc_init_f32`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn geosmc_mrp_feedback_init_f64(
+    out: *mut GeosmcControllerF64,
+    inertia: *const f64,
+    k: f64,
+    p: *const f64,
+    ki: f64,
+    integral_limit: f64,
+    err: *mut GeosmcError,
+) -> GeosmcStatus {
+    // SAFETY: forwarded contract.
+    unsafe { init(out, err, || mrp_feedback(inertia, k, p, ki, integral_limit)) }
+}
+
+/// The torque `tau[3]` (N m) of controller `c` at the measured attitude `q[4]` and body rate
+/// `omega[3]`, for the desired `q_d[4]`, `omega_d[3]`, `omega_d_dot[3]` at time `t` (s).
+/// Updates the controller's state (its sign memory, its integral). Refuses non-finite
+/// inputs, a zero `q` or `q_d`, and a torque that is not finite.
+///
+/// # Safety
+/// `c` is `NULL` or an initialized handle nobody else uses during the call; arrays are
+/// `NULL` or of the sizes named.
+#[unsafe(no_mangle)]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn geosmc_controller_torque_f32(
+    c: *mut GeosmcControllerF32,
+    q: *const f32,
+    omega: *const f32,
+    q_d: *const f32,
+    omega_d: *const f32,
+    omega_d_dot: *const f32,
+    t: f32,
+    tau: *mut f32,
+) -> GeosmcStatus {
+    // SAFETY: forwarded contract.
+    status(unsafe { torque(c, q, omega, q_d, omega_d, omega_d_dot, t, tau) })
+}
+
+/// As [`geosmc_controller_torque_f32`], in double precision.
+///
+/// # Safety
+/// As [`geosmc_controller_torque_f32`].
+#[unsafe(no_mangle)]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn geosmc_controller_torque_f64(
+    c: *mut GeosmcControllerF64,
+    q: *const f64,
+    omega: *const f64,
+    q_d: *const f64,
+    omega_d: *const f64,
+    omega_d_dot: *const f64,
+    t: f64,
+    tau: *mut f64,
+) -> GeosmcStatus {
+    // SAFETY: forwarded contract.
+    status(unsafe { torque(c, q, omega, q_d, omega_d, omega_d_dot, t, tau) })
+}
+
+/// Restores the state of controller `c` as after its `_init`.
+///
+/// # Safety
+/// `c` is `NULL` or a handle the caller owns.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn geosmc_controller_reset_f32(c: *mut GeosmcControllerF32) -> GeosmcStatus {
+    // SAFETY: forwarded contract.
+    status(unsafe { reset(c) })
+}
+
+/// As [`geosmc_controller_reset_f32`], in double precision.
+///
+/// # Safety
+/// As [`geosmc_controller_reset_f32`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn geosmc_controller_reset_f64(c: *mut GeosmcControllerF64) -> GeosmcStatus {
+    // SAFETY: forwarded contract.
+    status(unsafe { reset(c) })
+}

@@ -1,0 +1,41 @@
+//! # The geosmc C API
+//!
+//! `extern "C"` functions over plain `float` / `double` arrays for flight software written in
+//! C: every controller of the registry (created from its gains or by its registry name with
+//! the gains of Table 1), its torque and reset; the rigid-body step (RK4 + renormalization);
+//! and the constant-rate reference of the paper's §5. The header `include/geosmc.h` is
+//! generated from this crate by cbindgen (`scripts/embedded.sh --header`).
+//!
+//! Conventions, for every function:
+//! - One function per precision: `_f32` (`float`) and `_f64` (`double`).
+//! - Arrays are the paper's: quaternions `[q0, q1, q2, q3]` (Hamilton, scalar first),
+//!   body vectors `[x, y, z]`, matrices row-major (`inertia[9]`, `k_r[16]`).
+//! - Objects live in storage the caller owns (a `Geosmc*` struct, on the stack or static);
+//!   nothing is allocated, ever. An object is usable once its `_init` returned
+//!   `GEOSMC_STATUS_OK`; before that every call on it returns `GEOSMC_STATUS_NOT_INITIALIZED`.
+//! - Every function returns a [`GeosmcStatus`]; none panics. Constructors also fill an
+//!   optional [`GeosmcError`] (pass `NULL` to skip) with the parameter's name and a message.
+//! - Outputs are written only on success, and inputs are read before any output is
+//!   written, so an output may alias an input (`q_out == q`).
+#![cfg_attr(not(test), no_std)]
+#![deny(unsafe_op_in_unsafe_fn)]
+#![warn(missing_docs)]
+
+mod body;
+mod controller;
+mod ffi;
+mod reference;
+mod status;
+
+pub use body::*;
+pub use controller::*;
+pub use reference::*;
+pub use status::*;
+
+/// The firmware links this library into a C image: a panic (which the core never raises)
+/// stops there. On the host the C test links the same `no_std` library.
+#[cfg(not(test))]
+#[panic_handler]
+fn panic(_info: &core::panic::PanicInfo) -> ! {
+    loop {}
+}

@@ -1,0 +1,186 @@
+/* The measuring firmware: for every controller of the registry, in single and double
+ * precision, it runs the Table 1 loop (embedded/c/table1.c, the same C code as the host
+ * test) and prints, through semihosting, lines that scripts/embedded_report.py reads:
+ *
+ *   calib <instructions> <ticks>          SysTick ticks around a loop of known length
+ *   eval <precision> <name> <calls> <ticks>   geosmc_controller_torque_* calls at step 0
+ *   step <precision> <name> <steps> <ticks>   closed-loop steps 100 .. 100 + steps
+ *   stack <precision> <name> <bytes>          peak stack over the run (painted stack)
+ *   state <precision> <name> <k> ...          samples of the run, as the host prints them
+ *
+ * Built with -DF32_ONLY it leaves out double precision: the image a single-precision
+ * flight computer would carry, every controller linked (its size is reported).
+ *
+ * Instructions are counted with QEMU's -icount shift=0: every instruction advances the
+ * virtual clock by 1 ns, and SysTick counts the board's 25 MHz clock, so one tick is 40
+ * instructions; the `calib` lines check that against loops of known length. */
+#include <stdint.h>
+
+#include "geosmc.h"
+#include "semihost.h"
+#include "table1.h"
+
+#ifndef STEPS_F32
+#define STEPS_F32 TABLE1_STEPS
+#endif
+#ifndef STEPS_F64
+#define STEPS_F64 10000L
+#endif
+#define EVERY 2000L
+#define EVALS 1000L
+#define TIMED_FROM 100L
+#define TIMED_STEPS 1000L
+
+#define SYST_CSR (*(volatile uint32_t *)0xE000E010)
+#define SYST_RVR (*(volatile uint32_t *)0xE000E014)
+#define SYST_CVR (*(volatile uint32_t *)0xE000E018)
+#define PAINT 0xC0DEFACEu
+
+extern uint32_t _stack_bottom, _stack_top;
+
+static uint32_t now(void)
+{
+    return SYST_CVR;
+}
+
+/* Ticks from `start` to `end` of the 24-bit down-counter (spans below 2^24 ticks). */
+static uint32_t ticks(uint32_t start, uint32_t end)
+{
+    return (start - end) & 0xFFFFFFu;
+}
+
+static void emit(const char *kind, const char *precision, const char *name, long n, uint32_t value)
+{
+    char line[128], *end = line;
+    *end = 0;
+    end = table1_append(end, kind);
+    end = table1_append(end, " ");
+    if (precision) {
+        end = table1_append(end, precision);
+        end = table1_append(end, " ");
+        end = table1_append(end, name);
+        end = table1_append(end, " ");
+    }
+    end = table1_append_uint(end, (unsigned long long)n);
+    end = table1_append(end, " ");
+    end = table1_append_uint(end, value);
+    table1_append(end, "\n");
+    semihost_write(line);
+}
+
+/* Loops of known length: `n` iterations of 2 (subs, bne) or 4 instructions. */
+__attribute__((noinline)) static void spin2(uint32_t n)
+{
+    __asm volatile("1: subs %0, %0, #1\n bne 1b\n" : "+r"(n) : : "cc");
+}
+
+__attribute__((noinline)) static void spin4(uint32_t n)
+{
+    __asm volatile("1: subs %0, %0, #1\n nop\n nop\n bne 1b\n" : "+r"(n) : : "cc");
+}
+
+static void calibrate(void)
+{
+    static const uint32_t n[3] = {100000, 200000, 400000};
+    int i;
+    for (i = 0; i < 3; i++) {
+        uint32_t t0 = now();
+        spin2(n[i]);
+        uint32_t t1 = now();
+        emit("calib", 0, 0, (long)(2 * n[i]), ticks(t0, t1));
+        t0 = now();
+        spin4(n[i]);
+        t1 = now();
+        emit("calib", 0, 0, (long)(4 * n[i]), ticks(t0, t1));
+    }
+}
+
+/* Paints the free stack below the caller's frame; stack_peak() finds the deepest word
+ * that was written since. */
+__attribute__((noinline)) static void stack_paint(void)
+{
+    volatile uint32_t *p = &_stack_bottom;
+    volatile uint32_t *limit = (volatile uint32_t *)__builtin_frame_address(0) - 16;
+    while (p < limit)
+        *p++ = PAINT;
+}
+
+static uint32_t stack_peak(void)
+{
+    const uint32_t *p = &_stack_bottom;
+    while (p < &_stack_top && *p == PAINT)
+        p++;
+    return (uint32_t)((const char *)&_stack_top - (const char *)p);
+}
+
+/* One precision: the evaluation count, the timed steps, the run's samples, the peak stack. */
+#define MEASURE(SUFFIX, TYPE, PRECISION, STEPS)                                               \
+    static int measure_##SUFFIX(const char *name)                                             \
+    {                                                                                         \
+        TYPE run;                                                                             \
+        char line[256];                                                                       \
+        uint32_t t0 = 0, t1;                                                                  \
+        long i;                                                                               \
+        stack_paint();                                                                        \
+        if (table1_init_##SUFFIX(&run, name) || table1_command_##SUFFIX(&run))                \
+            return 1;                                                                         \
+        t0 = now();                                                                           \
+        for (i = 0; i < EVALS; i++)                                                           \
+            geosmc_controller_torque_##SUFFIX(&run.controller, run.q, run.omega, run.q_d,     \
+                                              run.omega_d, run.omega_d_dot, 0, run.tau);      \
+        t1 = now();                                                                           \
+        emit("eval", PRECISION, name, EVALS, ticks(t0, t1));                                  \
+        if (table1_init_##SUFFIX(&run, name))                                                 \
+            return 1;                                                                         \
+        for (;;) {                                                                            \
+            if (run.k == TIMED_FROM)                                                          \
+                t0 = now();                                                                   \
+            if (run.k == TIMED_FROM + TIMED_STEPS)                                            \
+                emit("step", PRECISION, name, TIMED_STEPS, ticks(t0, now()));                 \
+            if (table1_command_##SUFFIX(&run))                                                \
+                return 1;                                                                     \
+            if (run.k % EVERY == 0 || run.k == (STEPS)) {                                     \
+                table1_format_##SUFFIX(&run, name, line);                                     \
+                semihost_write(line);                                                         \
+                semihost_write("\n");                                                         \
+            }                                                                                 \
+            if (run.k == (STEPS))                                                             \
+                break;                                                                        \
+            if (table1_advance_##SUFFIX(&run))                                                \
+                return 1;                                                                     \
+        }                                                                                     \
+        emit("stack", PRECISION, name, 0, stack_peak());                                      \
+        return 0;                                                                             \
+    }
+
+MEASURE(f32, Table1F32, "f32", STEPS_F32)
+#ifndef F32_ONLY
+MEASURE(f64, Table1F64, "f64", STEPS_F64)
+#else
+/* The single-precision flight image: built only for its size (scripts/embedded.sh). */
+static int measure_f64(const char *name)
+{
+    (void)name;
+    return 0;
+}
+#endif
+
+int main(void)
+{
+    size_t i, n = geosmc_controller_count();
+    char name[32];
+    SYST_RVR = 0xFFFFFFu;
+    SYST_CVR = 0;
+    SYST_CSR = 5; /* enabled, processor clock, no interrupt */
+    calibrate();
+    for (i = 0; i < n; i++) {
+        if (geosmc_controller_name(i, name, sizeof name) != GEOSMC_STATUS_OK)
+            return 1;
+        if (measure_f32(name) || measure_f64(name)) {
+            semihost_write("error: a Table 1 run failed\n");
+            return 1;
+        }
+    }
+    semihost_write("done\n");
+    return 0;
+}

@@ -1,0 +1,188 @@
+/* The host test of the C API (gcc, linked with the host build of libgeosmc_c.a).
+ *
+ *   test_capi <steps_f32> <steps_f64> <every>
+ *       prints the Table 1 samples (every `every` steps and the last) of every controller,
+ *       in single then double precision (embedded/c/table1.c), then checks the API's
+ *       refusals; exits 1 if a check fails.
+ *
+ * scripts/embedded.sh compares the samples with the Rust core's closed_loop::run
+ * (embedded/capi/examples/table1_reference.rs): they must agree bit for bit. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "geosmc.h"
+#include "table1.h"
+
+static int failures = 0;
+
+#define CHECK(cond)                                                        \
+    do {                                                                   \
+        if (!(cond)) {                                                     \
+            fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
+            failures++;                                                    \
+        }                                                                  \
+    } while (0)
+
+static int run_f32(const char *name, long steps, long every)
+{
+    Table1F32 run;
+    char line[256];
+    if (table1_init_f32(&run, name) != GEOSMC_STATUS_OK)
+        return 1;
+    for (;;) {
+        if (table1_command_f32(&run) != GEOSMC_STATUS_OK)
+            return 1;
+        if (run.k % every == 0 || run.k == steps) {
+            table1_format_f32(&run, name, line);
+            puts(line);
+        }
+        if (run.k == steps)
+            return 0;
+        if (table1_advance_f32(&run) != GEOSMC_STATUS_OK)
+            return 1;
+    }
+}
+
+static int run_f64(const char *name, long steps, long every)
+{
+    Table1F64 run;
+    char line[256];
+    if (table1_init_f64(&run, name) != GEOSMC_STATUS_OK)
+        return 1;
+    for (;;) {
+        if (table1_command_f64(&run) != GEOSMC_STATUS_OK)
+            return 1;
+        if (run.k % every == 0 || run.k == steps) {
+            table1_format_f64(&run, name, line);
+            puts(line);
+        }
+        if (run.k == steps)
+            return 0;
+        if (table1_advance_f64(&run) != GEOSMC_STATUS_OK)
+            return 1;
+    }
+}
+
+/* Every refusal names its argument and never touches the outputs. */
+static void check_refusals(void)
+{
+    static const double m[9] = {3.6046, -0.0706, 0.1491, -0.0706, 8.6868, 0.0449, 0.1491, 0.0449, 9.3484};
+    static const double eye4[16] = {3, 0, 0, 0, 0, 3, 0, 0, 0, 0, 3, 0, 0, 0, 0, 3};
+    static const double zero16[16] = {0};
+    static const double kd[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    const double q[4] = {0.5, 0.5, 0.5, 0.5}, w[3] = {0.1, 0.2, 0.3}, z3[3] = {0, 0, 0};
+    const double one[4] = {1, 0, 0, 0}, zero4[4] = {0, 0, 0, 0};
+    double bad_m[9], tau[3] = {7, 7, 7}, qq[4], ww[3];
+    GeosmcControllerF64 c, by_gains;
+    GeosmcControllerF32 c32;
+    GeosmcRigidBodyF64 body;
+    GeosmcError err;
+    char name[32];
+    size_t i;
+
+    /* The registry, by index. */
+    CHECK(geosmc_controller_count() == 6);
+    CHECK(geosmc_controller_name(0, name, sizeof name) == GEOSMC_STATUS_OK && strcmp(name, "gsmc") == 0);
+    CHECK(geosmc_controller_name(99, name, sizeof name) == GEOSMC_STATUS_UNKNOWN);
+    CHECK(geosmc_controller_name(1, name, 3) == GEOSMC_STATUS_ZERO);
+    CHECK(geosmc_controller_name(0, NULL, 8) == GEOSMC_STATUS_NULL_POINTER);
+
+    /* Not initialized, NULL handles. */
+    memset(&c, 0, sizeof c);
+    CHECK(geosmc_controller_torque_f64(&c, q, w, one, z3, z3, 0, tau) == GEOSMC_STATUS_NOT_INITIALIZED);
+    CHECK(geosmc_controller_torque_f64(NULL, q, w, one, z3, z3, 0, tau) == GEOSMC_STATUS_NULL_POINTER);
+    CHECK(geosmc_controller_reset_f64(&c) == GEOSMC_STATUS_NOT_INITIALIZED);
+    CHECK(tau[0] == 7 && tau[1] == 7 && tau[2] == 7);
+
+    /* Constructors: the status, the argument's name and the core's message. */
+    CHECK(geosmc_gsmc_init_f64(&c, m, 6.0, -0.1, eye4, GEOSMC_SIGN_MODE_NONE, 0.1, &err) == GEOSMC_STATUS_NOT_POSITIVE);
+    CHECK(err.status == GEOSMC_STATUS_NOT_POSITIVE && strcmp(err.param, "lam") == 0);
+    CHECK(strcmp(err.message, "lam: must be positive, got -0.1") == 0);
+    CHECK(geosmc_gsmc_init_f64(&c, m, 20.0, 0.1, eye4, GEOSMC_SIGN_MODE_NONE, 0.1, &err) == GEOSMC_STATUS_M0_OUT_OF_RANGE);
+    CHECK(strcmp(err.param, "m0") == 0);
+    CHECK(geosmc_gsmc_init_f64(&c, m, 6.0, 0.1, eye4, 7, 0.1, &err) == GEOSMC_STATUS_NOT_ONE_OF);
+    CHECK(strcmp(err.param, "sign_mode") == 0);
+    CHECK(geosmc_gsmc_init_f64(&c, m, 6.0, 0.1, eye4, GEOSMC_SIGN_MODE_HYSTERESIS, 1.5, &err) == GEOSMC_STATUS_NOT_IN_OPEN_UNIT_INTERVAL);
+    CHECK(strcmp(err.param, "hysteresis") == 0);
+    CHECK(geosmc_gsmc_init_f64(&c, m, 6.0, 0.1, NULL, GEOSMC_SIGN_MODE_NONE, 0.1, &err) == GEOSMC_STATUS_NULL_POINTER);
+    CHECK(strcmp(err.param, "k_r") == 0);
+    CHECK(geosmc_gsmc_init_f64(NULL, m, 6.0, 0.1, eye4, GEOSMC_SIGN_MODE_NONE, 0.1, NULL) == GEOSMC_STATUS_NULL_POINTER);
+    memcpy(bad_m, m, sizeof bad_m);
+    bad_m[1] = 0.5; /* not symmetric */
+    CHECK(geosmc_quaternion_pd_init_f64(&c, bad_m, 1.0, kd, &err) == GEOSMC_STATUS_NOT_SYMMETRIC);
+    CHECK(strcmp(err.param, "inertia") == 0);
+    for (i = 0; i < 9; i++)
+        bad_m[i] = 0;
+    bad_m[0] = 1, bad_m[4] = 1, bad_m[8] = 3; /* breaks the triangle inequality */
+    CHECK(geosmc_quaternion_pd_init_f64(&c, bad_m, 1.0, kd, &err) == GEOSMC_STATUS_NOT_A_RIGID_BODY);
+    bad_m[8] = NAN;
+    CHECK(geosmc_geometric_so3_init_f64(&c, bad_m, 1.0, kd, &err) == GEOSMC_STATUS_NOT_FINITE);
+    CHECK(geosmc_hybrid_quaternion_init_f64(&c, m, 1.0, kd, 0.0, &err) == GEOSMC_STATUS_NOT_IN_OPEN_UNIT_INTERVAL);
+    CHECK(geosmc_mrp_feedback_init_f64(&c, m, 1.0, kd, -0.01, 0.0, &err) == GEOSMC_STATUS_NOT_POSITIVE);
+    CHECK(strcmp(err.param, "Ki") == 0);
+    CHECK(geosmc_euclidean_smc_init_f64(&c, m, 6.0, eye4, zero16, &err) == GEOSMC_STATUS_NOT_POSITIVE_DEFINITE);
+    CHECK(strcmp(err.param, "k_s") == 0);
+    CHECK(geosmc_table1_init_f64(&c, "pid", m, &err) == GEOSMC_STATUS_UNKNOWN && strcmp(err.param, "name") == 0);
+    CHECK(geosmc_table1_init_f32(&c32, NULL, NULL, &err) == GEOSMC_STATUS_NULL_POINTER);
+    CHECK(strcmp(geosmc_status_message(GEOSMC_STATUS_ZERO_QUATERNION), "must be a nonzero quaternion") == 0);
+    CHECK(strcmp(geosmc_status_message(12345), "not a geosmc status") == 0);
+
+    /* Torque: refused inputs leave tau alone. */
+    CHECK(geosmc_table1_init_f64(&c, "gsmc", m, &err) == GEOSMC_STATUS_OK && err.status == GEOSMC_STATUS_OK);
+    CHECK(err.param[0] == 0 && err.message[0] == 0);
+    CHECK(geosmc_controller_torque_f64(&c, zero4, w, one, z3, z3, 0, tau) == GEOSMC_STATUS_ZERO_QUATERNION);
+    CHECK(geosmc_controller_torque_f64(&c, q, w, zero4, z3, z3, 0, tau) == GEOSMC_STATUS_ZERO_QUATERNION);
+    ww[0] = INFINITY, ww[1] = 0, ww[2] = 0;
+    CHECK(geosmc_controller_torque_f64(&c, q, ww, one, z3, z3, 0, tau) == GEOSMC_STATUS_NOT_FINITE);
+    CHECK(geosmc_controller_torque_f64(&c, q, w, one, z3, z3, NAN, tau) == GEOSMC_STATUS_NOT_FINITE);
+    CHECK(geosmc_controller_torque_f64(&c, q, w, one, z3, z3, 0, NULL) == GEOSMC_STATUS_NULL_POINTER);
+    CHECK(tau[0] == 7 && tau[1] == 7 && tau[2] == 7);
+
+    /* The same law from its gains and from its name gives the same torque, bit for bit. */
+    CHECK(geosmc_gsmc_init_f64(&by_gains, m, 6.0, 0.1, eye4, GEOSMC_SIGN_MODE_NONE, 0.1, &err) == GEOSMC_STATUS_OK);
+    {
+        double a[3], b[3];
+        CHECK(geosmc_controller_torque_f64(&c, q, w, one, z3, z3, 0, a) == GEOSMC_STATUS_OK);
+        CHECK(geosmc_controller_torque_f64(&by_gains, q, w, one, z3, z3, 0, b) == GEOSMC_STATUS_OK);
+        CHECK(memcmp(a, b, sizeof a) == 0);
+        CHECK(geosmc_controller_reset_f64(&c) == GEOSMC_STATUS_OK);
+    }
+
+    /* The rigid body: refusals, overflow, in-place stepping. */
+    CHECK(geosmc_rigid_body_init_f64(&body, m, &err) == GEOSMC_STATUS_OK);
+    CHECK(geosmc_rigid_body_step_f64(&body, q, w, z3, 0.0, qq, ww) == GEOSMC_STATUS_NOT_POSITIVE);
+    CHECK(geosmc_rigid_body_step_f64(&body, zero4, w, z3, 1e-3, qq, ww) == GEOSMC_STATUS_ZERO_QUATERNION);
+    ww[0] = 1e300, ww[1] = 1e300, ww[2] = 0;
+    CHECK(geosmc_rigid_body_step_f64(&body, q, ww, z3, 1.0, qq, ww) == GEOSMC_STATUS_STATE_NOT_FINITE);
+    memcpy(qq, q, sizeof qq);
+    memcpy(ww, w, sizeof ww);
+    CHECK(geosmc_rigid_body_step_f64(&body, qq, ww, z3, 1e-3, qq, ww) == GEOSMC_STATUS_OK);
+    CHECK(fabs(qq[0] * qq[0] + qq[1] * qq[1] + qq[2] * qq[2] + qq[3] * qq[3] - 1.0) < 1e-15);
+    CHECK(qq[0] != q[0]);
+}
+
+int main(int argc, char **argv)
+{
+    long steps_f32 = argc > 1 ? atol(argv[1]) : 1000;
+    long steps_f64 = argc > 2 ? atol(argv[2]) : 1000;
+    long every = argc > 3 ? atol(argv[3]) : 100;
+    size_t i, n = geosmc_controller_count();
+    char name[32];
+    for (i = 0; i < n; i++) {
+        if (geosmc_controller_name(i, name, sizeof name) != GEOSMC_STATUS_OK)
+            return 1;
+        if (run_f32(name, steps_f32, every) || run_f64(name, steps_f64, every)) {
+            fprintf(stderr, "the Table 1 run of %s failed\n", name);
+            return 1;
+        }
+    }
+    check_refusals();
+    if (failures) {
+        fprintf(stderr, "%d checks failed\n", failures);
+        return 1;
+    }
+    fprintf(stderr, "host C API: %zu controllers, every check passed\n", n);
+    return 0;
+}

@@ -1,0 +1,117 @@
+#!/usr/bin/env bash
+# The embedded story, built and measured in one command (README, "Embedded"):
+#
+#   scripts/embedded.sh            host C API test, then the firmware on QEMU's MPS2 boards
+#   scripts/embedded.sh --header   regenerate include/geosmc.h from embedded/capi (cbindgen)
+#   scripts/embedded.sh --check    fail if include/geosmc.h is stale, then as without options
+#   scripts/embedded.sh --host     the host C API test only (tests/test_embedded.py runs it)
+#
+# 1. The C API (embedded/capi) is built for the host; the host C test (embedded/host) runs
+#    the Table 1 loop of embedded/c for every controller in both precisions and checks the
+#    API's refusals; its samples must equal the Rust core's closed_loop::run bit for bit.
+# 2. The static library is built for thumbv7em-none-eabihf (Cortex-M4F, M7) and
+#    thumbv8m.main-none-eabihf (Cortex-M33) and linked into the C firmware (embedded/firmware),
+#    which runs under qemu-system-arm -icount shift=0 on mps2-an386, mps2-an500 and
+#    mps2-an505. scripts/embedded_report.py prints the table and fails if the results
+#    disagree with the host. Without a cross toolchain it says "embedded: skipped, <why>".
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+out=$root/embedded/target/report
+mkdir -p "$out"
+mode=${1:-run}
+
+# The firmware's run lengths: the full Table 1 run (100 s) in f32; 10 s in f64, which is
+# soft-float on the M4F and ~20x slower under QEMU. Samples every 2 s, and the last.
+steps_f32=100000
+steps_f64=10000
+every=2000
+
+header() {
+    if ! command -v cbindgen >/dev/null; then
+        cargo install --quiet --locked cbindgen --version 0.29.4
+    fi
+    (cd embedded/capi && cbindgen --quiet --config cbindgen.toml --crate geosmc-capi --output "$1")
+}
+
+case $mode in
+    --header) header "$root/include/geosmc.h"; echo "include/geosmc.h regenerated"; exit 0 ;;
+    --check)
+        header "$out/geosmc.h"
+        if ! diff -u include/geosmc.h "$out/geosmc.h"; then
+            echo "include/geosmc.h is stale: run scripts/embedded.sh --header" >&2
+            exit 1
+        fi
+        echo "include/geosmc.h: up to date" ;;
+    run | --host) ;;
+    *) echo "usage: scripts/embedded.sh [--header | --check | --host]" >&2; exit 2 ;;
+esac
+
+cflags_common="-std=c99 -O2 -Wall -Wextra -Werror -I$root/include -I$root/embedded/c"
+
+# 1. The host: the C API against the Rust core.
+(cd embedded && cargo build --quiet --release -p geosmc-capi --lib --example table1_reference)
+gcc $cflags_common embedded/host/test_capi.c embedded/c/table1.c \
+    embedded/target/release/libgeosmc_c.a -lm -Wl,--gc-sections -o "$out/test_capi"
+"$out/test_capi" $steps_f32 $steps_f64 $every > "$out/host.txt"
+embedded/target/release/examples/table1_reference $steps_f32 $steps_f64 $every > "$out/rust.txt"
+if ! cmp -s "$out/host.txt" "$out/rust.txt"; then
+    diff "$out/rust.txt" "$out/host.txt" | head -5 >&2
+    echo "host C API: the C loop's samples differ from closed_loop::run" >&2
+    exit 1
+fi
+echo "host C API: $(grep -c '^state' "$out/host.txt") samples equal to closed_loop::run, bit for bit"
+[ "$mode" = --host ] && exit 0
+
+# 2. The firmware.
+skip() { echo "embedded: skipped, $1"; exit 0; }
+targets="thumbv7em-none-eabihf thumbv8m.main-none-eabihf"
+if command -v rustup >/dev/null; then
+    rustup target add $targets >/dev/null 2>&1 || skip "rustup cannot install $targets"
+fi
+for t in $targets; do
+    rustc --print sysroot >/dev/null
+    [ -d "$(rustc --print sysroot)/lib/rustlib/$t" ] || skip "the Rust target $t is not installed"
+done
+if ! command -v arm-none-eabi-gcc >/dev/null || ! command -v qemu-system-arm >/dev/null; then
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+        (apt-get install -y -q gcc-arm-none-eabi qemu-system-arm >/dev/null 2>&1 ||
+            (apt-get update -q >/dev/null 2>&1 &&
+                apt-get install -y -q gcc-arm-none-eabi qemu-system-arm >/dev/null 2>&1)) ||
+            skip "apt-get cannot install gcc-arm-none-eabi and qemu-system-arm"
+    else
+        skip "arm-none-eabi-gcc and qemu-system-arm are not installed (Debian: gcc-arm-none-eabi, qemu-system-arm)"
+    fi
+fi
+
+for t in $targets; do
+    (cd embedded && cargo build --quiet --release -p geosmc-capi --lib --target "$t" --no-default-features)
+done
+
+# board  cpu  Rust target  linker script  C flags
+boards="mps2-an386:cortex-m4:thumbv7em-none-eabihf:an386.ld:-mcpu=cortex-m4 -mfpu=fpv4-sp-d16
+mps2-an500:cortex-m7:thumbv7em-none-eabihf:an386.ld:-mcpu=cortex-m7 -mfpu=fpv5-sp-d16
+mps2-an505:cortex-m33:thumbv8m.main-none-eabihf:an505.ld:-mcpu=cortex-m33 -mfpu=fpv5-sp-d16"
+fw=embedded/firmware
+while IFS=: read -r board cpu target ld flags; do
+    arch="-mthumb -mfloat-abi=hard $flags"
+    elf="$out/$board.elf"
+    for image in measure flight; do
+        defs="-DSTEPS_F32=$steps_f32 -DSTEPS_F64=$steps_f64"
+        [ $image = flight ] && defs="$defs -DF32_ONLY"
+        arm-none-eabi-gcc $arch $cflags_common $defs -ffunction-sections -fdata-sections -I$fw \
+            -nostartfiles -nostdlib -Wl,--gc-sections -Wl,--no-warn-rwx-segments \
+            -Wl,--no-warn-execstack -L$fw -T$fw/$ld \
+            $fw/main.c $fw/startup.c embedded/c/table1.c \
+            "embedded/target/$target/release/libgeosmc_c.a" -lgcc -o "$out/$board.$image.elf"
+        arm-none-eabi-size "$out/$board.$image.elf" | tail -1 > "$out/$board.$image.size"
+    done
+    elf=$out/$board.measure.elf
+    rm -f "$out/$board.txt"
+    timeout 900 qemu-system-arm -M "$board" -display none -monitor none -serial none \
+        -chardev "file,id=semihosting,path=$out/$board.txt" \
+        -semihosting-config enable=on,target=native,chardev=semihosting \
+        -icount shift=0 -kernel "$elf" || { echo "embedded: $board failed under QEMU" >&2; tail -3 "$out/$board.txt" >&2; exit 1; }
+done <<< "$boards"
+
+python3 scripts/embedded_report.py "$out"

@@ -1,0 +1,135 @@
+"""The embedded table: reads what scripts/embedded.sh collected and prints it.
+
+    python3 scripts/embedded_report.py <report dir>
+
+For each board (`<board>.txt`, the firmware's semihosting output, and `<board>.size`) it
+prints, per controller and precision, the instructions per controller evaluation and per
+closed-loop step, the peak stack, and the largest difference from the host's samples
+(`host.txt`, the same C loop on the host). It exits 1 if the SysTick calibration does not
+hold or a result is farther from the host than the tolerance: 1e-5 in f32 (the issue's
+target), 1e-12 in f64. The last line is the headline number.
+"""
+
+from __future__ import annotations
+
+import struct
+import sys
+from pathlib import Path
+
+BOARDS = {
+    "mps2-an386": "Cortex-M4F",
+    "mps2-an500": "Cortex-M7",
+    "mps2-an505": "Cortex-M33",
+}
+TOLERANCE = {"f32": 1e-5, "f64": 1e-12}
+TARGETS = {"step": 2000, "eval": 1200, "text": 64 * 1024, "ram": 1024, "stack": 4096}
+
+
+def value(word: str) -> float:
+    """The float whose IEEE bits `word` spells in hex (8 digits f32, 16 f64)."""
+    if len(word) == 8:
+        return struct.unpack(">f", bytes.fromhex(word))[0]
+    return struct.unpack(">d", bytes.fromhex(word))[0]
+
+
+def states(lines: list[str]) -> dict[tuple[str, str, int], list[str]]:
+    out = {}
+    for line in lines:
+        f = line.split()
+        if f and f[0] == "state":
+            out[(f[1], f[2], int(f[3]))] = f[4:]
+    return out
+
+
+def parse(path: Path) -> dict:
+    lines = path.read_text().splitlines()
+    if not lines or lines[-1] != "done":
+        raise SystemExit(f"embedded: {path.name} did not finish: {lines[-1:]}")
+    rows: dict[tuple[str, str], dict] = {}
+    calib = []
+    for line in lines:
+        f = line.split()
+        if f[0] == "calib":
+            calib.append((int(f[1]), int(f[2])))
+        elif f[0] in ("eval", "step", "stack"):
+            rows.setdefault((f[1], f[2]), {})[f[0]] = (int(f[3]), int(f[4]))
+    return {"calib": calib, "rows": rows, "states": states(lines)}
+
+
+def size(path: Path) -> tuple[int, int, int]:
+    """text, data and bss of an image, from `arm-none-eabi-size`."""
+    text, data, bss = path.read_text().split()[:3]
+    return int(text), int(data), int(bss)
+
+
+def per_tick(calib: list[tuple[int, int]], board: str) -> int:
+    """Instructions per SysTick tick, checked on every loop of known length: each must
+    give the same whole number (the counts include a call and two register reads, a few
+    instructions, well below one tick)."""
+    ratios = {round(n / t) for n, t in calib}
+    worst = max(abs(n - t * round(n / t)) for n, t in calib)
+    if len(ratios) != 1 or worst > 40:
+        raise SystemExit(f"embedded: {board}: the SysTick calibration does not hold: {calib}")
+    return ratios.pop()
+
+
+def main(folder: Path) -> int:
+    host = states((folder / "host.txt").read_text().splitlines())
+    failed = []
+    headline = None
+    print(
+        "| board | controller | precision | instructions / evaluation | "
+        "instructions / closed-loop step | peak stack (B) | max abs diff from host | "
+        "bit-identical samples |"
+    )
+    print("|---|---|---|---:|---:|---:|---:|---:|")
+    sizes = {}
+    for board, cpu in BOARDS.items():
+        path = folder / f"{board}.txt"
+        if not path.exists():
+            continue
+        run = parse(path)
+        k = per_tick(run["calib"], board)
+        text, data, bss = size(folder / f"{board}.measure.size")
+        flight = size(folder / f"{board}.flight.size")[0]
+        peak = max(r["stack"][1] for r in run["rows"].values())
+        sizes[board] = (cpu, k, flight, text, data, bss, peak)
+        for (precision, name), r in run["rows"].items():
+            ev = r["eval"][1] * k / r["eval"][0]
+            st = r["step"][1] * k / r["step"][0]
+            keys = [key for key in run["states"] if key[:2] == (precision, name)]
+            diff, same = 0.0, 0
+            for key in keys:
+                a, b = run["states"][key], host.get(key)
+                if b is None:
+                    failed.append(f"{board} {precision} {name}: sample {key[2]} not on the host")
+                    continue
+                same += a == b
+                diff = max(diff, max(abs(value(x) - value(y)) for x, y in zip(a, b, strict=True)))
+            if diff > TOLERANCE[precision] or not keys:
+                failed.append(f"{board} {precision} {name}: {diff:.3g} from the host")
+            print(
+                f"| {cpu} | {name} | {precision} | {ev:,.0f} | {st:,.0f} | {r['stack'][1]:,} | "
+                f"{diff:.2g} | {same}/{len(keys)} |"
+            )
+            if (cpu, name, precision) == ("Cortex-M4F", "gsmc", "f32"):
+                headline = st
+    print()
+    print(
+        "| board | instructions per SysTick tick (calibrated) | text, f32 flight image (B) | "
+        "text, f32 + f64 image (B) | data (B) | bss (B) | peak stack (B) |"
+    )
+    print("|---|---:|---:|---:|---:|---:|---:|")
+    for cpu, k, flight, text, data, bss, stack in sizes.values():
+        print(f"| {cpu} | {k} | {flight:,} | {text:,} | {data:,} | {bss:,} | {stack:,} |")
+    for line in failed:
+        print(f"embedded: FAILED {line}", file=sys.stderr)
+    if headline is None:
+        print("embedded: no Cortex-M4F GSMC f32 measurement", file=sys.stderr)
+        return 1
+    print(f"embedded: {headline:,.0f} instructions per closed-loop step (GSMC, f32, Cortex-M4F)")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(Path(sys.argv[1])))

@@ -1,0 +1,26 @@
+"""The C API on the host: scripts/embedded.sh --host builds embedded/capi, runs the host C
+test (every controller, both precisions, the API's refusals) and requires its Table 1
+samples to equal the Rust core's closed_loop::run bit for bit. The firmware half needs a
+cross toolchain and QEMU; .ci/run runs it (`scripts/embedded.sh --check`)."""
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SCRIPT = ROOT / "scripts" / "embedded.sh"
+
+
+@pytest.mark.skipif(
+    not SCRIPT.exists() or not (shutil.which("cargo") and shutil.which("gcc")),
+    reason="needs the repository, cargo and gcc (not the installed-wheel test run)",
+)
+def test_host_c_api_equals_the_rust_core():
+    done = subprocess.run(
+        [str(SCRIPT), "--host"], capture_output=True, text=True, timeout=1200, cwd=ROOT
+    )
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "every check passed" in done.stderr
+    assert "bit for bit" in done.stdout
