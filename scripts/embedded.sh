@@ -96,9 +96,10 @@ fw=embedded/firmware
 while IFS=: read -r board cpu target ld flags; do
     arch="-mthumb -mfloat-abi=hard $flags"
     elf="$out/$board.elf"
-    for image in measure flight; do
+    for image in measure flight mix; do
         defs="-DSTEPS_F32=$steps_f32 -DSTEPS_F64=$steps_f64"
         [ $image = flight ] && defs="$defs -DF32_ONLY"
+        [ $image = mix ] && defs="-DMIX -DMIX_CALLS=2 -DMIX_STEPS=2"
         arm-none-eabi-gcc $arch $cflags_common $defs -ffunction-sections -fdata-sections -I$fw \
             -nostartfiles -nostdlib -Wl,--gc-sections -Wl,--no-warn-rwx-segments \
             -Wl,--no-warn-execstack -L$fw -T$fw/$ld \
@@ -112,6 +113,14 @@ while IFS=: read -r board cpu target ld flags; do
         -chardev "file,id=semihosting,path=$out/$board.txt" \
         -semihosting-config enable=on,target=native,chardev=semihosting \
         -icount shift=0 -kernel "$elf" || { echo "embedded: $board failed under QEMU" >&2; tail -3 "$out/$board.txt" >&2; exit 1; }
+    # The instruction mix (for the cycle estimates): every executed instruction's address,
+    # streamed from QEMU's exec trace (one instruction per block) into embedded_mix.py.
+    qemu-system-arm -M "$board" -display none -monitor none -serial none \
+        -chardev "file,id=semihosting,path=$out/$board.mix.txt" \
+        -semihosting-config enable=on,target=native,chardev=semihosting \
+        -singlestep -d exec,nochain -D /dev/stdout -kernel "$out/$board.mix.elf" |
+        python3 scripts/embedded_mix.py "$out/$board.mix.elf" "$out/$board.mix.txt" \
+            > "$out/$board.mix.json"
 done <<< "$boards"
 
 python3 scripts/embedded_report.py "$out"

@@ -12,6 +12,7 @@ target), 1e-12 in f64. The last line is the headline number.
 
 from __future__ import annotations
 
+import json
 import struct
 import sys
 from pathlib import Path
@@ -21,6 +22,8 @@ BOARDS = {
     "mps2-an500": "Cortex-M7",
     "mps2-an505": "Cortex-M33",
 }
+# The clocks of the cycle estimates (typical parts: STM32F4 at 168 MHz, STM32H7 at 480 MHz).
+CLOCK_MHZ = {"Cortex-M4F": 168, "Cortex-M7": 480}
 TOLERANCE = {"f32": 1e-5, "f64": 1e-12}
 TARGETS = {"step": 2000, "eval": 1200, "text": 64 * 1024, "ram": 1024, "stack": 4096}
 
@@ -84,6 +87,7 @@ def main(folder: Path) -> int:
     )
     print("|---|---|---|---:|---:|---:|---:|---:|")
     sizes = {}
+    estimates = []
     for board, cpu in BOARDS.items():
         path = folder / f"{board}.txt"
         if not path.exists():
@@ -112,6 +116,17 @@ def main(folder: Path) -> int:
                 f"| {cpu} | {name} | {precision} | {ev:,.0f} | {st:,.0f} | {r['stack'][1]:,} | "
                 f"{diff:.2g} | {same}/{len(keys)} |"
             )
+            mix_path = folder / f"{board}.mix.json"
+            if cpu in CLOCK_MHZ and mix_path.exists():
+                mix = json.loads(mix_path.read_text())
+                row = [cpu, name, precision]
+                for kind, measured in (("eval", ev), ("step", st)):
+                    m = mix[f"{kind} {precision} {name}"]
+                    cpi = m["cycles"] / m["instructions"]
+                    cycles = cpi * measured
+                    us = cycles / CLOCK_MHZ[cpu]
+                    row += [cpi, cycles, us]
+                estimates.append(row)
             if (cpu, name, precision) == ("Cortex-M4F", "gsmc", "f32"):
                 headline = st
     print()
@@ -122,6 +137,25 @@ def main(folder: Path) -> int:
     print("|---|---:|---:|---:|---:|---:|---:|")
     for cpu, k, flight, text, data, bss, stack in sizes.values():
         print(f"| {cpu} | {k} | {flight:,} | {text:,} | {data:,} | {bss:,} | {stack:,} |")
+    if estimates:
+        print()
+        print(
+            "Estimates, not measurements: cycles = measured instructions x the cycles per "
+            "instruction of the traced mix (scripts/embedded_mix.py: loads 2, VDIV/VSQRT 14, "
+            "taken branches +2, ...); the M7 row uses the M4 model (the M7 dual-issues: "
+            "likely fewer)."
+        )
+        print()
+        print(
+            "| board | controller | precision | CPI, evaluation | cycles / evaluation | "
+            "µs / evaluation | CPI, step | cycles / step | µs / step | share of a 1 kHz period |"
+        )
+        print("|---|---|---|---:|---:|---:|---:|---:|---:|---:|")
+        for cpu, name, precision, c1, y1, u1, c2, y2, u2 in estimates:
+            print(
+                f"| {cpu} @ {CLOCK_MHZ[cpu]} MHz | {name} | {precision} | {c1:.2f} | {y1:,.0f} | "
+                f"{u1:.1f} | {c2:.2f} | {y2:,.0f} | {u2:.1f} | {u2 / 10:.2f} % |"
+            )
     for line in failed:
         print(f"embedded: FAILED {line}", file=sys.stderr)
     if headline is None:

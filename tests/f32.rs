@@ -110,3 +110,32 @@ fn every_law_in_f32_follows_f64() {
         agree(name, &single, &double);
     }
 }
+
+/// The constant-rate reference in f32 follows its closed form `q_d0 ⊗ exp(ω_d t)` (in f64)
+/// over 100 s of 1 ms steps. On an f32 time grid `(k+1) dt − k dt` differs from `dt` by up
+/// to ~1 % at t ~ 100 s, and the reference must take that rounding as the same step with a
+/// small residual (`Reference::advance`), neither re-evaluating sines every step nor
+/// dropping the residual (which drifted 7e-4 rad in 1000 steps). The bound: at most 100
+/// products between anchors in f32, each rounding at ~2ε = 2.4e-7 (2.4e-5 if every rounding
+/// went the same way), and q_d(t) itself at the f32 `t` (|ω_d| ulp(t) ≤ 5e-6 rad at 100 s);
+/// measured 2.7e-6 and 4.6e-6 (`--nocapture`), 1e-5 allowed.
+#[test]
+fn the_f32_reference_follows_its_closed_form() {
+    for omega in [Vector3::new(0.0, 0.0, 0.1), Vector3::new(0.3, -0.2, 0.5)] {
+        let profile = Profile::constant(omega.map(|x| x as f32)).unwrap();
+        let mut r = Reference::new(Vector4::new(1.0f32, 0.0, 0.0, 0.0), profile).unwrap();
+        let mut worst = 0.0f64;
+        for k in 1..=STEPS {
+            let t1 = k as f32 * 1e-3_f32;
+            r.advance(t1);
+            let exact = s3::exp(&(omega * f64::from(t1)));
+            let got = r.desired().q_d.map(f64::from);
+            worst = worst.max((got - exact).norm().min((got + exact).norm()));
+        }
+        println!(
+            "|ω_d| = {:.2}: max |q_d f32 − closed form| = {worst:.2e}",
+            omega.norm()
+        );
+        assert!(worst <= 1e-5, "the f32 reference drifts by {worst:e}");
+    }
+}

@@ -8,6 +8,11 @@
  *   stack <precision> <name> <bytes>          peak stack over the run (painted stack)
  *   state <precision> <name> <k> ...          samples of the run, as the host prints them
  *
+ * Built with -DMIX it runs only MIX_CALLS evaluations and MIX_STEPS steps per controller and
+ * precision, each group between two calls of mix_mark(), for an instruction trace
+ * (qemu -singlestep -d exec,nochain) from which scripts/embedded_report.py takes the
+ * instruction mix behind its cycle estimates.
+ *
  * Built with -DF32_ONLY it leaves out double precision: the image a single-precision
  * flight computer would carry, every controller linked (its size is reported).
  *
@@ -68,6 +73,7 @@ static void emit(const char *kind, const char *precision, const char *name, long
     semihost_write(line);
 }
 
+#ifndef MIX
 /* Loops of known length: `n` iterations of 2 (subs, bne) or 4 instructions. */
 __attribute__((noinline)) static void spin2(uint32_t n)
 {
@@ -94,6 +100,7 @@ static void calibrate(void)
         emit("calib", 0, 0, (long)(4 * n[i]), ticks(t0, t1));
     }
 }
+#endif
 
 /* Paints the free stack below the caller's frame; stack_peak() finds the deepest word
  * that was written since. */
@@ -113,6 +120,28 @@ static uint32_t stack_peak(void)
     return (uint32_t)((const char *)&_stack_top - (const char *)p);
 }
 
+/* A marker in the instruction trace (MIX builds). */
+__attribute__((noinline)) void mix_mark(void)
+{
+    __asm volatile("" ::: "memory");
+}
+
+#ifdef MIX
+#undef EVALS
+#undef TIMED_STEPS
+#undef STEPS_F32
+#undef STEPS_F64
+#undef TIMED_FROM
+#define EVALS MIX_CALLS
+#define TIMED_FROM 2L
+#define TIMED_STEPS MIX_STEPS
+#define STEPS_F32 (TIMED_FROM + TIMED_STEPS)
+#define STEPS_F64 (TIMED_FROM + TIMED_STEPS)
+#define MARK() mix_mark()
+#else
+#define MARK() ((void)0)
+#endif
+
 /* One precision: the evaluation count, the timed steps, the run's samples, the peak stack. */
 #define MEASURE(SUFFIX, TYPE, PRECISION, STEPS)                                               \
     static int measure_##SUFFIX(const char *name)                                             \
@@ -124,19 +153,26 @@ static uint32_t stack_peak(void)
         stack_paint();                                                                        \
         if (table1_init_##SUFFIX(&run, name) || table1_command_##SUFFIX(&run))                \
             return 1;                                                                         \
+        MARK();                                                                               \
         t0 = now();                                                                           \
         for (i = 0; i < EVALS; i++)                                                           \
             geosmc_controller_torque_##SUFFIX(&run.controller, run.q, run.omega, run.q_d,     \
                                               run.omega_d, run.omega_d_dot, 0, run.tau);      \
         t1 = now();                                                                           \
+        MARK();                                                                               \
         emit("eval", PRECISION, name, EVALS, ticks(t0, t1));                                  \
         if (table1_init_##SUFFIX(&run, name))                                                 \
             return 1;                                                                         \
         for (;;) {                                                                            \
-            if (run.k == TIMED_FROM)                                                          \
+            if (run.k == TIMED_FROM) {                                                        \
+                MARK();                                                                       \
                 t0 = now();                                                                   \
-            if (run.k == TIMED_FROM + TIMED_STEPS)                                            \
-                emit("step", PRECISION, name, TIMED_STEPS, ticks(t0, now()));                 \
+            }                                                                                 \
+            if (run.k == TIMED_FROM + TIMED_STEPS) {                                          \
+                t1 = now();                                                                   \
+                MARK();                                                                       \
+                emit("step", PRECISION, name, TIMED_STEPS, ticks(t0, t1));                    \
+            }                                                                                 \
             if (table1_command_##SUFFIX(&run))                                                \
                 return 1;                                                                     \
             if (run.k % EVERY == 0 || run.k == (STEPS)) {                                     \
@@ -172,7 +208,9 @@ int main(void)
     SYST_RVR = 0xFFFFFFu;
     SYST_CVR = 0;
     SYST_CSR = 5; /* enabled, processor clock, no interrupt */
+#ifndef MIX
     calibrate();
+#endif
     for (i = 0; i < n; i++) {
         if (geosmc_controller_name(i, name, sizeof name) != GEOSMC_STATUS_OK)
             return 1;

@@ -172,9 +172,32 @@ pub struct Reference<T: RealField + Copy> {
 }
 
 /// A constant-rate reference is advanced by the increment `exp(ω_d Δt)` (one product instead
-/// of a sine and a cosine) and re-evaluated in closed form every this many steps, so the
-/// rounding of the products cannot accumulate beyond ~1e-13.
+/// of a sine and a cosine) and re-evaluated in closed form every `anchor_every` steps, so
+/// the rounding of the products cannot accumulate: 1000 steps in f64 (≤ ~1e-13), and
+/// `ANCHOR_EVERY_SINGLE` in a precision as coarse as f32, where 1000 products drifted by
+/// 2.3e-5 against 2.4e-6 at 100 (tests/f32.rs).
 const ANCHOR_EVERY: u32 = 1000;
+const ANCHOR_EVERY_SINGLE: u32 = 100;
+
+fn anchor_every<T: RealField + Copy>() -> u32 {
+    if T::default_epsilon() > convert(1e-10) {
+        ANCHOR_EVERY_SINGLE
+    } else {
+        ANCHOR_EVERY
+    }
+}
+
+/// The largest `|ω_d · residual|²` (rad²) that [`exp_small`] takes: 0.05 rad, where its
+/// truncation error `φ⁴/384` is 1.6e-8.
+const SMALL_ANGLE_SQ: f64 = 0.0025;
+
+/// `exp(θ)` on S³ for a small rotation vector, `φ = |θ|`, by the Taylor series of
+/// `(cos φ/2, sin(φ/2) θ/φ)` to second order: `(1 − φ²/8, θ/2 (1 − φ²/24))`.
+fn exp_small<T: RealField + Copy>(theta: &Vector3<T>) -> Vector4<T> {
+    let phi_sq = theta.norm_squared();
+    let v = theta * (convert::<f64, T>(0.5) * (T::one() - phi_sq / convert(24.0)));
+    Vector4::new(T::one() - phi_sq / convert(8.0), v[0], v[1], v[2])
+}
 
 impl<T: RealField + Copy> Reference<T> {
     /// The trajectory from `q_d0` with the rate profile `profile`.
@@ -271,8 +294,19 @@ impl<T: RealField + Copy> Reference<T> {
     /// Advances from the current time to `t1` (the caller passes `t1 = (k+1) dt`, so time
     /// does not accumulate round-off). A constant rate has `q_d(t) = q_d(0) ⊗ exp(t ω_d)` in
     /// closed form, and so `q_d(t + Δt) = q_d(t) ⊗ exp(Δt ω_d)`: steps of one length use that
-    /// increment, with the closed form every 1000 steps (`ANCHOR_EVERY`). A time-varying rate takes
+    /// increment, with the closed form every 1000 steps (100 in f32; `anchor_every`). A
+    /// time-varying rate takes
     /// one RK4 step of eq:KinQ.
+    ///
+    /// "One length" is within 1e-9 relative. A step that differs from the last by no more than
+    /// the rounding of `t` and `t1` to `T` (2 ε |t| each) is the same step on a rounded time
+    /// grid: it takes the increment and then `exp` of the residual by its Taylor series
+    /// ([`exp_small`], residual angle ≤ 0.05 rad). In f32, `(k+1) dt − k dt` at `t = 70 s`
+    /// differs from `dt` by up to 0.8 %, so without this every f32 step fell back to the
+    /// closed form, a sine and a cosine (about 1,000 of the 3,200 instructions of an f32
+    /// closed-loop step on the Cortex-M4F, measured); with the stale increment instead, the
+    /// residuals added up to 7e-4 rad in 1000 steps. In f64 the residuals of a fixed `dt` are
+    /// below 1e-9 relative, so f64 runs take the same path as before, bit for bit.
     ///
     /// # Examples
     /// ```
@@ -290,10 +324,21 @@ impl<T: RealField + Copy> Reference<T> {
         self.q_d = match self.profile.kind {
             Kind::Constant(w) => {
                 let dt = t1 - self.t;
-                let same = (dt - self.delta_t).abs() <= self.delta_t * convert::<f64, T>(1e-9);
-                if same && self.since_anchor < ANCHOR_EVERY {
+                // The part of `dt` that is the rounding of `t` and `t1` to `T`, not a new
+                // step length (see above); it is exact, `t1 − t` being exact.
+                let residual = dt - self.delta_t;
+                let exact = residual.abs() <= self.delta_t * convert::<f64, T>(1e-9);
+                let rounded = !exact && {
+                    let rounding = (self.t.abs() + t1.abs()) * T::default_epsilon();
+                    residual.abs() <= rounding * convert(2.0)
+                        && (w * residual).norm_squared() <= convert(SMALL_ANGLE_SQ)
+                };
+                if (exact || rounded) && self.since_anchor < anchor_every::<T>() {
                     self.since_anchor += 1;
-                    let q = qmul(&self.q_d, &self.delta);
+                    let mut q = qmul(&self.q_d, &self.delta);
+                    if !exact {
+                        q = qmul(&q, &exp_small(&(w * residual)));
+                    }
                     q / q.norm()
                 } else {
                     self.since_anchor = 0;
