@@ -1,6 +1,7 @@
 """Every code block of the README runs as written: each ``python`` block is executed on its
-own (in a scratch directory), and the two ``sh`` commands of the Quick start are the ones
-``.ci/run`` runs (CI executes them on a fresh machine)."""
+own (in a scratch directory), the two ``sh`` commands of the Quick start are the ones
+``.ci/run`` runs (CI executes them on a fresh machine), and each ``c`` block is compiled
+against the C API and run (tests/test_embedded.py)."""
 
 from __future__ import annotations
 
@@ -19,7 +20,7 @@ PYTHON = [code for lang, code in BLOCKS if lang == "python"]
 def test_the_readme_has_code_and_every_block_has_a_language():
     assert len(PYTHON) >= 3
     for lang, code in BLOCKS:
-        assert lang in ("python", "sh", "text"), f"a block without a known language: {code[:60]!r}"
+        assert lang in ("python", "sh", "text", "c"), f"a block without a language: {code[:60]!r}"
 
 
 @pytest.mark.parametrize("code", PYTHON, ids=[f"block{i}" for i in range(len(PYTHON))])
