@@ -9,8 +9,9 @@
 # 1. The C API (embedded/capi) is built for the host; the host C test (embedded/host) runs
 #    the Table 1 loop of embedded/c for every controller in both precisions and checks the
 #    API's refusals; its samples must equal the Rust core's closed_loop::run bit for bit.
-# 2. The static library is built for thumbv7em-none-eabihf (Cortex-M4F, M7) and
-#    thumbv8m.main-none-eabihf (Cortex-M33) and linked into the C firmware (embedded/firmware),
+# 2. The static library is built for thumbv7em-none-eabihf (Cortex-M4F; Cortex-M7 with its
+#    double-precision FPU) and thumbv8m.main-none-eabihf (Cortex-M33) and linked into the C
+#    firmware (embedded/firmware),
 #    which runs under qemu-system-arm -icount shift=0 on mps2-an386, mps2-an500 and
 #    mps2-an505. scripts/embedded_report.py prints the table and fails if the results
 #    disagree with the host. Without a cross toolchain it says "embedded: skipped, <why>".
@@ -84,16 +85,23 @@ if ! command -v arm-none-eabi-gcc >/dev/null || ! command -v qemu-system-arm >/d
     fi
 fi
 
-for t in $targets; do
-    (cd embedded && cargo build --quiet --release -p geosmc-capi --lib --target "$t" --no-default-features)
-done
+# The static library per core: the M4F and M33 builds use their targets' single-precision
+# FPU (f64 is soft-float); the M7 build is tuned for the Cortex-M7 and its FPv5-D16, so f64
+# runs on the FPU there.
+build() { # <target> <target dir> [RUSTFLAGS]
+    (cd embedded && RUSTFLAGS="${3:-}" CARGO_TARGET_DIR="$2" cargo build --quiet --release \
+        -p geosmc-capi --lib --target "$1" --no-default-features)
+}
+build thumbv7em-none-eabihf target
+build thumbv7em-none-eabihf target/cortex-m7 "-C target-cpu=cortex-m7"
+build thumbv8m.main-none-eabihf target
 
-# board  cpu  Rust target  linker script  C flags
-boards="mps2-an386:cortex-m4:thumbv7em-none-eabihf:an386.ld:-mcpu=cortex-m4 -mfpu=fpv4-sp-d16
-mps2-an500:cortex-m7:thumbv7em-none-eabihf:an386.ld:-mcpu=cortex-m7 -mfpu=fpv5-sp-d16
-mps2-an505:cortex-m33:thumbv8m.main-none-eabihf:an505.ld:-mcpu=cortex-m33 -mfpu=fpv5-sp-d16"
+# board : library : linker script : C flags
+boards="mps2-an386:target/thumbv7em-none-eabihf:an386.ld:-mcpu=cortex-m4 -mfpu=fpv4-sp-d16
+mps2-an500:target/cortex-m7/thumbv7em-none-eabihf:an386.ld:-mcpu=cortex-m7 -mfpu=fpv5-d16
+mps2-an505:target/thumbv8m.main-none-eabihf:an505.ld:-mcpu=cortex-m33 -mfpu=fpv5-sp-d16"
 fw=embedded/firmware
-while IFS=: read -r board cpu target ld flags; do
+while IFS=: read -r board lib ld flags; do
     arch="-mthumb -mfloat-abi=hard $flags"
     elf="$out/$board.elf"
     for image in measure flight mix; do
@@ -104,7 +112,7 @@ while IFS=: read -r board cpu target ld flags; do
             -nostartfiles -nostdlib -Wl,--gc-sections -Wl,--no-warn-rwx-segments \
             -Wl,--no-warn-execstack -L$fw -T$fw/$ld \
             $fw/main.c $fw/startup.c embedded/c/table1.c \
-            "embedded/target/$target/release/libgeosmc_c.a" -lgcc -o "$out/$board.$image.elf"
+            "embedded/$lib/release/libgeosmc_c.a" -lgcc -o "$out/$board.$image.elf"
         arm-none-eabi-size "$out/$board.$image.elf" | tail -1 > "$out/$board.$image.size"
     done
     elf=$out/$board.measure.elf

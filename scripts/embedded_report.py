@@ -19,11 +19,11 @@ from pathlib import Path
 
 BOARDS = {
     "mps2-an386": "Cortex-M4F",
-    "mps2-an500": "Cortex-M7",
+    "mps2-an500": "Cortex-M7 (FPv5-D16)",
     "mps2-an505": "Cortex-M33",
 }
 # The clocks of the cycle estimates (typical parts: STM32F4 at 168 MHz, STM32H7 at 480 MHz).
-CLOCK_MHZ = {"Cortex-M4F": 168, "Cortex-M7": 480}
+CLOCK_MHZ = {"Cortex-M4F": 168, "Cortex-M7 (FPv5-D16)": 480}
 TOLERANCE = {"f32": 1e-5, "f64": 1e-12}
 TARGETS = {"step": 2000, "eval": 1200, "text": 64 * 1024, "ram": 1024, "stack": 4096}
 
