@@ -61,6 +61,7 @@ pub(crate) fn arg<V>(r: Result<V, GeosmcStatus>, param: &'static str) -> Result<
         Refusal::Arg(s, param, msg)
     })
 }
+
 /// The model inertia `M̂` from a row-major `inertia[9]`.
 ///
 /// # Safety
@@ -115,8 +116,8 @@ unsafe fn gsmc<T: Real>(
 ) -> Result<AnyController<T>, Refusal> {
     // SAFETY: forwarded contract.
     let (m, k_r) = unsafe { (inertia(m)?, arg(matrix4(k_r), "k_r")?) };
-    let law = (Gsmc::new((Lagrangian::new(m, m0))?, lam, k_r))?;
-    Ok((law.with_sign_mode(sign_mode(mode)?, hysteresis))?.into())
+    let law = Gsmc::new(Lagrangian::new(m, m0)?, lam, k_r)?;
+    Ok(law.with_sign_mode(sign_mode(mode)?, hysteresis)?.into())
 }
 
 /// eq:s0 — the Euclidean baseline with model `(M̂, m0)`, `Λ` and `K_s` (16, row-major).
@@ -137,7 +138,7 @@ unsafe fn euclidean_smc<T: Real>(
             arg(matrix4(k_s), "k_s")?,
         )
     };
-    Ok((EuclideanSmc::new((Lagrangian::new(m, m0))?, lam, k_s))?.into())
+    Ok(EuclideanSmc::new(Lagrangian::new(m, m0)?, lam, k_s)?.into())
 }
 
 /// Quaternion PD with model `M̂`, `k_p` and `K_d` (9, row-major).
@@ -151,7 +152,7 @@ unsafe fn quaternion_pd<T: Real>(
 ) -> Result<AnyController<T>, Refusal> {
     // SAFETY: forwarded contract.
     let (m, k_d) = unsafe { (inertia(m)?, arg(matrix3(k_d), "k_d")?) };
-    Ok((QuaternionPd::new(m, k_p, k_d))?.into())
+    Ok(QuaternionPd::new(m, k_p, k_d)?.into())
 }
 
 /// Hybrid quaternion feedback with model `M̂`, `k_p`, `K_d` (9) and hysteresis width δ.
@@ -166,7 +167,7 @@ unsafe fn hybrid_quaternion<T: Real>(
 ) -> Result<AnyController<T>, Refusal> {
     // SAFETY: forwarded contract.
     let (m, k_d) = unsafe { (inertia(m)?, arg(matrix3(k_d), "k_d")?) };
-    Ok((HybridQuaternion::new(m, k_p, k_d, hysteresis))?.into())
+    Ok(HybridQuaternion::new(m, k_p, k_d, hysteresis)?.into())
 }
 
 /// Lee's SO(3) law with model `M̂`, `k_R` and `K_Ω` (9).
@@ -180,7 +181,7 @@ unsafe fn geometric_so3<T: Real>(
 ) -> Result<AnyController<T>, Refusal> {
     // SAFETY: forwarded contract.
     let (m, k_omega) = unsafe { (inertia(m)?, arg(matrix3(k_omega), "k_omega")?) };
-    Ok((GeometricSo3::new(m, k_r, k_omega))?.into())
+    Ok(GeometricSo3::new(m, k_r, k_omega)?.into())
 }
 
 /// MRP feedback with model `M̂`, `K`, `P` (9); integral gain `K_i` (0: none) and its limit
@@ -197,12 +198,12 @@ unsafe fn mrp_feedback<T: Real>(
 ) -> Result<AnyController<T>, Refusal> {
     // SAFETY: forwarded contract.
     let (m, p) = unsafe { (inertia(m)?, arg(matrix3(p), "P")?) };
-    let law = (MrpFeedback::new(m, k, p))?;
+    let law = MrpFeedback::new(m, k, p)?;
     if ki == T::zero() {
         return Ok(law.into());
     }
     let limit = (integral_limit != T::zero()).then_some(integral_limit);
-    Ok((law.with_integral(ki, limit))?.into())
+    Ok(law.with_integral(ki, limit)?.into())
 }
 
 /// The registry law `name` with the gains of Table 1 (matched gains for the standard laws).
