@@ -8,7 +8,8 @@
 #
 # 1. The C API (embedded/capi) is built for the host; the host C test (embedded/host) runs
 #    the Table 1 loop of embedded/c for every controller in both precisions and checks the
-#    API's refusals; its samples must equal the Rust core's closed_loop::run bit for bit.
+#    API's refusals; its samples must equal the Rust core's closed_loop::run bit for bit
+#    (embedded/check), valgrind must find nothing, and the Rust fuzz of the C ABI must pass.
 # 2. The static library is built for thumbv7em-none-eabihf (Cortex-M4F; Cortex-M7 with its
 #    double-precision FPU) and thumbv8m.main-none-eabihf (Cortex-M33) and linked into the C
 #    firmware (embedded/firmware),
@@ -51,17 +52,28 @@ esac
 cflags_common="-std=c99 -O2 -Wall -Wextra -Werror -I$root/include -I$root/embedded/c"
 
 # 1. The host: the C API against the Rust core.
-(cd embedded && cargo build --quiet --release -p geosmc-capi --lib --example table1_reference)
+# The static library and the checks are separate cargo invocations: the checks link std, and
+# built together cargo would unify their features with the library's.
+(cd embedded && cargo build --quiet --release -p geosmc-capi-check --bin table1_reference)
+(cd embedded && cargo build --quiet --release -p geosmc-capi --lib)
 gcc $cflags_common embedded/host/test_capi.c embedded/c/table1.c \
     embedded/target/release/libgeosmc_c.a -lm -Wl,--gc-sections -o "$out/test_capi"
 "$out/test_capi" $steps_f32 $steps_f64 $every > "$out/host.txt"
-embedded/target/release/examples/table1_reference $steps_f32 $steps_f64 $every > "$out/rust.txt"
+embedded/target/release/table1_reference $steps_f32 $steps_f64 $every > "$out/rust.txt"
 if ! cmp -s "$out/host.txt" "$out/rust.txt"; then
     diff "$out/rust.txt" "$out/host.txt" | head -5 >&2
     echo "host C API: the C loop's samples differ from closed_loop::run" >&2
     exit 1
 fi
 echo "host C API: $(grep -c '^state' "$out/host.txt") samples equal to closed_loop::run, bit for bit"
+if command -v valgrind >/dev/null; then
+    valgrind -q --error-exitcode=1 "$out/test_capi" 2000 200 500 > /dev/null 2>&1 ||
+        { echo "host C API: valgrind reports an error" >&2; exit 1; }
+    echo "host C API: valgrind memcheck clean"
+fi
+(cd embedded && cargo test --quiet -p geosmc-capi-check) > "$out/check.log" 2>&1 ||
+    { cat "$out/check.log" >&2; echo "host C API: the Rust fuzz of the C ABI failed" >&2; exit 1; }
+echo "host C API: the Rust fuzz of the C ABI passed"
 [ "$mode" = --host ] && exit 0
 
 # 2. The firmware.

@@ -6,7 +6,7 @@
  *       refusals; exits 1 if a check fails.
  *
  * scripts/embedded.sh compares the samples with the Rust core's closed_loop::run
- * (embedded/capi/examples/table1_reference.rs): they must agree bit for bit. */
+ * (embedded/check/src/bin/table1_reference.rs): they must agree bit for bit. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

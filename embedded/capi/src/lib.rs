@@ -17,7 +17,7 @@
 //!   optional [`GeosmcError`] (pass `NULL` to skip) with the parameter's name and a message.
 //! - Outputs are written only on success, and inputs are read before any output is
 //!   written, so an output may alias an input (`q_out == q`).
-#![cfg_attr(not(test), no_std)]
+#![cfg_attr(not(any(test, feature = "std")), no_std)]
 #![deny(unsafe_op_in_unsafe_fn)]
 #![warn(missing_docs)]
 
@@ -34,7 +34,7 @@ pub use status::*;
 
 /// The firmware links this library into a C image: a panic (which the core never raises)
 /// stops there. On the host the C test links the same `no_std` library.
-#[cfg(not(test))]
+#[cfg(not(any(test, feature = "std")))]
 #[panic_handler]
 fn panic(_info: &core::panic::PanicInfo) -> ! {
     loop {}

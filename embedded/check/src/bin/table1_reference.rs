@@ -2,7 +2,8 @@
 //! through the core's own `closed_loop::run`, printed as `embedded/c/table1.c` prints the C
 //! loop's samples (every number as the hex of its IEEE bits).
 //!
-//! `cargo run --release --example table1_reference -- <steps_f32> <steps_f64> <every>`; scripts/embedded.sh
+//! `cargo run --release -p geosmc-capi-check --bin table1_reference -- <steps_f32>
+//! <steps_f64> <every>`; scripts/embedded.sh
 //! compares its output with the host C test's and with the firmware's.
 
 use geosmc::closed_loop::run;

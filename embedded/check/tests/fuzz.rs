@@ -1,0 +1,131 @@
+//! Hostile input through the C ABI: every constructor and every call returns a status for
+//! any values (NaN, infinities, zeros, huge and tiny numbers, NULL), never panics, never
+//! writes an output it refused, and a torque it accepts is finite.
+
+use core::ptr::{null, null_mut};
+
+use geosmc_c::*;
+use proptest::prelude::*;
+
+/// A value from the ones that break things, or any finite one.
+fn nasty() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        Just(f64::NAN),
+        Just(f64::INFINITY),
+        Just(f64::NEG_INFINITY),
+        Just(0.0),
+        Just(-0.0),
+        Just(1e-300),
+        Just(1e300),
+        Just(f64::MAX),
+        Just(f64::MIN_POSITIVE),
+        -10.0..10.0f64,
+    ]
+}
+
+fn arr<const N: usize>() -> impl Strategy<Value = [f64; N]> {
+    proptest::array::uniform(nasty())
+}
+
+/// Mostly valid values, so that calls get past the constructors.
+fn diag<const N: usize>(v: f64) -> [f64; N] {
+    let n = (N as f64).sqrt() as usize;
+    core::array::from_fn(|i| if i % (n + 1) == 0 { v } else { 0.0 })
+}
+
+const M: [f64; 9] = [
+    3.6046, -0.0706, 0.1491, -0.0706, 8.6868, 0.0449, 0.1491, 0.0449, 9.3484,
+];
+
+fn store() -> GeosmcControllerF64 {
+    // SAFETY: an all-zero handle is the caller's uninitialized storage (its tag is 0).
+    unsafe { core::mem::zeroed() }
+}
+
+fn known(s: GeosmcStatus) -> bool {
+    let code = s as i32;
+    let text = unsafe { core::ffi::CStr::from_ptr(geosmc_status_message(code)) };
+    text.to_str().is_ok_and(|t| t != "not a geosmc status")
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    #[test]
+    fn every_constructor_refuses_or_builds(
+        m in prop_oneof![Just(M), arr::<9>()], a in nasty(), b in nasty(), c in nasty(),
+        k4 in prop_oneof![Just(diag::<16>(3.0)), arr::<16>()],
+        k3 in prop_oneof![Just(diag::<9>(2.0)), arr::<9>()],
+        mode in -2i32..5,
+    ) {
+        let mut out = store();
+        let mut err = GeosmcError { status: GeosmcStatus::Ok, param: [0; 24], message: [0; 104] };
+        let statuses = unsafe {[
+            geosmc_gsmc_init_f64(&mut out, m.as_ptr(), a, b, k4.as_ptr(), mode, c, &mut err),
+            geosmc_euclidean_smc_init_f64(&mut out, m.as_ptr(), a, k4.as_ptr(), k4.as_ptr(), &mut err),
+            geosmc_quaternion_pd_init_f64(&mut out, m.as_ptr(), a, k3.as_ptr(), &mut err),
+            geosmc_hybrid_quaternion_init_f64(&mut out, m.as_ptr(), a, k3.as_ptr(), b, &mut err),
+            geosmc_geometric_so3_init_f64(&mut out, m.as_ptr(), a, k3.as_ptr(), &mut err),
+            geosmc_mrp_feedback_init_f64(&mut out, m.as_ptr(), a, k3.as_ptr(), b, c, &mut err),
+            geosmc_gsmc_init_f64(&mut out, null(), a, b, null(), mode, c, &mut err),
+            geosmc_gsmc_init_f64(null_mut(), m.as_ptr(), a, b, k4.as_ptr(), mode, c, null_mut()),
+        ]};
+        for s in statuses {
+            prop_assert!(known(s), "status {}", s as i32);
+        }
+        prop_assert_eq!(statuses[6], GeosmcStatus::NullPointer);
+        prop_assert_eq!(statuses[7], GeosmcStatus::NullPointer);
+    }
+
+    #[test]
+    fn a_torque_is_finite_or_refused(
+        name in 0usize..6,
+        q in arr::<4>(), w in arr::<3>(), q_d in arr::<4>(), w_d in arr::<3>(),
+        w_d_dot in arr::<3>(), t in nasty(),
+    ) {
+        let mut c = store();
+        let mut buf = [0 as core::ffi::c_char; 32];
+        let mut tau = [7.0; 3];
+        unsafe {
+            prop_assert_eq!(geosmc_controller_name(name, buf.as_mut_ptr(), 32), GeosmcStatus::Ok);
+            let s = geosmc_table1_init_f64(&mut c, buf.as_ptr(), M.as_ptr(), null_mut());
+            prop_assert_eq!(s, GeosmcStatus::Ok);
+            let s = geosmc_controller_torque_f64(
+                &mut c, q.as_ptr(), w.as_ptr(), q_d.as_ptr(), w_d.as_ptr(), w_d_dot.as_ptr(), t,
+                tau.as_mut_ptr(),
+            );
+            prop_assert!(known(s));
+            if s == GeosmcStatus::Ok {
+                prop_assert!(tau.iter().all(|x| x.is_finite()));
+            } else {
+                prop_assert_eq!(tau, [7.0; 3]);
+            }
+        }
+    }
+
+    #[test]
+    fn a_rigid_body_step_is_finite_or_refused(
+        m in prop_oneof![Just(M), arr::<9>()], q in arr::<4>(), w in arr::<3>(),
+        tau in arr::<3>(), dt in nasty(),
+    ) {
+        let mut body: GeosmcRigidBodyF64 = unsafe { core::mem::zeroed() };
+        let (mut q1, mut w1) = ([7.0; 4], [7.0; 3]);
+        unsafe {
+            let made = geosmc_rigid_body_init_f64(&mut body, m.as_ptr(), null_mut());
+            prop_assert!(known(made));
+            let s = geosmc_rigid_body_step_f64(
+                &mut body, q.as_ptr(), w.as_ptr(), tau.as_ptr(), dt, q1.as_mut_ptr(),
+                w1.as_mut_ptr(),
+            );
+            prop_assert!(known(s));
+            if made != GeosmcStatus::Ok {
+                prop_assert_eq!(s, GeosmcStatus::NotInitialized);
+            }
+            if s == GeosmcStatus::Ok {
+                prop_assert!(q1.iter().chain(&w1).all(|x| x.is_finite()));
+            } else {
+                prop_assert_eq!((q1, w1), ([7.0; 4], [7.0; 3]));
+            }
+        }
+    }
+}
