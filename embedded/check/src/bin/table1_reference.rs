@@ -3,8 +3,8 @@
 //! loop's samples (every number as the hex of its IEEE bits).
 //!
 //! `cargo run --release -p geosmc-capi-check --bin table1_reference -- <steps_f32>
-//! <steps_f64> <every>`; scripts/embedded.sh
-//! compares its output with the host C test's and with the firmware's.
+//! <steps_f64> <every>`; scripts/embedded.sh compares its output with the host C test's and
+//! with the firmware's.
 
 use geosmc::closed_loop::run;
 use geosmc::{AnyController, Inertia, Options, Profile, Recorder, Reference, RigidBody, Sample};
