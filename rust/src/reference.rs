@@ -301,7 +301,7 @@ impl<T: RealField + Copy> Reference<T> {
     /// "One length" is within 1e-9 relative. A step that differs from the last by no more than
     /// the rounding of `t` and `t1` to `T` (2 ε |t| each) is the same step on a rounded time
     /// grid: it takes the increment and then `exp` of the residual by its Taylor series
-    /// ([`exp_small`], residual angle ≤ 0.05 rad). In f32, `(k+1) dt − k dt` at `t = 70 s`
+    /// (`exp_small`, residual angle ≤ 0.05 rad). In f32, `(k+1) dt − k dt` at `t = 70 s`
     /// differs from `dt` by up to 0.8 %, so without this every f32 step fell back to the
     /// closed form, a sine and a cosine (about 1,000 of the 3,200 instructions of an f32
     /// closed-loop step on the Cortex-M4F, measured); with the stale increment instead, the
