@@ -1,6 +1,6 @@
 //! The inertia tensor `M = Mᵀ > 0` of the rigid body (eq:DynB), validated once.
 
-use nalgebra::{Matrix3, RealField, SMatrix, SymmetricEigen, convert};
+use nalgebra::{Matrix3, RealField, SMatrix, Scalar, SimdRealField, SymmetricEigen, convert};
 
 use crate::error::{ParamError, Rule, finite};
 
@@ -57,11 +57,82 @@ fn symmetrized<T: RealField + Copy, const N: usize>(a: &SMatrix<T, N, N>) -> SMa
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Inertia<T: RealField + Copy> {
+pub struct Inertia<T: Scalar + Copy> {
     m: Matrix3<T>,
     m_inv: Matrix3<T>,
     lambda_min: T,
     lambda_max: T,
+}
+
+/// What the equations read, at any width: a scalar inertia, or `L` inertias side by side in
+/// SIMD lanes (the batch engine).
+impl<T: SimdRealField + Copy> Inertia<T> {
+    /// `M`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::Inertia;
+    /// use nalgebra::Matrix3;
+    /// assert_eq!(*Inertia::new(Matrix3::<f64>::identity())?.matrix(), Matrix3::identity());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn matrix(&self) -> &Matrix3<T> {
+        &self.m
+    }
+
+    /// `M⁻¹`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::Inertia;
+    /// use nalgebra::Matrix3;
+    /// let m = Inertia::new(Matrix3::<f64>::identity() * 2.0)?;
+    /// assert_eq!(*m.inverse(), Matrix3::identity() * 0.5);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn inverse(&self) -> &Matrix3<T> {
+        &self.m_inv
+    }
+
+    /// `L` validated inertias side by side, lane `i` holding `lanes[i]`: the batch engine's
+    /// model, built only from checked scalar inertias (nothing is validated at width `L`).
+    /// `None` unless there is exactly one inertia per lane.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::Inertia;
+    /// use nalgebra::{Matrix3, SimdValue};
+    /// use simba::simd::AutoF64x2;
+    /// let (a, b) = (Inertia::new(Matrix3::<f64>::identity())?, Inertia::new(Matrix3::identity() * 2.0)?);
+    /// let both = Inertia::<AutoF64x2>::from_lanes(&[a, b]).unwrap();
+    /// assert_eq!(both.matrix()[(0, 0)].extract(1), 2.0);
+    /// assert!(Inertia::<AutoF64x2>::from_lanes(&[a]).is_none());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn from_lanes(lanes: &[Inertia<T::Element>]) -> Option<Self>
+    where
+        T::Element: Scalar + Copy,
+    {
+        let first = lanes.first().filter(|_| lanes.len() == T::LANES)?;
+        let mut out = Self {
+            m: first.m.map(T::splat),
+            m_inv: first.m_inv.map(T::splat),
+            lambda_min: T::splat(first.lambda_min),
+            lambda_max: T::splat(first.lambda_max),
+        };
+        for (lane, inertia) in lanes.iter().enumerate() {
+            for k in 0..9 {
+                out.m[k].replace(lane, inertia.m[k]);
+                out.m_inv[k].replace(lane, inertia.m_inv[k]);
+            }
+            out.lambda_min.replace(lane, inertia.lambda_min);
+            out.lambda_max.replace(lane, inertia.lambda_max);
+        }
+        Some(out)
+    }
 }
 
 impl<T: RealField + Copy> Inertia<T> {
@@ -133,35 +204,6 @@ impl<T: RealField + Copy> Inertia<T> {
             lambda_min,
             lambda_max,
         })
-    }
-
-    /// `M`.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::Inertia;
-    /// use nalgebra::Matrix3;
-    /// assert_eq!(*Inertia::new(Matrix3::<f64>::identity())?.matrix(), Matrix3::identity());
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn matrix(&self) -> &Matrix3<T> {
-        &self.m
-    }
-
-    /// `M⁻¹`.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::Inertia;
-    /// use nalgebra::Matrix3;
-    /// let m = Inertia::new(Matrix3::<f64>::identity() * 2.0)?;
-    /// assert_eq!(*m.inverse(), Matrix3::identity() * 0.5);
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn inverse(&self) -> &Matrix3<T> {
-        &self.m_inv
     }
 
     /// `λmin(M)`.

@@ -2,7 +2,7 @@
 //! (eq:KinQ, eq:DynB) and the Lagrangian model with state `(q, q̇)` (eq:EL-model).
 //! The torque `τ` is an input held constant over a step (zero-order hold).
 
-use nalgebra::{RealField, SVector, Vector3, Vector4, convert};
+use nalgebra::{RealField, SVector, SimdBool, SimdRealField, Vector3, Vector4, convert};
 
 use crate::inertia::Inertia;
 use crate::lagrange::{Lagrangian, body_rate};
@@ -20,7 +20,8 @@ use crate::ts3::tangent_part;
 /// assert_eq!(kinematics(&q, &Vector3::new(0.2, 0.0, 0.0)), Vector4::new(0.0, 0.1, 0.0, 0.0));
 /// ```
 #[must_use]
-pub fn kinematics<T: RealField + Copy>(q: &Vector4<T>, omega: &Vector3<T>) -> Vector4<T> {
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn kinematics<T: SimdRealField + Copy>(q: &Vector4<T>, omega: &Vector3<T>) -> Vector4<T> {
     let half: T = convert(0.5);
     let (q0, x, y, z) = (q[0], q[1], q[2], q[3]);
     let (a, b, c) = (omega[0] * half, omega[1] * half, omega[2] * half);
@@ -44,7 +45,8 @@ pub fn kinematics<T: RealField + Copy>(q: &Vector4<T>, omega: &Vector3<T>) -> Ve
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
 #[must_use]
-pub fn euler_dynamics<T: RealField + Copy>(
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn euler_dynamics<T: SimdRealField + Copy>(
     inertia: &Inertia<T>,
     omega: &Vector3<T>,
     tau: &Vector3<T>,
@@ -63,7 +65,8 @@ pub fn euler_dynamics<T: RealField + Copy>(
 /// assert_eq!(x[4], 0.1);
 /// ```
 #[must_use]
-pub fn pack<T: RealField + Copy, const A: usize, const B: usize, const N: usize>(
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn pack<T: SimdRealField + Copy, const A: usize, const B: usize, const N: usize>(
     a: &SVector<T, A>,
     b: &SVector<T, B>,
 ) -> SVector<T, N> {
@@ -75,16 +78,32 @@ pub fn pack<T: RealField + Copy, const A: usize, const B: usize, const N: usize>
 
 /// Projects the attitude onto S³; a zero or non-finite `q` is left as it is so that the
 /// failure stays visible to the caller (the closed loop reports it).
-fn renormalize_q<T: RealField + Copy, const N: usize>(x: &mut SVector<T, N>) {
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+fn renormalize_q<T: SimdRealField + Copy, const N: usize>(x: &mut SVector<T, N>)
+where
+    T::Element: RealField + Copy,
+{
     let q: Vector4<T> = x.fixed_rows::<4>(0).into_owned();
     // Fast path: after a step ‖q‖ ≈ 1, so the plain norm cannot overflow or underflow.
     let n = q.norm();
     let (lo, hi): (T, T) = (convert(0.5), convert(2.0));
-    if n > lo && n < hi {
-        x.fixed_rows_mut::<4>(0).copy_from(&(q / n));
-    } else if let Some(u) = normalize(&q) {
-        x.fixed_rows_mut::<4>(0).copy_from(&u);
+    let fast = n.simd_gt(lo) & n.simd_lt(hi);
+    let mut u = q / n;
+    let (fast, all) = (fast.bitmask(), u64::MAX >> 64usize.saturating_sub(T::LANES));
+    if fast != all {
+        // A lane far from unit norm, or not finite: that lane by the careful scalar path
+        // (unchanged when it cannot be normalized). Lanes are independent runs.
+        for lane in 0..T::LANES {
+            if fast >> lane & 1 == 0 {
+                let ql = q.map(|c| c.extract(lane));
+                let ul = normalize(&ql).unwrap_or(ql);
+                for i in 0..4 {
+                    u[i].replace(lane, ul[i]);
+                }
+            }
+        }
     }
+    x.fixed_rows_mut::<4>(0).copy_from(&u);
 }
 
 /// Euler's equations (eq:KinQ, eq:DynB) with the state `x = [q, ω] ∈ ℝ⁷` and a held torque.
@@ -99,14 +118,18 @@ fn renormalize_q<T: RealField + Copy, const N: usize>(x: &mut SVector<T, N>) {
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct EulerPlant<T: RealField + Copy> {
+pub struct EulerPlant<T: SimdRealField + Copy> {
     /// The body's inertia `M`.
     pub inertia: Inertia<T>,
     /// The body torque `τ`, held over the step.
     pub tau: Vector3<T>,
 }
 
-impl<T: RealField + Copy> System<T, 7> for EulerPlant<T> {
+impl<T: SimdRealField + Copy> System<T, 7> for EulerPlant<T>
+where
+    T::Element: RealField + Copy,
+{
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn rhs(&self, _t: T, x: &SVector<T, 7>) -> SVector<T, 7> {
         let q: Vector4<T> = x.fixed_rows::<4>(0).into_owned();
         let w: Vector3<T> = x.fixed_rows::<3>(4).into_owned();
@@ -117,6 +140,7 @@ impl<T: RealField + Copy> System<T, 7> for EulerPlant<T> {
     }
 
     /// Renormalizes `q`; ω is a free vector in ℝ³.
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn renormalize(&self, x: &mut SVector<T, 7>) {
         renormalize_q(x);
     }
@@ -173,14 +197,17 @@ impl<T: RealField + Copy> System<T, 8> for LagrangePlant<T> {
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RigidBody<T: RealField + Copy> {
+pub struct RigidBody<T: SimdRealField + Copy> {
     /// The body's inertia `M`.
     pub inertia: Inertia<T>,
     /// The integrator (renormalizes `q` after each step by default).
     pub rk4: Rk4,
 }
 
-impl<T: RealField + Copy> RigidBody<T> {
+impl<T: SimdRealField + Copy> RigidBody<T>
+where
+    T::Element: RealField + Copy,
+{
     /// A body with inertia `M`, renormalizing `q` after each step.
     /// # Examples
     /// ```
@@ -210,6 +237,7 @@ impl<T: RealField + Copy> RigidBody<T> {
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     #[must_use]
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     pub fn step(
         &self,
         q: &Vector4<T>,

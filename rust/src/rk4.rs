@@ -1,6 +1,13 @@
 //! The classical fixed-step Runge–Kutta method of order 4, over a small system trait.
+//!
+//! Generic over SIMD lanes (`SimdRealField`): the batch engine steps `L` runs at once with
+//! the same code. The step and the rigid body's right-hand side are inlined on x86-64 and
+//! aarch64, so that a function compiled for AVX2 or AVX-512 and chosen at run time compiles the
+//! whole step with those instructions (benches/batch.rs); not on Cortex-M, where inlining the
+//! four stages spilled registers and cost 650 more Thumb-2 instructions per closed-loop step
+//! (1,803 → 2,457, measured with scripts/embedded.sh).
 
-use nalgebra::{RealField, SVector, convert};
+use nalgebra::{SVector, SimdRealField, convert};
 
 /// An ODE `ẋ = f(t, x)` on `ℝᴺ`, with an optional projection back onto its manifold.
 ///
@@ -16,7 +23,7 @@ use nalgebra::{RealField, SVector, convert};
 /// let x = Rk4::default().step(&Decay, 0.0, &SVector::<f64, 1>::new(1.0), 0.1);
 /// assert!((x[0] - (-0.1f64).exp()).abs() < 1e-6);
 /// ```
-pub trait System<T: RealField + Copy, const N: usize> {
+pub trait System<T: SimdRealField + Copy, const N: usize> {
     /// The right-hand side `f(t, x)`.
     fn rhs(&self, t: T, x: &SVector<T, N>) -> SVector<T, N>;
 
@@ -39,9 +46,10 @@ pub trait System<T: RealField + Copy, const N: usize> {
 /// assert_eq!(rk4_step(&Drift, 0.0, &SVector::<f64, 1>::zeros(), 0.5)[0], 0.5);
 /// ```
 #[must_use]
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
 pub fn rk4_step<T, S, const N: usize>(sys: &S, t: T, x: &SVector<T, N>, dt: T) -> SVector<T, N>
 where
-    T: RealField + Copy,
+    T: SimdRealField + Copy,
     S: System<T, N> + ?Sized,
 {
     let half: T = convert(0.5);
@@ -86,6 +94,7 @@ impl Rk4 {
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     #[must_use]
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     pub fn step<T, S, const N: usize>(
         &self,
         sys: &S,
@@ -94,7 +103,7 @@ impl Rk4 {
         dt: T,
     ) -> SVector<T, N>
     where
-        T: RealField + Copy,
+        T: SimdRealField + Copy,
         S: System<T, N> + ?Sized,
     {
         let mut y = rk4_step(sys, t, x, dt);

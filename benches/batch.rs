@@ -1,0 +1,155 @@
+//! The batch engine's first slice, measured: `RigidBody::step` (RK4 of eq:KinQ/eq:DynB under a
+//! held torque, q renormalized) of `L` runs side by side in SIMD lanes, against the same runs
+//! one by one, side by side in one run. Each benchmark advances `L` runs by 1000 steps and
+//! reports lane-steps per second (`Throughput::Elements`), so the times compare per lane-step.
+//!
+//! - `scalar`: `L` runs one after another in `f64` / `f32`;
+//! - `lanesL`: simba's `AutoSimd` arrays compiled for the build's baseline (SSE2 on x86-64);
+//! - `lanesL_avx2`, `lanesL_avx512`: the same generic code inside a `#[target_feature]`
+//!   function chosen at run time (`is_x86_feature_detected!`), without FMA, so the lanes
+//!   stay bit-identical to the scalar runs (tests/batch.rs).
+//!
+//! `cargo bench --bench batch`.
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use geosmc::{Inertia, RigidBody};
+use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4, convert};
+use simba::simd::{AutoF32x8, AutoF32x16, AutoF64x4, AutoF64x8};
+
+const STEPS: usize = 1000;
+
+fn m<T: RealField + Copy>() -> Matrix3<T> {
+    Matrix3::new(
+        3.6046, -0.0706, 0.1491, -0.0706, 8.6868, 0.0449, 0.1491, 0.0449, 9.3484,
+    )
+    .map(convert::<f64, T>)
+}
+
+/// `n` steps of one body (or one batch of bodies), in place.
+#[inline(always)]
+fn steps<T>(body: &RigidBody<T>, q: &mut Vector4<T>, w: &mut Vector3<T>, tau: &Vector3<T>, dt: T)
+where
+    T: SimdRealField + Copy,
+    T::Element: RealField + Copy,
+{
+    for _ in 0..STEPS {
+        (*q, *w) = body.step(q, w, tau, dt);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn steps_avx2<T>(
+    body: &RigidBody<T>,
+    q: &mut Vector4<T>,
+    w: &mut Vector3<T>,
+    tau: &Vector3<T>,
+    dt: T,
+) where
+    T: SimdRealField + Copy,
+    T::Element: RealField + Copy,
+{
+    steps(body, q, w, tau, dt);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn steps_avx512<T>(
+    body: &RigidBody<T>,
+    q: &mut Vector4<T>,
+    w: &mut Vector3<T>,
+    tau: &Vector3<T>,
+    dt: T,
+) where
+    T: SimdRealField + Copy,
+    T::Element: RealField + Copy,
+{
+    steps(body, q, w, tau, dt);
+}
+
+/// The start of every lane: Table 1's inertia, q = (0.8, 0.6, 0, 0), a small rate and torque.
+fn start<T>() -> (RigidBody<T>, Vector4<T>, Vector3<T>, Vector3<T>, T)
+where
+    T: SimdRealField + Copy,
+    T::Element: RealField + Copy,
+{
+    let c = |x: f64| T::splat(convert::<f64, T::Element>(x));
+    let scalar = Inertia::<T::Element>::new(m()).expect("eq:M is valid");
+    let lanes = vec![scalar; T::LANES];
+    let body = RigidBody::new(Inertia::<T>::from_lanes(&lanes).expect("one per lane"));
+    let q = Vector4::new(c(0.8), c(0.6), c(0.0), c(0.0));
+    (
+        body,
+        q,
+        Vector3::new(c(0.1), c(-0.2), c(0.3)),
+        Vector3::new(c(0.01), c(0.0), c(-0.02)),
+        c(1e-3),
+    )
+}
+
+fn lanes<T>(c: &mut Criterion, group: &str, scalar_lanes: usize)
+where
+    T: SimdRealField + Copy,
+    T::Element: RealField + Copy,
+{
+    let mut g = c.benchmark_group(group);
+    g.warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3));
+    g.throughput(Throughput::Elements((STEPS * scalar_lanes) as u64));
+    let l = T::LANES;
+    let (body, q0, w0, tau, dt) = start::<T::Element>();
+    g.bench_function("scalar", |b| {
+        b.iter(|| {
+            for _ in 0..scalar_lanes {
+                let (mut q, mut w) = (q0, w0);
+                steps(black_box(&body), &mut q, &mut w, &tau, dt);
+                black_box((q, w));
+            }
+        })
+    });
+    let (body, q0, w0, tau, dt) = start::<T>();
+    g.bench_function(format!("lanes{l}"), |b| {
+        b.iter(|| {
+            let (mut q, mut w) = (q0, w0);
+            steps(black_box(&body), &mut q, &mut w, &tau, dt);
+            black_box((q, w));
+        })
+    });
+    #[cfg(target_arch = "x86_64")]
+    {
+        if is_x86_feature_detected!("avx2") {
+            g.bench_function(format!("lanes{l}_avx2"), |b| {
+                b.iter(|| {
+                    let (mut q, mut w) = (q0, w0);
+                    // SAFETY: the CPU has AVX2 (checked above).
+                    unsafe { steps_avx2(black_box(&body), &mut q, &mut w, &tau, dt) };
+                    black_box((q, w));
+                })
+            });
+        }
+        if is_x86_feature_detected!("avx512f") {
+            g.bench_function(format!("lanes{l}_avx512"), |b| {
+                b.iter(|| {
+                    let (mut q, mut w) = (q0, w0);
+                    // SAFETY: the CPU has AVX-512F (checked above).
+                    unsafe { steps_avx512(black_box(&body), &mut q, &mut w, &tau, dt) };
+                    black_box((q, w));
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+fn batch(c: &mut Criterion) {
+    lanes::<AutoF64x4>(c, "batch_rigid_body_step/f64x4", 4);
+    lanes::<AutoF64x8>(c, "batch_rigid_body_step/f64x8", 8);
+    lanes::<AutoF32x8>(c, "batch_rigid_body_step/f32x8", 8);
+    lanes::<AutoF32x16>(c, "batch_rigid_body_step/f32x16", 16);
+}
+
+criterion_group!(benches, batch);
+criterion_main!(benches);
