@@ -40,35 +40,25 @@ where
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn steps_avx2<T>(
-    body: &RigidBody<T>,
-    q: &mut Vector4<T>,
-    w: &mut Vector3<T>,
-    tau: &Vector3<T>,
-    dt: T,
-) where
-    T: SimdRealField + Copy,
-    T::Element: RealField + Copy,
-{
-    steps(body, q, w, tau, dt);
+/// `steps` compiled for `$feature`, to be called only where the CPU has it.
+macro_rules! dispatched {
+    ($name:ident, $feature:literal) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $feature)]
+        fn $name<T>(b: &RigidBody<T>, q: &mut Vector4<T>, w: &mut Vector3<T>, t: &Vector3<T>, dt: T)
+        where
+            T: SimdRealField + Copy,
+            T::Element: RealField + Copy,
+        {
+            steps(b, q, w, t, dt);
+        }
+    };
 }
+dispatched!(steps_avx2, "avx2");
+dispatched!(steps_avx512, "avx512f");
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn steps_avx512<T>(
-    body: &RigidBody<T>,
-    q: &mut Vector4<T>,
-    w: &mut Vector3<T>,
-    tau: &Vector3<T>,
-    dt: T,
-) where
-    T: SimdRealField + Copy,
-    T::Element: RealField + Copy,
-{
-    steps(body, q, w, tau, dt);
-}
+/// One step function of the dispatched ones, as a pointer.
+type Steps<T> = unsafe fn(&RigidBody<T>, &mut Vector4<T>, &mut Vector3<T>, &Vector3<T>, T);
 
 /// The start of every lane: Table 1's inertia, q = (0.8, 0.6, 0, 0), a small rate and torque.
 fn start<T>() -> (RigidBody<T>, Vector4<T>, Vector3<T>, Vector3<T>, T)
@@ -120,22 +110,20 @@ where
     });
     #[cfg(target_arch = "x86_64")]
     {
-        if is_x86_feature_detected!("avx2") {
-            g.bench_function(format!("lanes{l}_avx2"), |b| {
+        let variants: [(&str, bool, Steps<T>); 2] = [
+            ("avx2", is_x86_feature_detected!("avx2"), steps_avx2::<T>),
+            (
+                "avx512",
+                is_x86_feature_detected!("avx512f"),
+                steps_avx512::<T>,
+            ),
+        ];
+        for (feature, _, run) in variants.into_iter().filter(|v| v.1) {
+            g.bench_function(format!("lanes{l}_{feature}"), |b| {
                 b.iter(|| {
                     let (mut q, mut w) = (q0, w0);
-                    // SAFETY: the CPU has AVX2 (checked above).
-                    unsafe { steps_avx2(black_box(&body), &mut q, &mut w, &tau, dt) };
-                    black_box((q, w));
-                })
-            });
-        }
-        if is_x86_feature_detected!("avx512f") {
-            g.bench_function(format!("lanes{l}_avx512"), |b| {
-                b.iter(|| {
-                    let (mut q, mut w) = (q0, w0);
-                    // SAFETY: the CPU has AVX-512F (checked above).
-                    unsafe { steps_avx512(black_box(&body), &mut q, &mut w, &tau, dt) };
+                    // SAFETY: the CPU has the feature `run` is compiled for (detected above).
+                    unsafe { run(black_box(&body), &mut q, &mut w, &tau, dt) };
                     black_box((q, w));
                 })
             });
