@@ -59,6 +59,10 @@ def _interrupted_after(call, delay: float = 0.3) -> float:
         sent.append(time.perf_counter())
         os.kill(os.getpid(), signal.SIGINT)
 
+    # A process started in the background by a shell without job control (`cmd &` in a
+    # script) inherits SIGINT ignored, and Python then installs no handler: Ctrl-C would do
+    # nothing there whatever geosmc does. The test needs Python's own handler.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(delay, fire)
     timer.start()
     try:
@@ -67,6 +71,7 @@ def _interrupted_after(call, delay: float = 0.3) -> float:
         return time.perf_counter() - sent[0]
     finally:
         timer.cancel()
+        signal.signal(signal.SIGINT, previous)
 
 
 @pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to self is POSIX")
