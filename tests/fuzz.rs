@@ -10,31 +10,16 @@ use geosmc::*;
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 use proptest::prelude::*;
 
-fn any_f64() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        Just(f64::NAN),
-        Just(f64::INFINITY),
-        Just(f64::NEG_INFINITY),
-        Just(0.0),
-        Just(-0.0),
-        Just(f64::MAX),
-        Just(f64::MIN_POSITIVE),
-        Just(5e-324),
-        -10.0..10.0,
-        any::<f64>(),
-    ]
-}
-
 fn v3() -> impl Strategy<Value = Vector3<f64>> {
-    proptest::array::uniform3(any_f64()).prop_map(Vector3::from)
+    proptest::array::uniform3(common::any_f64()).prop_map(Vector3::from)
 }
 
 fn v4() -> impl Strategy<Value = Vector4<f64>> {
-    proptest::array::uniform4(any_f64()).prop_map(Vector4::from)
+    proptest::array::uniform4(common::any_f64()).prop_map(Vector4::from)
 }
 
 fn m3() -> impl Strategy<Value = Matrix3<f64>> {
-    proptest::array::uniform9(any_f64()).prop_map(|a| Matrix3::from_row_slice(&a))
+    proptest::array::uniform9(common::any_f64()).prop_map(|a| Matrix3::from_row_slice(&a))
 }
 
 struct Nothing;
@@ -59,7 +44,7 @@ proptest! {
     }
 
     #[test]
-    fn constructors_refuse_or_accept_without_panic(m in m3(), m0 in any_f64(), lam in any_f64(), k in proptest::array::uniform16(any_f64())) {
+    fn constructors_refuse_or_accept_without_panic(m in m3(), m0 in common::any_f64(), lam in common::any_f64(), k in proptest::array::uniform16(common::any_f64())) {
         let k = Matrix4::from_row_slice(&k);
         if let Ok(inertia) = Inertia::new(m) {
             prop_assert!(inertia.lambda_min() > 0.0);
@@ -83,7 +68,7 @@ proptest! {
     }
 
     #[test]
-    fn controllers_and_loop_never_panic(q in v4(), w in v3(), qd in v4(), wd in v3(), dt in any_f64()) {
+    fn controllers_and_loop_never_panic(q in v4(), w in v3(), qd in v4(), wd in v3(), dt in common::any_f64()) {
         let d = Desired::new(qd, wd, w, 0.0);
         let body = RigidBody::new(common::paper_inertia());
         let _ = body.step(&q, &w, &wd, dt);

@@ -25,45 +25,30 @@ static int failures = 0;
         }                                                                  \
     } while (0)
 
-static int run_f32(const char *name, long steps, long every)
-{
-    Table1F32 run;
-    char line[256];
-    if (table1_init_f32(&run, name) != GEOSMC_STATUS_OK)
-        return 1;
-    for (;;) {
-        if (table1_command_f32(&run) != GEOSMC_STATUS_OK)
-            return 1;
-        if (run.k % every == 0 || run.k == steps) {
-            table1_format_f32(&run, name, line);
-            puts(line);
-        }
-        if (run.k == steps)
-            return 0;
-        if (table1_advance_f32(&run) != GEOSMC_STATUS_OK)
-            return 1;
+/* The Table 1 run of `name` in one precision, its samples printed (embedded/c/table1.h). */
+#define RUN(SUFFIX, TYPE)                                                    \
+    static int run_##SUFFIX(const char *name, long steps, long every)        \
+    {                                                                        \
+        TYPE run;                                                            \
+        char line[256];                                                      \
+        if (table1_init_##SUFFIX(&run, name) != GEOSMC_STATUS_OK)            \
+            return 1;                                                        \
+        for (;;) {                                                           \
+            if (table1_command_##SUFFIX(&run) != GEOSMC_STATUS_OK)           \
+                return 1;                                                    \
+            if (run.k % every == 0 || run.k == steps) {                      \
+                table1_format_##SUFFIX(&run, name, line);                    \
+                puts(line);                                                  \
+            }                                                                \
+            if (run.k == steps)                                              \
+                return 0;                                                    \
+            if (table1_advance_##SUFFIX(&run) != GEOSMC_STATUS_OK)           \
+                return 1;                                                    \
+        }                                                                    \
     }
-}
 
-static int run_f64(const char *name, long steps, long every)
-{
-    Table1F64 run;
-    char line[256];
-    if (table1_init_f64(&run, name) != GEOSMC_STATUS_OK)
-        return 1;
-    for (;;) {
-        if (table1_command_f64(&run) != GEOSMC_STATUS_OK)
-            return 1;
-        if (run.k % every == 0 || run.k == steps) {
-            table1_format_f64(&run, name, line);
-            puts(line);
-        }
-        if (run.k == steps)
-            return 0;
-        if (table1_advance_f64(&run) != GEOSMC_STATUS_OK)
-            return 1;
-    }
-}
+RUN(f32, Table1F32)
+RUN(f64, Table1F64)
 
 /* Every refusal names its argument and never touches the outputs. */
 static void check_refusals(void)

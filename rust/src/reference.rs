@@ -191,8 +191,10 @@ fn anchor_every<T: RealField + Copy>() -> u32 {
 /// truncation error `φ⁴/384` is 1.6e-8.
 const SMALL_ANGLE_SQ: f64 = 0.0025;
 
-/// `exp(θ)` on S³ for a small rotation vector, `φ = |θ|`, by the Taylor series of
-/// `(cos φ/2, sin(φ/2) θ/φ)` to second order: `(1 − φ²/8, θ/2 (1 − φ²/24))`.
+/// `exp(θ)` on S³ ([`s3::exp`](crate::s3::exp), eq:KinQ integrated at a constant rate) for a
+/// small rotation vector, `φ = |θ|`, by the Taylor series of `(cos φ/2, sin(φ/2) θ/φ)` to
+/// second order: `(1 − φ²/8, θ/2 (1 − φ²/24))`. Not `s3::exp` itself: that evaluates a cosine
+/// at every angle, which is the cost the residual step avoids.
 fn exp_small<T: RealField + Copy>(theta: &Vector3<T>) -> Vector4<T> {
     let phi_sq = theta.norm_squared();
     let v = theta * (convert::<f64, T>(0.5) * (T::one() - phi_sq / convert(24.0)));

@@ -178,3 +178,20 @@ pub fn every_law<T: nalgebra::RealField + Copy>(
     }
     out
 }
+
+/// Any `f64`, weighted to the ones that break arithmetic: NaN, ±∞, ±0, the extremes and a
+/// subnormal (the fuzz tests of the core and of the C API).
+pub fn any_f64() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        Just(f64::NAN),
+        Just(f64::INFINITY),
+        Just(f64::NEG_INFINITY),
+        Just(0.0),
+        Just(-0.0),
+        Just(f64::MAX),
+        Just(f64::MIN_POSITIVE),
+        Just(5e-324),
+        -10.0..10.0,
+        any::<f64>(),
+    ]
+}

@@ -2,29 +2,16 @@
 //! any values (NaN, infinities, zeros, huge and tiny numbers, NULL), never panics, never
 //! writes an output it refused, and a torque it accepts is finite.
 
+#[path = "../../../tests/common/mod.rs"]
+mod common;
+
 use core::ptr::{null, null_mut};
 
 use geosmc_c::*;
 use proptest::prelude::*;
 
-/// A value from the ones that break things, or any finite one.
-fn nasty() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        Just(f64::NAN),
-        Just(f64::INFINITY),
-        Just(f64::NEG_INFINITY),
-        Just(0.0),
-        Just(-0.0),
-        Just(1e-300),
-        Just(1e300),
-        Just(f64::MAX),
-        Just(f64::MIN_POSITIVE),
-        -10.0..10.0f64,
-    ]
-}
-
 fn arr<const N: usize>() -> impl Strategy<Value = [f64; N]> {
-    proptest::array::uniform(nasty())
+    proptest::array::uniform(common::any_f64())
 }
 
 /// Mostly valid values, so that calls get past the constructors.
@@ -53,7 +40,7 @@ proptest! {
 
     #[test]
     fn every_constructor_refuses_or_builds(
-        m in prop_oneof![Just(M), arr::<9>()], a in nasty(), b in nasty(), c in nasty(),
+        m in prop_oneof![Just(M), arr::<9>()], a in common::any_f64(), b in common::any_f64(), c in common::any_f64(),
         k4 in prop_oneof![Just(diag::<16>(3.0)), arr::<16>()],
         k3 in prop_oneof![Just(diag::<9>(2.0)), arr::<9>()],
         mode in -2i32..5,
@@ -81,7 +68,7 @@ proptest! {
     fn a_torque_is_finite_or_refused(
         name in 0usize..6,
         q in arr::<4>(), w in arr::<3>(), q_d in arr::<4>(), w_d in arr::<3>(),
-        w_d_dot in arr::<3>(), t in nasty(),
+        w_d_dot in arr::<3>(), t in common::any_f64(),
     ) {
         let mut c = store();
         let mut buf = [0 as core::ffi::c_char; 32];
@@ -106,7 +93,7 @@ proptest! {
     #[test]
     fn a_rigid_body_step_is_finite_or_refused(
         m in prop_oneof![Just(M), arr::<9>()], q in arr::<4>(), w in arr::<3>(),
-        tau in arr::<3>(), dt in nasty(),
+        tau in arr::<3>(), dt in common::any_f64(),
     ) {
         let mut body: GeosmcRigidBodyF64 = unsafe { core::mem::zeroed() };
         let (mut q1, mut w1) = ([7.0; 4], [7.0; 3]);
