@@ -61,6 +61,9 @@ typedef enum {
   GEOSMC_STATUS_INVERSE_OVERFLOWS = 27,
   // A duration that is not a whole number of steps.
   GEOSMC_STATUS_NOT_A_MULTIPLE_OF_DT = 28,
+  // Per-lane arguments of a batch without one entry per lane (the core's batch engine;
+  // no C function returns it).
+  GEOSMC_STATUS_NOT_ONE_PER_LANE = 29,
 } GeosmcStatus;
 
 // The sign rule of Remark 1 (`geosmc.SignMode`): the value passed as `sign_mode`.

@@ -8,10 +8,12 @@
 //! same arguments are identical. Nothing here allocates: samples go to a [`Recorder`] the
 //! caller owns and has sized.
 
-use nalgebra::{RealField, Vector3, Vector4, convert};
+use nalgebra::{RealField, SimdBool, SimdRealField, Vector3, Vector4, convert};
 
-use crate::controllers::{Controller, Diagnostics};
+use crate::controllers::{Controller, Desired, Diagnostics};
 use crate::error::{ParamError, Rule, finite, finite_all, positive};
+use crate::fixed::dot;
+use crate::lanes::{self, clamp, extract, replace};
 use crate::noise::{Noise, NoiseLevel};
 use crate::plant::Plant;
 use crate::reference::Reference;
@@ -158,6 +160,23 @@ impl<T: RealField + Copy> Options<T> {
     pub fn with_noise_stream(mut self, stream: u64) -> Self {
         self.noise_stream = stream;
         self
+    }
+
+    /// The noise generator of stream `stream` of these options' seed, if they have noise
+    /// (what a run with [`with_noise_stream`](Self::with_noise_stream)`(stream)` draws from).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{NoiseLevel, Options};
+    /// let o = Options::<f64>::new(1e-3, 10)?;
+    /// assert!(o.noise_source(0).is_none());
+    /// assert!(o.with_noise(NoiseLevel::PAPER, 3).noise_source(7).is_some());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn noise_source(&self, stream: u64) -> Option<Noise> {
+        self.noise
+            .map(|level| Noise::new(level, self.noise_seed, stream))
     }
 
     /// A constant disturbance torque added to the applied torque (N m), unknown to the
@@ -394,10 +413,6 @@ fn attitude_error<T: RealField + Copy>(q: &Vector4<T>, q_d: &Vector4<T>) -> T {
     (qmul(&conj(q_d), q) - identity::<T>()).norm()
 }
 
-fn finite_vec<T: RealField + Copy, const N: usize>(v: &nalgebra::SVector<T, N>) -> bool {
-    v.iter().all(|x| x.is_finite())
-}
-
 /// Runs the loop from `(q0, ω0)` at `t = 0` for `options.steps()` steps and returns the
 /// final `(q, ω)`. The controller is reset first; the reference starts at its `t = 0`; the
 /// noise, if any, comes from a fresh generator of `(seed, stream)`. Two calls with the same
@@ -441,44 +456,196 @@ where
     C: Controller<T> + ?Sized,
     R: Recorder<T> + ?Sized,
 {
+    let mut references = [*reference];
+    let mut noise = options.noise_source(options.noise_stream);
+    let noise = noise.as_mut().map_or(&mut [][..], core::slice::from_mut);
+    let mut result = [Ok((*q0, *omega0))];
+    let lanes = Lanes {
+        references: &mut references,
+        noise,
+        recorders: One(recorder),
+        results: &mut result,
+    };
+    // One lane of one reference, one recorder and one result cannot be refused.
+    let _ = run_lanes(plant, controller, q0, omega0, options, lanes);
+    let [result] = result;
+    result
+}
+
+/// Where [`run_lanes`] sends the samples of lane `lane`: [`Recorder`]s, one per lane.
+pub trait LaneRecorders<T: RealField + Copy> {
+    /// Takes a recorded sample of lane `lane`.
+    fn record(&mut self, lane: usize, sample: &Sample<T>);
+    /// Whether lane `lane` stops before step `step` (see [`Recorder::stop`]).
+    fn stop(&mut self, lane: usize, step: usize) -> bool;
+}
+
+impl<T: RealField + Copy, R: Recorder<T>> LaneRecorders<T> for [R] {
+    fn record(&mut self, lane: usize, sample: &Sample<T>) {
+        if let Some(r) = self.get_mut(lane) {
+            r.record(sample);
+        }
+    }
+
+    fn stop(&mut self, lane: usize, step: usize) -> bool {
+        self.get_mut(lane).is_some_and(|r| r.stop(step))
+    }
+}
+
+impl<T: RealField + Copy, X: LaneRecorders<T> + ?Sized> LaneRecorders<T> for &mut X {
+    fn record(&mut self, lane: usize, sample: &Sample<T>) {
+        (**self).record(lane, sample);
+    }
+
+    fn stop(&mut self, lane: usize, step: usize) -> bool {
+        (**self).stop(lane, step)
+    }
+}
+
+/// One recorder as the only lane (the scalar [`run`]).
+struct One<'a, R: ?Sized>(&'a mut R);
+
+impl<T: RealField + Copy, R: Recorder<T> + ?Sized> LaneRecorders<T> for One<'_, R> {
+    fn record(&mut self, _lane: usize, sample: &Sample<T>) {
+        self.0.record(sample);
+    }
+
+    fn stop(&mut self, _lane: usize, step: usize) -> bool {
+        self.0.stop(step)
+    }
+}
+
+/// What [`run_lanes`] keeps per lane, owned by the caller (nothing is allocated): lane `i`'s
+/// reference (a working copy; it is reset first), its noise generator (none at all without
+/// noise), its recorder, and where its outcome goes.
+pub struct Lanes<'a, T: RealField + Copy, R> {
+    /// The references, one per lane.
+    pub references: &'a mut [Reference<T>],
+    /// The noise generators, one per lane, or empty when the options have no noise.
+    pub noise: &'a mut [Noise],
+    /// The recorders.
+    pub recorders: R,
+    /// The final `(q, ω)` of each lane, or where and why it stopped.
+    pub results: &'a mut [Result<(Vector4<T>, Vector3<T>), SimulationError<T>>],
+}
+
+/// The sampled-data loop of `L` runs at once, one per SIMD lane of `W` (the batch engine;
+/// [`run`] is its width 1). Lane `i` is exactly the run [`run`] would make with the lane's
+/// plant, controller, reference, initial state and noise: the same arithmetic in the same
+/// order, so the same bits (without FMA contraction). A lane whose torque or state stops
+/// being finite, or whose recorder stops it, gets its [`SimulationError`] and is recorded no
+/// more; the other lanes go on (its NaNs stay in its lane).
+///
+/// # Errors
+/// Refuses (with nothing run) lanes of the wrong size: one reference, recorder and result per
+/// lane, and one noise generator per lane exactly when `options` has noise.
+///
+/// # Examples
+/// ```
+/// use geosmc::closed_loop::{run, run_lanes, Lanes};
+/// use geosmc::{AnyController, Controller, ControlLaw, Gsmc, Inertia, Options, Profile, Reference, RigidBody};
+/// use geosmc::monte_carlo::MetricsRecorder;
+/// use nalgebra::{Matrix3, SimdValue, Vector3, Vector4};
+/// use simba::simd::AutoF64x2;
+/// let m = Inertia::new(Matrix3::identity() * 6.0)?;
+/// let g = Gsmc::<f64>::table1(m);
+/// let r = Reference::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Profile::constant(Vector3::zeros())?)?;
+/// let options = Options::from_duration(1.0, 1e-2)?;
+/// let (a, b) = (Vector4::new(0.8, 0.6, 0.0, 0.0), Vector4::new(0.6, 0.0, 0.8, 0.0));
+/// // Both runs in two lanes ...
+/// let q0 = Vector4::from_fn(|i, _| AutoF64x2::new(a[i], b[i]));
+/// let mut results = [Ok((a, Vector3::zeros())); 2];
+/// let mut recorders = [MetricsRecorder::default(), MetricsRecorder::default()];
+/// let lanes = Lanes { references: &mut [r, r], noise: &mut [], recorders: &mut recorders[..], results: &mut results };
+/// let body = RigidBody::new(Inertia::<AutoF64x2>::from_lanes(&[m, m]).unwrap());
+/// let mut c = Gsmc::<AutoF64x2>::from_lanes(&[g, g]).unwrap();
+/// run_lanes(&body, &mut c, &q0, &Vector3::zeros(), &options, lanes)?;
+/// // ... are the runs one by one, to the bit.
+/// let mut one = MetricsRecorder::default();
+/// let end = run(&RigidBody::new(m), &mut AnyController::from(g), &r, &b, &Vector3::zeros(), &options, &mut one);
+/// assert_eq!((results[1], recorders[1].metrics()), (end, one.metrics()));
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn run_lanes<W, P, C, R>(
+    plant: &P,
+    controller: &mut C,
+    q0: &Vector4<W>,
+    omega0: &Vector3<W>,
+    options: &Options<W::Element>,
+    lanes: Lanes<'_, W::Element, R>,
+) -> Result<(), ParamError>
+where
+    W: SimdRealField + Copy,
+    W::Element: RealField + Copy,
+    P: Plant<W> + ?Sized,
+    C: Controller<W> + ?Sized,
+    R: LaneRecorders<W::Element>,
+{
+    let Lanes {
+        references,
+        noise,
+        mut recorders,
+        results,
+    } = lanes;
+    let n = W::LANES;
+    let noise_lanes = if options.noise.is_some() { n } else { 0 };
+    if references.len() != n || results.len() != n || noise.len() != noise_lanes {
+        return Err(ParamError::new("lanes", Rule::NotOnePerLane { lanes: n }));
+    }
     controller.reset();
-    let mut reference = *reference;
-    reference.reset();
-    let mut noise = options
-        .noise
-        .map(|level| Noise::new(level, options.noise_seed, options.noise_stream));
+    for r in references.iter_mut() {
+        r.reset();
+    }
     let dt = options.dt;
     let every = options.record_every;
+    let noisy = noise_lanes > 0;
+    let disturbance = options.disturbance.map(W::splat);
+    let limit = options.tau_max.map(W::splat);
     let (mut q, mut omega) = (*q0, *omega0);
-    let mut energy_sq = T::zero();
+    let mut energy_sq = W::zero();
+    // Bit `i` set: lane `i` still runs.
+    let mut active: u32 = u32::MAX >> (32 - n.min(32));
+    let stopped = |failure, step: usize| SimulationError {
+        step,
+        t: convert::<f64, W::Element>(step as f64) * dt,
+        failure,
+    };
     for k in 0..=options.steps {
-        let t: T = convert::<f64, T>(k as f64) * dt;
-        if recorder.stop(k) {
-            return Err(SimulationError {
-                step: k,
-                t,
-                failure: Failure::Stopped,
-            });
+        let t: W::Element = convert::<f64, W::Element>(k as f64) * dt;
+        for lane in 0..n {
+            if active >> lane & 1 == 1 && recorders.stop(lane, k) {
+                results[lane] = Err(stopped(Failure::Stopped, k));
+                active &= !(1 << lane);
+            }
         }
-        let desired = reference.desired();
-        let (q_m, omega_m) = match noise.as_mut() {
-            Some(noise) => noise.measure(&q, &omega),
-            None => (q, omega),
+        if active == 0 {
+            return Ok(());
+        }
+        let desired = pack_desired::<W>(references, t);
+        let (q_m, omega_m) = if noisy {
+            let (mut q_m, mut omega_m) = (q, omega);
+            for (lane, source) in noise.iter_mut().enumerate() {
+                let (a, b) = source.measure(&extract(&q, lane), &extract(&omega, lane));
+                replace(&mut q_m, lane, &a);
+                replace(&mut omega_m, lane, &b);
+            }
+            (q_m, omega_m)
+        } else {
+            (q, omega)
         };
         let cmd = controller.command(&q_m, &omega_m, &desired);
         let mut tau = cmd.tau;
-        if let Some(limit) = options.tau_max {
-            tau = tau.map(|v| v.clamp(-limit, limit));
+        if let Some(limit) = limit {
+            tau = tau.map(|v| clamp(v, -limit, limit));
         }
-        if !finite_vec(&tau) {
-            return Err(SimulationError {
-                step: k,
-                t,
-                failure: Failure::Torque,
-            });
+        let finite_tau = lanes::finite(&tau).bitmask() as u32;
+        let failed = active & !finite_tau;
+        for lane in (0..n).filter(|l| failed >> l & 1 == 1) {
+            results[lane] = Err(stopped(Failure::Torque, k));
         }
+        active &= finite_tau;
         if k % every == 0 || k == options.steps {
-            let noisy = noise.is_some();
             let truth = match cmd.error {
                 Some(e) if !noisy => e,
                 _ => TrackingError::new(&q, &omega, &desired.q_d, &desired.omega_d),
@@ -487,45 +654,81 @@ where
                 Some(d) => d,
                 None => controller.diagnostics(&q_m, &omega_m, &desired),
             };
-            let q_err = (truth.q_e - identity::<T>()).norm();
-            recorder.record(&Sample {
-                step: k,
-                t,
-                q,
-                omega,
-                q_d: desired.q_d,
-                omega_d: desired.omega_d,
-                tau,
-                diagnostics: if noisy {
-                    controller.diagnostics(&q, &omega, &desired)
-                } else {
-                    measured
-                },
-                diagnostics_measured: measured,
-                q_e: truth.q_e,
-                omega_e: truth.omega_e,
-                q_err,
-                q_err_measured: if noisy {
-                    attitude_error(&q_m, &desired.q_d)
-                } else {
-                    q_err
-                },
-                energy: energy_sq.sqrt(),
-            });
+            let diagnostics = if noisy {
+                controller.diagnostics(&q, &omega, &desired)
+            } else {
+                measured
+            };
+            for lane in (0..n).filter(|l| active >> l & 1 == 1) {
+                let q_e = extract(&truth.q_e, lane);
+                let q_d = extract(&desired.q_d, lane);
+                let q_err = (q_e - identity::<W::Element>()).norm();
+                recorders.record(
+                    lane,
+                    &Sample {
+                        step: k,
+                        t,
+                        q: extract(&q, lane),
+                        omega: extract(&omega, lane),
+                        q_d,
+                        omega_d: extract(&desired.omega_d, lane),
+                        tau: extract(&tau, lane),
+                        diagnostics: diagnostics.lane(lane),
+                        diagnostics_measured: measured.lane(lane),
+                        q_e,
+                        omega_e: extract(&truth.omega_e, lane),
+                        q_err,
+                        q_err_measured: if noisy {
+                            attitude_error(&extract(&q_m, lane), &q_d)
+                        } else {
+                            q_err
+                        },
+                        energy: nalgebra::ComplexField::sqrt(energy_sq.extract(lane)),
+                    },
+                );
+            }
         }
         if k == options.steps {
             break;
         }
-        (q, omega) = plant.advance(&q, &omega, &(tau + options.disturbance), dt);
-        if !finite_vec(&q) || !finite_vec(&omega) {
-            return Err(SimulationError {
-                step: k + 1,
-                t: convert::<f64, T>((k + 1) as f64) * dt,
-                failure: Failure::State,
-            });
+        (q, omega) = plant.advance(&q, &omega, &(tau + disturbance), W::splat(dt));
+        let finite_state = (lanes::finite(&q) & lanes::finite(&omega)).bitmask() as u32;
+        let failed = active & !finite_state;
+        for lane in (0..n).filter(|l| failed >> l & 1 == 1) {
+            results[lane] = Err(stopped(Failure::State, k + 1));
         }
-        energy_sq += tau.norm_squared() * dt;
-        reference.advance(convert::<f64, T>((k + 1) as f64) * dt);
+        active &= finite_state;
+        energy_sq += dot(&tau, &tau) * W::splat(dt);
+        let t1 = convert::<f64, W::Element>((k + 1) as f64) * dt;
+        for r in references.iter_mut() {
+            r.advance(t1);
+        }
     }
-    Ok((q, omega))
+    for lane in (0..n).filter(|l| active >> l & 1 == 1) {
+        results[lane] = Ok((extract(&q, lane), extract(&omega, lane)));
+    }
+    Ok(())
+}
+
+/// The lanes' desired motions at time `t`, side by side.
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+fn pack_desired<W>(references: &[Reference<W::Element>], t: W::Element) -> Desired<W>
+where
+    W: SimdRealField + Copy,
+    W::Element: RealField + Copy,
+{
+    let first = references[0].desired();
+    let mut d = Desired::new(
+        first.q_d.map(W::splat),
+        first.omega_d.map(W::splat),
+        first.omega_d_dot.map(W::splat),
+        W::splat(t),
+    );
+    for (lane, r) in references.iter().enumerate().skip(1) {
+        let x = r.desired();
+        replace(&mut d.q_d, lane, &x.q_d);
+        replace(&mut d.omega_d, lane, &x.omega_d);
+        replace(&mut d.omega_d_dot, lane, &x.omega_d_dot);
+    }
+    d
 }

@@ -67,6 +67,11 @@ pub enum Rule {
     },
     /// A positive-definite matrix so small that its inverse overflows.
     InverseOverflows,
+    /// Per-lane arguments of a batch that do not hold one entry per lane.
+    NotOnePerLane {
+        /// The batch's number of lanes.
+        lanes: usize,
+    },
     /// A duration that is not a whole number of steps `dt` (beyond 1e-9 relative).
     NotAMultipleOfDt {
         /// The step.
@@ -104,6 +109,9 @@ impl fmt::Display for Rule {
                  of the other two)"
             ),
             Self::InverseOverflows => f.write_str("is too small: its inverse overflows float64"),
+            Self::NotOnePerLane { lanes } => {
+                write!(f, "must hold one entry per lane ({lanes} lanes)")
+            }
             Self::NotAMultipleOfDt { dt } => write!(
                 f,
                 "must be a whole number of steps of dt = {dt} (to 1e-9 relative): round it, \

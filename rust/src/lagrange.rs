@@ -1,10 +1,12 @@
 //! The 4-DOF Lagrangian model of rigid-body rotation (eq:EL-model, eq:Dq, eq:Cqqp, eq:bTau):
 //! `D(q) q̈ + C(q, q̇) q̇ = τ̄` on the configuration manifold S³.
 
-use nalgebra::{Matrix4, RealField, Vector3, Vector4, convert};
+use nalgebra::{Matrix4, RealField, SimdRealField, Vector3, Vector4, convert};
 
 use crate::error::ParamError;
+use crate::fixed::{cross, dot, mat_vec, tr_mat_vec};
 use crate::inertia::Inertia;
+use crate::lanes::{MAX_LANES, gather};
 use crate::s3::{conj, hat, jmap, pure, qmat, qmul, vec_part};
 
 /// eq:bTau — `τ̄ = ½ J(q) τ`, the body torque as a generalized force in ℝ⁴.
@@ -32,8 +34,9 @@ pub fn tau_bar<T: RealField + Copy>(q: &Vector4<T>, tau: &Vector3<T>) -> Vector4
 /// assert_eq!(tau_from_bar(&q, &q), nalgebra::Vector3::zeros());
 /// ```
 #[must_use]
-pub fn tau_from_bar<T: RealField + Copy>(q: &Vector4<T>, tau_bar: &Vector4<T>) -> Vector3<T> {
-    jmap(q).transpose() * tau_bar * convert::<f64, T>(2.0)
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn tau_from_bar<T: SimdRealField + Copy>(q: &Vector4<T>, tau_bar: &Vector4<T>) -> Vector3<T> {
+    tr_mat_vec(&jmap(q), tau_bar) * convert::<f64, T>(2.0)
 }
 
 /// eq:KinQ inverted — the body angular velocity `ω = 2 Jᵀ(q) q̇` of a tangent `q̇`.
@@ -69,11 +72,122 @@ pub fn body_rate<T: RealField + Copy>(q: &Vector4<T>, qdot: &Vector4<T>) -> Vect
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Lagrangian<T: RealField + Copy> {
+pub struct Lagrangian<T: SimdRealField + Copy> {
     inertia: Inertia<T>,
     m0: T,
 }
 
+/// What the controllers read, at any width (lane `i` the model of run `i`).
+impl<T: SimdRealField + Copy> Lagrangian<T> {
+    /// `L` validated models side by side, lane `i` holding `lanes[i]`; `None` unless there
+    /// is exactly one per lane.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{Inertia, Lagrangian};
+    /// use nalgebra::{Matrix3, SimdValue};
+    /// use simba::simd::AutoF64x2;
+    /// let m = Inertia::new(Matrix3::<f64>::from_diagonal(&nalgebra::Vector3::new(1.0, 1.5, 2.0)))?;
+    /// let (a, b) = (Lagrangian::new(m, 1.0)?, Lagrangian::new(m, 1.5)?);
+    /// assert_eq!(Lagrangian::<AutoF64x2>::from_lanes(&[a, b]).unwrap().m0().extract(1), 1.5);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn from_lanes(lanes: &[Lagrangian<T::Element>]) -> Option<Self>
+    where
+        T::Element: RealField + Copy,
+    {
+        let first = lanes.first().filter(|_| lanes.len() == T::LANES)?;
+        let inertias: [Inertia<T::Element>; MAX_LANES] =
+            core::array::from_fn(|i| lanes.get(i).unwrap_or(first).inertia);
+        Some(Self {
+            inertia: Inertia::from_lanes(inertias.get(..T::LANES)?)?,
+            m0: gather(|i| lanes[i].m0),
+        })
+    }
+    /// The inertia `M` (of the body, or the controller's model `M̂` of it).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{Inertia, Lagrangian};
+    /// let m = Inertia::new(nalgebra::Matrix3::<f64>::identity())?;
+    /// assert_eq!(*Lagrangian::new(m, 1.0)?.inertia(), m);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn inertia(&self) -> &Inertia<T> {
+        &self.inertia
+    }
+
+    /// The virtual inertia `m0`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{Inertia, Lagrangian};
+    /// let m = Inertia::new(nalgebra::Matrix3::<f64>::identity() * 2.0)?;
+    /// assert_eq!(Lagrangian::new(m, 2.0)?.m0(), 2.0);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn m0(&self) -> T {
+        self.m0
+    }
+
+    /// eq:Dq applied to a vector without forming `D`:
+    /// `D(q) x = J(q) M Jᵀ(q) x + m0 q (qᵀ x)`, with `Jᵀ(q) x = vec(q* ⊗ x)` and
+    /// `J(q) y = q ⊗ [0, y]` (eq:J). About 60 flops instead of the 4×4 product's 200.
+    /// # Examples
+    /// ```
+    /// use geosmc::{Inertia, Lagrangian};
+    /// use nalgebra::{Matrix3, Vector3, Vector4};
+    /// let m = Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0));
+    /// let model = Lagrangian::new(Inertia::new(m)?, 2.0)?;
+    /// let (q, x) = (Vector4::new(0.5, 0.5, -0.5, 0.5), Vector4::new(0.1, 0.2, -0.3, 0.4));
+    /// assert!((model.d_mul(&q, &x) - model.d(&q) * x).norm() < 1e-14);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+    pub fn d_mul(&self, q: &Vector4<T>, x: &Vector4<T>) -> Vector4<T> {
+        let jt_x = vec_part(&qmul(&conj(q), x));
+        qmul(q, &pure(&mat_vec(self.inertia.matrix(), &jt_x))) + q * (dot(q, x) * self.m0)
+    }
+
+    /// eq:Dq and eq:Cqqp applied to vectors without forming `D` or `C`:
+    /// `D(q) a + C(q, q̇; h) b = D(q)(a − q̇ ⊗ (q* ⊗ b)) − J(q)(h × Jᵀ(q) b)`, since
+    /// `C(q, q̇; h) b = −J(q) h^ Jᵀ(q) b − D(q) Q(q̇) Qᵀ(q) b` and `Q(q̇) Qᵀ(q) b = q̇ ⊗ (q* ⊗ b)`
+    /// (eq:Q, `Qᵀ(q) = Q(q*)`), with `Jᵀ(q) b = vec(q* ⊗ b)` and `J(q) y = q ⊗ [0, y]`.
+    /// # Examples
+    /// ```
+    /// use geosmc::{Inertia, Lagrangian};
+    /// use nalgebra::{Matrix3, Vector3, Vector4};
+    /// let m = Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0));
+    /// let model = Lagrangian::new(Inertia::new(m)?, 2.0)?;
+    /// let q = Vector4::new(0.5, 0.5, -0.5, 0.5);
+    /// let (a, b) = (Vector4::new(0.1, 0.2, -0.3, 0.4), Vector4::new(-0.2, 0.1, 0.0, 0.3));
+    /// let qdot = Vector4::new(-0.05, 0.1, 0.0, 0.05);
+    /// let h = Vector3::new(0.3, -0.1, 0.2);
+    /// let full = model.d(&q) * a + model.c(&q, &qdot, &h) * b;
+    /// assert!((model.d_mul_plus_c_mul(&q, &a, &qdot, &h, &b) - full).norm() < 1e-14);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+    pub fn d_mul_plus_c_mul(
+        &self,
+        q: &Vector4<T>,
+        a: &Vector4<T>,
+        qdot: &Vector4<T>,
+        h: &Vector3<T>,
+        b: &Vector4<T>,
+    ) -> Vector4<T> {
+        let qc_b = qmul(&conj(q), b);
+        let gyro = qmul(q, &pure(&cross(h, &vec_part(&qc_b))));
+        self.d_mul(q, &(a - qmul(qdot, &qc_b))) - gyro
+    }
+}
+
+/// Validation and the full matrices (scalar only).
 impl<T: RealField + Copy> Lagrangian<T> {
     /// The model with inertia `M` and virtual inertia `m0 ∈ [λmin(M), λmax(M)]`.
     ///
@@ -133,34 +247,6 @@ impl<T: RealField + Copy> Lagrangian<T> {
         }
     }
 
-    /// The inertia `M` (of the body, or the controller's model `M̂` of it).
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::{Inertia, Lagrangian};
-    /// let m = Inertia::new(nalgebra::Matrix3::<f64>::identity())?;
-    /// assert_eq!(*Lagrangian::new(m, 1.0)?.inertia(), m);
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn inertia(&self) -> &Inertia<T> {
-        &self.inertia
-    }
-
-    /// The virtual inertia `m0`.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::{Inertia, Lagrangian};
-    /// let m = Inertia::new(nalgebra::Matrix3::<f64>::identity() * 2.0)?;
-    /// assert_eq!(Lagrangian::new(m, 2.0)?.m0(), 2.0);
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn m0(&self) -> T {
-        self.m0
-    }
-
     /// eq:Dq — `D(q) = J(q) M Jᵀ(q) + m0 q qᵀ`.
     /// # Examples
     /// ```
@@ -216,57 +302,6 @@ impl<T: RealField + Copy> Lagrangian<T> {
     pub fn c_plant(&self, q: &Vector4<T>, qdot: &Vector4<T>) -> Matrix4<T> {
         let h = self.inertia.matrix() * body_rate(q, qdot);
         self.c(q, qdot, &h)
-    }
-
-    /// eq:Dq applied to a vector without forming `D`:
-    /// `D(q) x = J(q) M Jᵀ(q) x + m0 q (qᵀ x)`, with `Jᵀ(q) x = vec(q* ⊗ x)` and
-    /// `J(q) y = q ⊗ [0, y]` (eq:J). About 60 flops instead of the 4×4 product's 200.
-    /// # Examples
-    /// ```
-    /// use geosmc::{Inertia, Lagrangian};
-    /// use nalgebra::{Matrix3, Vector3, Vector4};
-    /// let m = Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0));
-    /// let model = Lagrangian::new(Inertia::new(m)?, 2.0)?;
-    /// let (q, x) = (Vector4::new(0.5, 0.5, -0.5, 0.5), Vector4::new(0.1, 0.2, -0.3, 0.4));
-    /// assert!((model.d_mul(&q, &x) - model.d(&q) * x).norm() < 1e-14);
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn d_mul(&self, q: &Vector4<T>, x: &Vector4<T>) -> Vector4<T> {
-        let jt_x = vec_part(&qmul(&conj(q), x));
-        qmul(q, &pure(&(self.inertia.matrix() * jt_x))) + q * (q.dot(x) * self.m0)
-    }
-
-    /// eq:Dq and eq:Cqqp applied to vectors without forming `D` or `C`:
-    /// `D(q) a + C(q, q̇; h) b = D(q)(a − q̇ ⊗ (q* ⊗ b)) − J(q)(h × Jᵀ(q) b)`, since
-    /// `C(q, q̇; h) b = −J(q) h^ Jᵀ(q) b − D(q) Q(q̇) Qᵀ(q) b` and `Q(q̇) Qᵀ(q) b = q̇ ⊗ (q* ⊗ b)`
-    /// (eq:Q, `Qᵀ(q) = Q(q*)`), with `Jᵀ(q) b = vec(q* ⊗ b)` and `J(q) y = q ⊗ [0, y]`.
-    /// # Examples
-    /// ```
-    /// use geosmc::{Inertia, Lagrangian};
-    /// use nalgebra::{Matrix3, Vector3, Vector4};
-    /// let m = Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0));
-    /// let model = Lagrangian::new(Inertia::new(m)?, 2.0)?;
-    /// let q = Vector4::new(0.5, 0.5, -0.5, 0.5);
-    /// let (a, b) = (Vector4::new(0.1, 0.2, -0.3, 0.4), Vector4::new(-0.2, 0.1, 0.0, 0.3));
-    /// let qdot = Vector4::new(-0.05, 0.1, 0.0, 0.05);
-    /// let h = Vector3::new(0.3, -0.1, 0.2);
-    /// let full = model.d(&q) * a + model.c(&q, &qdot, &h) * b;
-    /// assert!((model.d_mul_plus_c_mul(&q, &a, &qdot, &h, &b) - full).norm() < 1e-14);
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn d_mul_plus_c_mul(
-        &self,
-        q: &Vector4<T>,
-        a: &Vector4<T>,
-        qdot: &Vector4<T>,
-        h: &Vector3<T>,
-        b: &Vector4<T>,
-    ) -> Vector4<T> {
-        let qc_b = qmul(&conj(q), b);
-        let gyro = qmul(q, &pure(&h.cross(&vec_part(&qc_b))));
-        self.d_mul(q, &(a - qmul(qdot, &qc_b))) - gyro
     }
 
     /// eq:EL-model for the plant, solved for `q̈`: `h = M ω` with `ω = 2 Jᵀ(q) q̇`, and the

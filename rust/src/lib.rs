@@ -19,6 +19,8 @@
 //! | [`noise`] | the paper's measurement noise, seeded |
 //! | [`closed_loop`] | the sampled-data closed loop |
 //! | [`monte_carlo`] | per-run parameters and metrics for batch studies |
+//! | [`lanes`] | SIMD lanes: masks, selects and per-lane access for the batch engine |
+//! | [`fixed`] | small fixed-size products written out, so that SIMD code inlines them |
 //! | [`error`] | the one error type: a named parameter and the rule it broke |
 //! | `parallel` | the parallel map over runs (feature `parallel`, rayon) |
 //!
@@ -57,8 +59,10 @@
 pub mod closed_loop;
 pub mod controllers;
 pub mod error;
+pub mod fixed;
 pub mod inertia;
 pub mod lagrange;
+pub mod lanes;
 pub mod monte_carlo;
 pub mod noise;
 #[cfg(feature = "parallel")]

@@ -7,15 +7,17 @@
 //! any law of the registry: each run rebuilds the nominal controller with that run's model
 //! `M̂` ([`AnyController::with_inertia`]).
 
-use nalgebra::{Matrix3, RealField, Vector3, Vector4, convert};
+use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4, convert};
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::SeedableRng;
 use rand_distr::{Distribution, StandardNormal, StandardUniform};
 
-use crate::closed_loop::{Failure, Options, Recorder, Sample, SimulationError, run};
-use crate::controllers::AnyController;
+use crate::closed_loop::{Failure, Lanes, Options, Recorder, Sample, SimulationError, run, run_lanes};
+use crate::controllers::{AnyController, ControlLaw, LawVisitor};
 use crate::error::{ParamError, finite_all, in_unit_interval, non_negative};
 use crate::inertia::Inertia;
+use crate::lanes::{MAX_LANES, gather_matrix};
+use crate::noise::Noise;
 use crate::plant::RigidBody;
 use crate::reference::{Profile, Reference};
 use crate::s3::{identity, normalize, unit};
@@ -607,5 +609,154 @@ impl<T: RealField + Copy> Study<T> {
             spec,
             metrics,
         }
+    }
+
+    /// The runs `indices` side by side in the SIMD lanes of `W` (one index per lane): the
+    /// batch engine. Each outcome equals [`run_until`](Self::run_until)'s for its index, to
+    /// the bit. Returns `false`, with `out` untouched, if the lanes cannot be formed (the
+    /// wrong number of indices or outcomes, or a reference start that is refused); run those
+    /// indices one by one then.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::monte_carlo::{Draw, Spread, Study};
+    /// use geosmc::{AnyController, Inertia, Options, Profile};
+    /// use nalgebra::{Matrix3, Vector3};
+    /// use simba::simd::AutoF64x2;
+    /// let m = Inertia::new(Matrix3::identity() * 6.0)?;
+    /// let spread = Spread::new(Draw::Uniform, Draw::Uniform)?.with_inertia_spread(0.1)?;
+    /// let options = Options::from_duration(2.0, 1e-2)?;
+    /// let study = Study::new(m, AnyController::table1("gsmc", m).unwrap(), spread,
+    ///     Profile::constant(Vector3::new(0.0, 0.0, 0.1))?, options, 7);
+    /// let mut out = [study.run(0), study.run(0)];
+    /// assert!(study.run_lanes::<AutoF64x2>(&[4, 5], &|| false, &mut out));
+    /// assert_eq!((out[0], out[1]), (study.run(4), study.run(5)));
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+    pub fn run_lanes<W>(
+        &self,
+        indices: &[u64],
+        halt: &(dyn Fn() -> bool + Sync),
+        out: &mut [Outcome<T>],
+    ) -> bool
+    where
+        W: SimdRealField<Element = T> + Copy,
+    {
+        let n = W::LANES;
+        let (Some(&first), true) = (indices.first(), indices.len() == n && out.len() == n) else {
+            return false;
+        };
+        let index = |lane: usize| indices.get(lane).copied().unwrap_or(first);
+        let nominal = self.controller.inertia();
+        let specs: [RunSpec<T>; MAX_LANES] =
+            core::array::from_fn(|lane| self.spread.draw(nominal, self.seed, index(lane)));
+        let mut references = [Reference::new(specs[0].q_d0, self.profile); MAX_LANES];
+        for (lane, r) in references.iter_mut().enumerate().take(n) {
+            *r = Reference::new(specs[lane].q_d0, self.profile);
+        }
+        let Ok(fallback) = references[0] else {
+            return false;
+        };
+        if references[..n].iter().any(Result::is_err) {
+            return false;
+        }
+        let mut references: [Reference<T>; MAX_LANES] =
+            core::array::from_fn(|lane| references[lane].unwrap_or(fallback));
+        let mut noise: [Option<Noise>; MAX_LANES] =
+            core::array::from_fn(|lane| self.options.noise_source(index(lane)));
+        let mut noise_lanes: [Noise; MAX_LANES] = match noise[0].clone() {
+            Some(n0) => core::array::from_fn(|lane| noise[lane].take().unwrap_or_else(|| n0.clone())),
+            None => return self.run_lanes_with::<W>(&specs, &mut references, &mut [], halt, indices, out),
+        };
+        self.run_lanes_with::<W>(&specs, &mut references, &mut noise_lanes[..n], halt, indices, out)
+    }
+
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+    fn run_lanes_with<W>(
+        &self,
+        specs: &[RunSpec<T>; MAX_LANES],
+        references: &mut [Reference<T>; MAX_LANES],
+        noise: &mut [Noise],
+        halt: &(dyn Fn() -> bool + Sync),
+        indices: &[u64],
+        out: &mut [Outcome<T>],
+    ) -> bool
+    where
+        W: SimdRealField<Element = T> + Copy,
+    {
+        let n = W::LANES;
+        let plants = [self.plant; MAX_LANES];
+        let Some(plant) = Inertia::<W>::from_lanes(&plants[..n]) else {
+            return false;
+        };
+        let mut recorders: [Halting<'_, T>; MAX_LANES] = core::array::from_fn(|_| Halting {
+            inner: MetricsRecorder::default(),
+            halt,
+        });
+        let start = Ok((identity(), Vector3::zeros()));
+        let mut results = [start; MAX_LANES];
+        let q0: Vector4<W> = gather_matrix(|lane| specs[lane].q0);
+        let omega0: Vector3<W> = gather_matrix(|lane| specs[lane].omega0);
+        let batch = InLanes::<W, T> {
+            plant: RigidBody::new(plant),
+            specs,
+            q0,
+            omega0,
+            options: &self.options,
+            lanes: Lanes {
+                references: &mut references[..n],
+                noise,
+                recorders: &mut recorders[..n],
+                results: &mut results[..n],
+            },
+        };
+        let mut controller = self.controller;
+        if !controller.visit(batch) {
+            return false;
+        }
+        for lane in 0..n {
+            out[lane] = Outcome {
+                index: indices[lane],
+                spec: specs[lane],
+                metrics: results[lane].map(|_| recorders[lane].inner.metrics()),
+            };
+        }
+        true
+    }
+}
+
+/// The lanes of one batch, handed to the law of the study's controller (a [`LawVisitor`]), so
+/// that the loop is compiled for that law alone.
+struct InLanes<'a, 'h, W: SimdRealField<Element = T> + Copy, T: RealField + Copy> {
+    plant: RigidBody<W>,
+    specs: &'a [RunSpec<T>; MAX_LANES],
+    q0: Vector4<W>,
+    omega0: Vector3<W>,
+    options: &'a Options<T>,
+    lanes: Lanes<'a, T, &'a mut [Halting<'h, T>]>,
+}
+
+impl<W: SimdRealField<Element = T> + Copy, T: RealField + Copy> LawVisitor<T>
+    for InLanes<'_, '_, W, T>
+{
+    type Output = bool;
+
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+    fn visit<L: ControlLaw<T>>(self, law: &mut L) -> bool {
+        let laws: [L; MAX_LANES] =
+            core::array::from_fn(|lane| law.with_inertia(self.specs[lane].inertia_model));
+        let Some(mut lanes) = L::lanes::<W>(&laws[..W::LANES]) else {
+            return false;
+        };
+        let InLanes {
+            plant,
+            q0,
+            omega0,
+            options,
+            lanes: per_lane,
+            ..
+        } = self;
+        run_lanes(&plant, &mut lanes, &q0, &omega0, options, per_lane).is_ok()
     }
 }

@@ -4,6 +4,7 @@
 
 use nalgebra::{RealField, SVector, SimdBool, SimdRealField, Vector3, Vector4, convert};
 
+use crate::fixed::{cross, mat_vec};
 use crate::inertia::Inertia;
 use crate::lagrange::{Lagrangian, body_rate};
 use crate::rk4::{Rk4, System};
@@ -51,8 +52,8 @@ pub fn euler_dynamics<T: SimdRealField + Copy>(
     omega: &Vector3<T>,
     tau: &Vector3<T>,
 ) -> Vector3<T> {
-    let h = inertia.matrix() * omega;
-    inertia.inverse() * (h.cross(omega) + tau)
+    let h = mat_vec(inertia.matrix(), omega);
+    mat_vec(inertia.inverse(), &(cross(&h, omega) + tau))
 }
 
 /// Packs `(a, b)` into one state vector.
@@ -268,7 +269,7 @@ where
 /// assert!((w[0] - 1e-3).abs() < 1e-15);
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
-pub trait Plant<T: RealField + Copy> {
+pub trait Plant<T: SimdRealField + Copy> {
     /// One step of length `dt` from `(q, ω)` under the held body torque `τ`.
     fn advance(
         &self,
@@ -279,7 +280,10 @@ pub trait Plant<T: RealField + Copy> {
     ) -> (Vector4<T>, Vector3<T>);
 }
 
-impl<T: RealField + Copy> Plant<T> for RigidBody<T> {
+impl<T: SimdRealField + Copy> Plant<T> for RigidBody<T>
+where
+    T::Element: RealField + Copy,
+{
     fn advance(
         &self,
         q: &Vector4<T>,

@@ -5,7 +5,7 @@
 //! quaternion is its conjugate. Every function here is total: it returns a value for any
 //! finite or non-finite input and never panics.
 
-use nalgebra::{Matrix3, Matrix4, Matrix4x3, RealField, Vector3, Vector4, convert};
+use nalgebra::{Matrix3, Matrix4, Matrix4x3, RealField, SimdRealField, Vector3, Vector4, convert};
 
 use crate::error::{ParamError, Rule, finite_all};
 
@@ -16,7 +16,8 @@ use crate::error::{ParamError, Rule, finite_all};
 /// assert_eq!(identity::<f64>(), nalgebra::Vector4::new(1.0, 0.0, 0.0, 0.0));
 /// ```
 #[must_use]
-pub fn identity<T: RealField + Copy>() -> Vector4<T> {
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn identity<T: SimdRealField + Copy>() -> Vector4<T> {
     Vector4::new(T::one(), T::zero(), T::zero(), T::zero())
 }
 
@@ -28,7 +29,8 @@ pub fn identity<T: RealField + Copy>() -> Vector4<T> {
 /// assert_eq!(vec_part(&x), nalgebra::Vector3::new(2.0, 3.0, 4.0));
 /// ```
 #[must_use]
-pub fn vec_part<T: RealField + Copy>(x: &Vector4<T>) -> Vector3<T> {
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn vec_part<T: SimdRealField + Copy>(x: &Vector4<T>) -> Vector3<T> {
     Vector3::new(x[1], x[2], x[3])
 }
 
@@ -40,7 +42,8 @@ pub fn vec_part<T: RealField + Copy>(x: &Vector4<T>) -> Vector3<T> {
 /// assert_eq!(pure(&w), nalgebra::Vector4::new(0.0, 1.0, 2.0, 3.0));
 /// ```
 #[must_use]
-pub fn pure<T: RealField + Copy>(w: &Vector3<T>) -> Vector4<T> {
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn pure<T: SimdRealField + Copy>(w: &Vector3<T>) -> Vector4<T> {
     Vector4::new(T::zero(), w[0], w[1], w[2])
 }
 
@@ -67,7 +70,8 @@ pub fn hat<T: RealField + Copy>(u: &Vector3<T>) -> Matrix3<T> {
 /// assert!((jmap(&q) * w - qmul(&q, &pure(&w))).norm() < 1e-15);
 /// ```
 #[must_use]
-pub fn jmap<T: RealField + Copy>(x: &Vector4<T>) -> Matrix4x3<T> {
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn jmap<T: SimdRealField + Copy>(x: &Vector4<T>) -> Matrix4x3<T> {
     let (x0, x1, x2, x3) = (x[0], x[1], x[2], x[3]);
     Matrix4x3::new(-x1, -x2, -x3, x0, -x3, x2, x3, x0, -x1, -x2, x1, x0)
 }
@@ -134,7 +138,8 @@ pub fn wmat<T: RealField + Copy>(x: &Vector4<T>) -> Matrix4<T> {
 /// assert_eq!(qmul(&i, &j), Vector4::new(0.0, 0.0, 0.0, 1.0));
 /// ```
 #[must_use]
-pub fn qmul<T: RealField + Copy>(a: &Vector4<T>, b: &Vector4<T>) -> Vector4<T> {
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn qmul<T: SimdRealField + Copy>(a: &Vector4<T>, b: &Vector4<T>) -> Vector4<T> {
     let (a0, a1, a2, a3) = (a[0], a[1], a[2], a[3]);
     let (b0, b1, b2, b3) = (b[0], b[1], b[2], b[3]);
     Vector4::new(
@@ -153,7 +158,8 @@ pub fn qmul<T: RealField + Copy>(a: &Vector4<T>, b: &Vector4<T>) -> Vector4<T> {
 /// assert_eq!(qmul(&q, &conj(&q)), identity());
 /// ```
 #[must_use]
-pub fn conj<T: RealField + Copy>(x: &Vector4<T>) -> Vector4<T> {
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn conj<T: SimdRealField + Copy>(x: &Vector4<T>) -> Vector4<T> {
     Vector4::new(x[0], -x[1], -x[2], -x[3])
 }
 
@@ -169,7 +175,8 @@ pub fn conj<T: RealField + Copy>(x: &Vector4<T>) -> Vector4<T> {
 /// assert!((r * Vector3::x() - Vector3::y()).norm() < 1e-15);
 /// ```
 #[must_use]
-pub fn rotation<T: RealField + Copy>(q: &Vector4<T>) -> Matrix3<T> {
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn rotation<T: SimdRealField + Copy>(q: &Vector4<T>) -> Matrix3<T> {
     let two: T = convert(2.0);
     let (w, x, y, z) = (q[0], q[1], q[2], q[3]);
     let (xx, yy, zz) = (x * x, y * y, z * z);

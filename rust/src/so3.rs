@@ -7,9 +7,10 @@
 //! SO(3) twice, which is why a law on SO(3) does not unwind but has an undesired equilibrium
 //! at every 180° error instead.
 
-use nalgebra::{Matrix3, RealField, Vector3, Vector4, convert};
+use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4, convert};
 
 use crate::error::{ParamError, Rule, finite_all};
+use crate::fixed::{mat_mat, transpose};
 
 pub use crate::s3::{hat, rotation};
 
@@ -23,7 +24,8 @@ pub use crate::s3::{hat, rotation};
 /// assert_eq!(vee(&hat(&u)), u);
 /// ```
 #[must_use]
-pub fn vee<T: RealField + Copy>(a: &Matrix3<T>) -> Vector3<T> {
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn vee<T: SimdRealField + Copy>(a: &Matrix3<T>) -> Vector3<T> {
     let half: T = convert(0.5);
     Vector3::new(
         (a[(2, 1)] - a[(1, 2)]) * half,
@@ -103,9 +105,10 @@ pub fn from_rotation<T: RealField + Copy>(r: &Matrix3<T>) -> Vector4<T> {
 /// assert!((e - Vector3::new(2.0 * 0.8 * 0.6, 0.0, 0.0)).norm() < 1e-15);
 /// ```
 #[must_use]
-pub fn attitude_error<T: RealField + Copy>(r: &Matrix3<T>, r_d: &Matrix3<T>) -> Vector3<T> {
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn attitude_error<T: SimdRealField + Copy>(r: &Matrix3<T>, r_d: &Matrix3<T>) -> Vector3<T> {
     let half: T = convert(0.5);
-    vee(&(r_d.transpose() * r - r.transpose() * r_d)) * half
+    vee(&(mat_mat(&transpose(r_d), r) - mat_mat(&transpose(r), r_d))) * half
 }
 
 /// `r` if it is a rotation matrix: finite, `‖RᵀR − I‖_max ≤ 1e-9` and `|det R − 1| ≤ 1e-9`.

@@ -4,7 +4,10 @@
 //! `q_e = Qᵀ(q_d) q = q_d⁻¹ ⊗ q`, `ω_e = ω − Rᵀ(q_e) ω_d`, `q̇_e = ½ J(q_e) ω_e`, and the error
 //! obeys `D(q_e) q̈_e + C(q_e, q̇_e; w_r) q̇_e = ½ J(q_e) τ_c` (eq:ER-model).
 
-use nalgebra::{Matrix3, RealField, Vector3, Vector4, convert};
+use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4, convert};
+
+use crate::fixed::{cross, mat_vec, transpose};
+use crate::lanes::{all, all_zero, select};
 
 use crate::inertia::Inertia;
 use crate::plant::kinematics;
@@ -24,7 +27,7 @@ use crate::ts3::{Ts3, Ts3Element};
 /// assert!((e.q_e - Vector4::new(1.0, 0.0, 0.0, 0.0)).norm() < 1e-15 && e.omega_e.norm() < 1e-15);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TrackingError<T: RealField + Copy> {
+pub struct TrackingError<T: SimdRealField + Copy> {
     /// eq:qErr — `q_e = Qᵀ(q_d) q`.
     pub q_e: Vector4<T>,
     /// `ω_e = ω − Rᵀ(q_e) ω_d` (below eq:qErrp).
@@ -37,7 +40,7 @@ pub struct TrackingError<T: RealField + Copy> {
     pub rt: Matrix3<T>,
 }
 
-impl<T: RealField + Copy> TrackingError<T> {
+impl<T: SimdRealField + Copy> TrackingError<T> {
     /// eq:qErr, eq:qErrp — the error of `(q, ω)` against `(q_d, ω_d)`.
     /// # Examples
     /// ```
@@ -48,11 +51,12 @@ impl<T: RealField + Copy> TrackingError<T> {
     /// assert_eq!(e.q_e, Vector4::new(0.0, 1.0, 0.0, 0.0));
     /// ```
     #[must_use]
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     pub fn new(q: &Vector4<T>, omega: &Vector3<T>, q_d: &Vector4<T>, omega_d: &Vector3<T>) -> Self {
         // Qᵀ(q_d) q = Q(q_d*) q = q_d* ⊗ q (eq:Q).
         let q_e = qmul(&conj(q_d), q);
-        let rt = rotation(&q_e).transpose();
-        let v = rt * omega_d;
+        let rt = transpose(&rotation(&q_e));
+        let v = mat_vec(&rt, omega_d);
         let omega_e = omega - v;
         Self {
             q_e,
@@ -77,10 +81,13 @@ impl<T: RealField + Copy> TrackingError<T> {
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     #[must_use]
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     pub fn w_r(&self, inertia: &Inertia<T>) -> Vector3<T> {
         let m = inertia.matrix();
         // = M (ω_e + 2v) − tr(M) v: one product by M instead of forming tr(M) I3 − 2M.
-        m * (self.omega_e + self.v * convert::<f64, T>(2.0)) - self.v * m.trace()
+        // tr(M) summed as nalgebra's `trace` does.
+        let trace = (m[(0, 0)] + m[(1, 1)]) + m[(2, 2)];
+        mat_vec(m, &(self.omega_e + self.v * convert::<f64, T>(2.0))) - self.v * trace
     }
 
     /// eq:Tff — `τ_c = (M v)^ v − M Rᵀ(q_e) ω̇_d + τ`, the torque that drives the error model.
@@ -103,7 +110,7 @@ impl<T: RealField + Copy> TrackingError<T> {
         omega_d_dot: &Vector3<T>,
     ) -> Vector3<T> {
         let m = inertia.matrix();
-        (m * self.v).cross(&self.v) - m * (self.rt * omega_d_dot) + tau
+        cross(&mat_vec(m, &self.v), &self.v) - mat_vec(m, &mat_vec(&self.rt, omega_d_dot)) + tau
     }
 
     /// eq:Tff solved for the applied torque: `τ = τ_c − (M v)^ v + M Rᵀ(q_e) ω̇_d`.
@@ -120,6 +127,7 @@ impl<T: RealField + Copy> TrackingError<T> {
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     #[must_use]
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     pub fn applied_torque(
         &self,
         inertia: &Inertia<T>,
@@ -127,12 +135,14 @@ impl<T: RealField + Copy> TrackingError<T> {
         omega_d_dot: &Vector3<T>,
     ) -> Vector3<T> {
         let m = inertia.matrix();
-        let gyro = tau_c - (m * self.v).cross(&self.v);
-        // M Rᵀ(q_e) ω̇_d is exactly zero for a constant ω_d; skip its two products then.
-        if omega_d_dot.iter().all(|x| *x == T::zero()) {
+        let gyro = tau_c - cross(&mat_vec(m, &self.v), &self.v);
+        // M Rᵀ(q_e) ω̇_d is exactly zero for a constant ω_d; skip its two products then (in
+        // the lanes where ω̇_d = 0, so that a lane's bits do not depend on its neighbours).
+        let constant = all_zero(omega_d_dot);
+        if all(constant) {
             gyro
         } else {
-            gyro + m * (self.rt * omega_d_dot)
+            select(constant, &gyro, &(gyro + mat_vec(m, &mat_vec(&self.rt, omega_d_dot))))
         }
     }
 }

@@ -58,11 +58,14 @@ pub enum GeosmcStatus {
     InverseOverflows = 27,
     /// A duration that is not a whole number of steps.
     NotAMultipleOfDt = 28,
+    /// Per-lane arguments of a batch without one entry per lane (the core's batch engine;
+    /// no C function returns it).
+    NotOnePerLane = 29,
 }
 
 impl GeosmcStatus {
     /// Every status, for the lookup from a C `int`.
-    const ALL: [Self; 24] = [
+    const ALL: [Self; 25] = [
         Self::Ok,
         Self::NullPointer,
         Self::NotInitialized,
@@ -87,6 +90,7 @@ impl GeosmcStatus {
         Self::NotARigidBody,
         Self::InverseOverflows,
         Self::NotAMultipleOfDt,
+        Self::NotOnePerLane,
     ];
 }
 
@@ -112,6 +116,7 @@ impl From<Rule> for GeosmcStatus {
             Rule::NotARigidBody { .. } => Self::NotARigidBody,
             Rule::InverseOverflows => Self::InverseOverflows,
             Rule::NotAMultipleOfDt { .. } => Self::NotAMultipleOfDt,
+            Rule::NotOnePerLane { .. } => Self::NotOnePerLane,
         }
     }
 }
@@ -238,6 +243,7 @@ impl GeosmcStatus {
         }
         Self::InverseOverflows => c"is so small that its inverse overflows",
         Self::NotAMultipleOfDt => c"must be a whole number of steps dt",
+        Self::NotOnePerLane => c"must hold one entry per lane",
         }
     }
 }

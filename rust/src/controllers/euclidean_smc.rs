@@ -10,10 +10,12 @@
 //! The API spells `Λ` as `lam`, like the GSMC's `λ`: it is the matrix form of the same gain
 //! (a scalar `lam` means `lam I4`).
 
-use nalgebra::{convert, Matrix4, RealField, Vector3, Vector4};
+use nalgebra::{Matrix4, RealField, SimdRealField, Vector3, Vector4, convert};
 
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value};
 use crate::error::ParamError;
+use crate::fixed::mat_vec;
+use crate::lanes::{MAX_LANES, gather_matrix};
 use crate::inertia::{check_gain, Inertia};
 use crate::lagrange::{tau_from_bar, Lagrangian};
 use crate::s3::jmap;
@@ -33,22 +35,24 @@ use crate::s3::jmap;
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct EuclideanSmc<T: RealField + Copy> {
+pub struct EuclideanSmc<T: SimdRealField + Copy> {
     model: Lagrangian<T>,
     lambda: Matrix4<T>,
     k_s: Matrix4<T>,
 }
 
 /// `(q̇, q̇_d, q̈_d)` from the measurement and the reference (eq:KinQ and its derivative).
-fn rates<T: RealField + Copy>(
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+fn rates<T: SimdRealField + Copy>(
     q: &Vector4<T>,
     omega: &Vector3<T>,
     d: &Desired<T>,
 ) -> (Vector4<T>, Vector4<T>, Vector4<T>) {
     let half: T = convert(0.5);
-    let qdot = jmap(q) * omega * half;
-    let qdot_d = jmap(&d.q_d) * d.omega_d * half;
-    let qddot_d = (jmap(&qdot_d) * d.omega_d + jmap(&d.q_d) * d.omega_d_dot) * half;
+    let qdot = mat_vec(&jmap(q), omega) * half;
+    let qdot_d = mat_vec(&jmap(&d.q_d), &d.omega_d) * half;
+    let qddot_d =
+        (mat_vec(&jmap(&qdot_d), &d.omega_d) + mat_vec(&jmap(&d.q_d), &d.omega_d_dot)) * half;
     (qdot, qdot_d, qddot_d)
 }
 
@@ -77,6 +81,27 @@ impl<T: RealField + Copy> EuclideanSmc<T> {
             model,
             lambda: check_gain(&lambda, "lam")?,
             k_s: check_gain(&k_s, "k_s")?,
+        })
+    }
+
+}
+
+/// The law at any width: at `L` lanes, lane `i` is the controller of run `i`.
+impl<T: SimdRealField + Copy> EuclideanSmc<T> {
+    /// `L` controllers side by side, lane `i` holding `lanes[i]` (`M̂`, `m0`, `Λ`, `K_s` per lane). `None`
+    /// unless there is one per lane.
+    #[must_use]
+    pub fn from_lanes(lanes: &[EuclideanSmc<T::Element>]) -> Option<Self>
+    where
+        T::Element: RealField + Copy,
+    {
+        let first = lanes.first().filter(|_| lanes.len() == T::LANES)?;
+        let models: [Lagrangian<T::Element>; MAX_LANES] =
+            core::array::from_fn(|i| lanes.get(i).unwrap_or(first).model);
+        Some(Self {
+            model: Lagrangian::from_lanes(&models[..T::LANES])?,
+            lambda: gather_matrix(|i| lanes[i].lambda),
+            k_s: gather_matrix(|i| lanes[i].k_s),
         })
     }
 
@@ -135,23 +160,25 @@ impl<T: RealField + Copy> EuclideanSmc<T> {
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     #[must_use]
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     pub fn s0(&self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Vector4<T> {
         let (qdot, qdot_d, _) = rates(q, omega, d);
-        qdot - qdot_d + self.lambda * (q - d.q_d)
+        qdot - qdot_d + mat_vec(&self.lambda, &(q - d.q_d))
     }
 }
 
-impl<T: RealField + Copy> Controller<T> for EuclideanSmc<T> {
+impl<T: SimdRealField + Copy> Controller<T> for EuclideanSmc<T> {
     /// eq:s0 and the Slotine–Li law `τ̄ = D q̈_r + C q̇_r − K_s s0`, `τ = 2 Jᵀ(q) τ̄` (eq:bTau).
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Command<T> {
         let (qdot, qdot_d, qddot_d) = rates(q, omega, d);
-        let correction = self.lambda * (q - d.q_d);
+        let correction = mat_vec(&self.lambda, &(q - d.q_d));
         let qdot_r = qdot_d - correction;
-        let qddot_r = qddot_d - self.lambda * (qdot - qdot_d);
+        let qddot_r = qddot_d - mat_vec(&self.lambda, &(qdot - qdot_d));
         // s0 = q̇ − q̇_r, written as eq:s0 prints it (the same rounding as `s0()`).
         let s0 = qdot - qdot_d + correction;
-        let h = self.model.inertia().matrix() * omega;
-        let tau_bar = self.model.d_mul_plus_c_mul(q, &qddot_r, &qdot, &h, &qdot_r) - self.k_s * s0;
+        let h = mat_vec(self.model.inertia().matrix(), omega);
+        let tau_bar = self.model.d_mul_plus_c_mul(q, &qddot_r, &qdot, &h, &qdot_r) - mat_vec(&self.k_s, &s0);
         Command {
             tau: tau_from_bar(q, &tau_bar),
             diagnostics: Some(Diagnostics {
@@ -163,6 +190,7 @@ impl<T: RealField + Copy> Controller<T> for EuclideanSmc<T> {
     }
 
     /// eq:s0.
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn diagnostics(&self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Diagnostics<T> {
         Diagnostics {
             s: Some(self.s0(q, omega, d)),
@@ -196,6 +224,12 @@ impl<T: RealField + Copy> ControlLaw<T> for EuclideanSmc<T> {
             model: self.model.with_inertia(inertia),
             ..*self
         }
+    }
+
+    type Lanes<W: SimdRealField<Element = T> + Copy> = EuclideanSmc<W>;
+
+    fn lanes<W: SimdRealField<Element = T> + Copy>(lanes: &[Self]) -> Option<EuclideanSmc<W>> {
+        EuclideanSmc::from_lanes(lanes)
     }
 
     fn visit_params(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {

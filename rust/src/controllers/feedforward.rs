@@ -13,7 +13,10 @@
 //! (The GSMC's eq:Tff is the same cancellation written for its 4-DOF error model; the
 //! baseline works in ℝ⁴ and has its own.)
 
-use nalgebra::{RealField, Vector3};
+use nalgebra::{SimdRealField, Vector3};
+
+use crate::fixed::{cross, mat_vec};
+use crate::lanes::{all, all_zero, select};
 
 use crate::inertia::Inertia;
 use crate::tracking::TrackingError;
@@ -35,18 +38,21 @@ use crate::tracking::TrackingError;
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
 #[must_use]
-pub fn feed_forward<T: RealField + Copy>(
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn feed_forward<T: SimdRealField + Copy>(
     inertia: &Inertia<T>,
     omega: &Vector3<T>,
     e: &TrackingError<T>,
     omega_d_dot: &Vector3<T>,
 ) -> Vector3<T> {
     let m = inertia.matrix();
-    let ff = omega.cross(&(m * omega)) - m * omega.cross(&e.v);
-    // M̂ R_eᵀ ω̇_d is exactly zero for a constant ω_d; skip its two products then.
-    if omega_d_dot.iter().all(|x| *x == T::zero()) {
+    let ff = cross(omega, &mat_vec(m, omega)) - mat_vec(m, &cross(omega, &e.v));
+    // M̂ R_eᵀ ω̇_d is exactly zero for a constant ω_d; skip its two products then (lane by
+    // lane, as in `TrackingError::applied_torque`).
+    let constant = all_zero(omega_d_dot);
+    if all(constant) {
         ff
     } else {
-        ff + m * (e.rt * omega_d_dot)
+        select(constant, &ff, &(ff + mat_vec(m, &mat_vec(&e.rt, omega_d_dot))))
     }
 }

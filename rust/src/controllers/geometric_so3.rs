@@ -9,11 +9,13 @@
 //! the same point: no unwinding. In exchange `e_R = 2 q0,e q⃗_e` vanishes at every 180° error
 //! (`q0,e = 0`), an undesired equilibrium from which the law does not move the body.
 
-use nalgebra::{Matrix3, RealField, Vector3, Vector4};
+use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4};
 
 use super::feedforward::feed_forward;
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value, matched};
 use crate::error::{ParamError, positive};
+use crate::fixed::{mat_vec, transpose};
+use crate::lanes::{MAX_LANES, gather, gather_matrix};
 use crate::inertia::{Inertia, check_gain};
 use crate::so3::attitude_error;
 use crate::tracking::TrackingError;
@@ -32,7 +34,7 @@ use crate::tracking::TrackingError;
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct GeometricSo3<T: RealField + Copy> {
+pub struct GeometricSo3<T: SimdRealField + Copy> {
     inertia: Inertia<T>,
     k_r: T,
     k_omega: Matrix3<T>,
@@ -57,6 +59,27 @@ impl<T: RealField + Copy> GeometricSo3<T> {
             inertia,
             k_r: positive(k_r, "k_R")?,
             k_omega: check_gain(&k_omega, "k_Omega")?,
+        })
+    }
+
+}
+
+/// The law at any width: at `L` lanes, lane `i` is the controller of run `i`.
+impl<T: SimdRealField + Copy> GeometricSo3<T> {
+    /// `L` controllers side by side, lane `i` holding `lanes[i]` (`M̂`, `k_R`, `k_Ω` per lane). `None`
+    /// unless there is one per lane.
+    #[must_use]
+    pub fn from_lanes(lanes: &[GeometricSo3<T::Element>]) -> Option<Self>
+    where
+        T::Element: RealField + Copy,
+    {
+        let first = lanes.first().filter(|_| lanes.len() == T::LANES)?;
+        let inertias: [Inertia<T::Element>; MAX_LANES] =
+            core::array::from_fn(|i| lanes.get(i).unwrap_or(first).inertia);
+        Some(Self {
+            inertia: Inertia::from_lanes(&inertias[..T::LANES])?,
+            k_r: gather(|i| lanes[i].k_r),
+            k_omega: gather_matrix(|i| lanes[i].k_omega),
         })
     }
 
@@ -90,12 +113,13 @@ impl<T: RealField + Copy> GeometricSo3<T> {
     }
 }
 
-impl<T: RealField + Copy> Controller<T> for GeometricSo3<T> {
+impl<T: SimdRealField + Copy> Controller<T> for GeometricSo3<T> {
     /// `τ = −k_R e_R − k_Ω e_Ω + FF`, with `e_R` of `R_dᵀ R = R(q_e) = (R_eᵀ)ᵀ`.
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Command<T> {
         let e = TrackingError::new(q, omega, &d.q_d, &d.omega_d);
-        let e_r = attitude_error(&e.rt.transpose(), &Matrix3::identity());
-        let tau = -e_r * self.k_r - self.k_omega * e.omega_e
+        let e_r = attitude_error(&transpose(&e.rt), &Matrix3::identity());
+        let tau = -e_r * self.k_r - mat_vec(&self.k_omega, &e.omega_e)
             + feed_forward(&self.inertia, omega, &e, &d.omega_d_dot);
         Command {
             tau,
@@ -105,6 +129,7 @@ impl<T: RealField + Copy> Controller<T> for GeometricSo3<T> {
     }
 
     /// The law has neither a sliding variable nor a sign.
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn diagnostics(&self, _q: &Vector4<T>, _omega: &Vector3<T>, _d: &Desired<T>) -> Diagnostics<T> {
         Diagnostics::default()
     }
@@ -132,6 +157,12 @@ impl<T: RealField + Copy> ControlLaw<T> for GeometricSo3<T> {
 
     fn with_inertia(&self, inertia: Inertia<T>) -> Self {
         Self { inertia, ..*self }
+    }
+
+    type Lanes<W: SimdRealField<Element = T> + Copy> = GeometricSo3<W>;
+
+    fn lanes<W: SimdRealField<Element = T> + Copy>(lanes: &[Self]) -> Option<GeometricSo3<W>> {
+        GeometricSo3::from_lanes(lanes)
     }
 
     fn visit_params(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {

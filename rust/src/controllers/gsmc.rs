@@ -9,11 +9,13 @@
 //! With a [`SignMode`] other than `None` the law is applied to `h q_e` (Remark 1, corrected
 //! in NOTES; see [`sign`](super::sign)).
 
-use nalgebra::{convert, Matrix4, RealField, Vector3, Vector4};
+use nalgebra::{Matrix4, RealField, SimdRealField, Vector3, Vector4, convert};
 
 use super::sign::{Sign, SignMode};
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value};
 use crate::error::{ParamError, positive};
+use crate::fixed::mat_vec;
+use crate::lanes::{MAX_LANES, gather, gather_matrix};
 use crate::inertia::{check_gain, Inertia};
 use crate::lagrange::{tau_from_bar, Lagrangian};
 use crate::s3::identity;
@@ -34,7 +36,7 @@ use crate::tracking::TrackingError;
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Gsmc<T: RealField + Copy> {
+pub struct Gsmc<T: SimdRealField + Copy> {
     model: Lagrangian<T>,
     lambda: T,
     k_r: Matrix4<T>,
@@ -43,7 +45,8 @@ pub struct Gsmc<T: RealField + Copy> {
 
 /// The error with `q_e` (and so `q̇_e`) multiplied by `h` (Remark 1, corrected): the paper's
 /// law applied to `h q_e`. `ω_e` and `Rᵀ(q_e)` do not change sign.
-fn signed<T: RealField + Copy>(mut e: TrackingError<T>, h: T) -> TrackingError<T> {
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+fn signed<T: SimdRealField + Copy>(mut e: TrackingError<T>, h: T) -> TrackingError<T> {
     e.q_e *= h;
     e.qdot_e *= h;
     e
@@ -93,6 +96,40 @@ impl<T: RealField + Copy> Gsmc<T> {
     pub fn with_sign_mode(mut self, mode: SignMode, delta: T) -> Result<Self, ParamError> {
         self.sign = Sign::new(mode, delta)?;
         Ok(self)
+    }
+}
+
+/// The law at any width: at `L` lanes, lane `i` is the controller of run `i` (its own `M̂`,
+/// `m0`, gains and `h`; one sign mode for all).
+impl<T: SimdRealField + Copy> Gsmc<T> {
+    /// `L` controllers side by side, lane `i` holding `lanes[i]`. `None` unless there is one
+    /// per lane and all share one sign mode.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{ControlLaw, Gsmc, Inertia};
+    /// use nalgebra::{Matrix3, SimdValue};
+    /// use simba::simd::AutoF64x2;
+    /// let g = Gsmc::<f64>::table1(Inertia::new(Matrix3::identity() * 6.0)?);
+    /// assert_eq!(Gsmc::<AutoF64x2>::from_lanes(&[g, g]).unwrap().lambda().extract(1), 0.1);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn from_lanes(lanes: &[Gsmc<T::Element>]) -> Option<Self>
+    where
+        T::Element: RealField + Copy,
+    {
+        let first = lanes.first().filter(|_| lanes.len() == T::LANES)?;
+        let models: [Lagrangian<T::Element>; MAX_LANES] =
+            core::array::from_fn(|i| lanes.get(i).unwrap_or(first).model);
+        let signs: [Sign<T::Element>; MAX_LANES] =
+            core::array::from_fn(|i| lanes.get(i).unwrap_or(first).sign);
+        Some(Self {
+            model: Lagrangian::from_lanes(&models[..T::LANES])?,
+            lambda: gather(|i| lanes[i].lambda),
+            k_r: gather_matrix(|i| lanes[i].k_r),
+            sign: Sign::from_lanes(&signs[..T::LANES])?,
+        })
     }
 
     /// The controller's Lagrangian model (`M̂` and `m0`).
@@ -177,6 +214,7 @@ impl<T: RealField + Copy> Gsmc<T> {
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     #[must_use]
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     pub fn s_of(&self, e: &TrackingError<T>) -> Vector4<T> {
         e.qdot_e + (e.q_e * e.q_e[0] - identity::<T>()) * self.lambda
     }
@@ -196,6 +234,7 @@ impl<T: RealField + Copy> Gsmc<T> {
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     #[must_use]
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     pub fn law(&self, e: &TrackingError<T>, omega_d_dot: &Vector3<T>) -> (Vector3<T>, Vector4<T>) {
         let lam = self.lambda;
         let (q_e, qd_e) = (e.q_e, e.qdot_e);
@@ -207,7 +246,7 @@ impl<T: RealField + Copy> Gsmc<T> {
         let model_terms = self
             .model
             .d_mul_plus_c_mul(&q_e, &sliding_rate, &qd_e, &w_r, &offset);
-        let tau_bar_c = -model_terms * lam - self.k_r * s;
+        let tau_bar_c = -model_terms * lam - mat_vec(&self.k_r, &s);
         let tau_c = tau_from_bar(&q_e, &tau_bar_c);
         (
             e.applied_torque(self.model.inertia(), &tau_c, omega_d_dot),
@@ -216,8 +255,9 @@ impl<T: RealField + Copy> Gsmc<T> {
     }
 }
 
-impl<T: RealField + Copy> Controller<T> for Gsmc<T> {
+impl<T: SimdRealField + Copy> Controller<T> for Gsmc<T> {
     /// eq:CtrlS1 — updates `h` from the measured `q0,e`, then applies the law to `h q_e`.
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, desired: &Desired<T>) -> Command<T> {
         let e = TrackingError::new(q, omega, &desired.q_d, &desired.omega_d);
         let h = self.sign.update(e.q_e[0]);
@@ -276,6 +316,12 @@ impl<T: RealField + Copy> ControlLaw<T> for Gsmc<T> {
             model: self.model.with_inertia(inertia),
             ..*self
         }
+    }
+
+    type Lanes<W: SimdRealField<Element = T> + Copy> = Gsmc<W>;
+
+    fn lanes<W: SimdRealField<Element = T> + Copy>(lanes: &[Self]) -> Option<Gsmc<W>> {
+        Gsmc::from_lanes(lanes)
     }
 
     fn visit_params(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {

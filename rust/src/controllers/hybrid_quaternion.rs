@@ -8,7 +8,7 @@
 //! to whichever of `±1̄` is nearer (no unwinding) and, unlike a memoryless switch, it does not
 //! chatter under measurement noise smaller than δ.
 
-use nalgebra::{Matrix3, RealField, Vector3, Vector4};
+use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4};
 
 use super::feedforward::feed_forward;
 use super::quaternion_pd::QuaternionPd;
@@ -16,6 +16,7 @@ use super::sign::{Sign, SignMode};
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value};
 use crate::error::ParamError;
 use crate::inertia::Inertia;
+use crate::lanes::MAX_LANES;
 use crate::tracking::TrackingError;
 
 /// The hybrid law: the PD feedback on `h q_e` with a hysteretic sign.
@@ -33,7 +34,7 @@ use crate::tracking::TrackingError;
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct HybridQuaternion<T: RealField + Copy> {
+pub struct HybridQuaternion<T: SimdRealField + Copy> {
     pd: QuaternionPd<T>,
     sign: Sign<T>,
 }
@@ -57,6 +58,28 @@ impl<T: RealField + Copy> HybridQuaternion<T> {
         Ok(Self {
             pd: QuaternionPd::new(inertia, k_p, k_d)?,
             sign: Sign::new(SignMode::Hysteresis, delta).map_err(|e| e.named("delta"))?,
+        })
+    }
+
+}
+
+/// The law at any width: at `L` lanes, lane `i` is the controller of run `i`.
+impl<T: SimdRealField + Copy> HybridQuaternion<T> {
+    /// `L` controllers side by side, lane `i` holding `lanes[i]` (the PD gains, `M̂`, δ and `h` per lane). `None`
+    /// unless there is one per lane, all with one sign mode.
+    #[must_use]
+    pub fn from_lanes(lanes: &[HybridQuaternion<T::Element>]) -> Option<Self>
+    where
+        T::Element: RealField + Copy,
+    {
+        let first = lanes.first().filter(|_| lanes.len() == T::LANES)?;
+        let pds: [QuaternionPd<T::Element>; MAX_LANES] =
+            core::array::from_fn(|i| lanes.get(i).unwrap_or(first).pd);
+        let signs: [Sign<T::Element>; MAX_LANES] =
+            core::array::from_fn(|i| lanes.get(i).unwrap_or(first).sign);
+        Some(Self {
+            pd: QuaternionPd::from_lanes(&pds[..T::LANES])?,
+            sign: Sign::from_lanes(&signs[..T::LANES])?,
         })
     }
 
@@ -87,12 +110,13 @@ impl<T: RealField + Copy> HybridQuaternion<T> {
     }
 }
 
-impl<T: RealField + Copy> Controller<T> for HybridQuaternion<T> {
+impl<T: SimdRealField + Copy> Controller<T> for HybridQuaternion<T> {
     /// Updates `h` from the measured `q0,e`, then `τ = −k_p h q⃗_e − k_d ω_e + FF`.
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Command<T> {
         let e = TrackingError::new(q, omega, &d.q_d, &d.omega_d);
         let h = self.sign.update(e.q_e[0]);
-        let tau = self.pd.feedback(&e, h) + feed_forward(self.pd.inertia(), omega, &e, &d.omega_d_dot);
+        let tau = self.pd.feedback(&e, h) + feed_forward(&self.pd.inertia, omega, &e, &d.omega_d_dot);
         Command {
             tau,
             diagnostics: Some(Diagnostics { s: None, h: Some(h) }),
@@ -101,6 +125,7 @@ impl<T: RealField + Copy> Controller<T> for HybridQuaternion<T> {
     }
 
     /// The current sign; the law has no sliding variable.
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn diagnostics(&self, _q: &Vector4<T>, _omega: &Vector3<T>, _d: &Desired<T>) -> Diagnostics<T> {
         Diagnostics {
             s: None,
@@ -135,6 +160,12 @@ impl<T: RealField + Copy> ControlLaw<T> for HybridQuaternion<T> {
             pd: self.pd.with_inertia(inertia),
             sign: self.sign,
         }
+    }
+
+    type Lanes<W: SimdRealField<Element = T> + Copy> = HybridQuaternion<W>;
+
+    fn lanes<W: SimdRealField<Element = T> + Copy>(lanes: &[Self]) -> Option<HybridQuaternion<W>> {
+        HybridQuaternion::from_lanes(lanes)
     }
 
     fn visit_params(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {

@@ -8,6 +8,9 @@
 //! # Adding a controller
 //! 1. Its file `rust/src/controllers/<name>.rs`: a type that implements [`Controller`] and
 //!    [`ControlLaw`], with the equations and the paper cited in its doc comments.
+//!    Its equations are written over `SimdRealField` (branches as lane masks, see
+//!    [`lanes`](crate::lanes)) and it packs `L` scalar controllers into one
+//!    (`ControlLaw::lanes`), so the batch engine runs it in SIMD lanes.
 //! 2. One line `<name>::<Type>,` in the `registry!` below. That line declares the module
 //!    and adds the law to [`AnyController`], which the closed loop, Monte Carlo, the Python
 //!    bindings and the benches all dispatch through.
@@ -18,7 +21,7 @@
 
 use core::fmt::Debug;
 
-use nalgebra::{Matrix3, Matrix4, RealField, Vector3, Vector4};
+use nalgebra::{Matrix3, Matrix4, RealField, SimdRealField, Vector3, Vector4};
 
 use crate::error::ParamError;
 use crate::inertia::Inertia;
@@ -55,7 +58,7 @@ registry! {
 /// assert_eq!(d.omega_d[2], 1.0);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Desired<T: RealField + Copy> {
+pub struct Desired<T: SimdRealField + Copy> {
     /// Desired attitude `q_d ∈ S³`.
     pub q_d: Vector4<T>,
     /// Desired body rate `ω_d` (rad/s).
@@ -67,7 +70,7 @@ pub struct Desired<T: RealField + Copy> {
     pub t: T,
 }
 
-impl<T: RealField + Copy> Desired<T> {
+impl<T: SimdRealField + Copy> Desired<T> {
     /// The desired motion `(q_d, ω_d, ω̇_d)` at time `t`.
     ///
     /// # Examples
@@ -99,14 +102,36 @@ impl<T: RealField + Copy> Desired<T> {
 /// assert_eq!((d.s, d.h), (None, None));
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Diagnostics<T: RealField + Copy> {
+pub struct Diagnostics<T: SimdRealField + Copy> {
     /// The sliding variable in ℝ⁴ (eq:s1 for the GSMC, eq:s0 for the baseline).
     pub s: Option<Vector4<T>>,
     /// The sign `h ∈ {+1, −1}` the law applies to `q_e` after this sample.
     pub h: Option<T>,
 }
 
-impl<T: RealField + Copy> Default for Diagnostics<T> {
+impl<T: SimdRealField + Copy> Diagnostics<T> {
+    /// Lane `lane` of diagnostics of `L` runs.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::Diagnostics;
+    /// use simba::simd::AutoF64x2;
+    /// let d = Diagnostics { s: None, h: Some(AutoF64x2::new(1.0, -1.0)) };
+    /// assert_eq!(d.lane(1).h, Some(-1.0));
+    /// ```
+    #[must_use]
+    pub fn lane(&self, lane: usize) -> Diagnostics<T::Element>
+    where
+        T::Element: SimdRealField + Copy,
+    {
+        Diagnostics {
+            s: self.s.map(|s| crate::lanes::extract(&s, lane)),
+            h: self.h.map(|h| h.extract(lane)),
+        }
+    }
+}
+
+impl<T: SimdRealField + Copy> Default for Diagnostics<T> {
     fn default() -> Self {
         Self { s: None, h: None }
     }
@@ -126,7 +151,7 @@ impl<T: RealField + Copy> Default for Diagnostics<T> {
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Command<T: RealField + Copy> {
+pub struct Command<T: SimdRealField + Copy> {
     /// The body torque `τ` to apply (N m).
     pub tau: Vector3<T>,
     /// The diagnostics of the measurement, if the law formed them on the way (then the
@@ -157,7 +182,7 @@ pub struct Command<T: RealField + Copy> {
 /// let d = Desired::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::zeros(), Vector3::zeros(), 0.0);
 /// assert_eq!(Damper(2.0).command(&d.q_d, &Vector3::x(), &d).tau, Vector3::new(-2.0, 0.0, 0.0));
 /// ```
-pub trait Controller<T: RealField + Copy> {
+pub trait Controller<T: SimdRealField + Copy> {
     /// The torque for the measurement `(q, ω)` and the reference. It may update the internal
     /// state (a sign `h`), so it is called once per control sample.
     fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, desired: &Desired<T>) -> Command<T>;
@@ -253,6 +278,14 @@ pub trait ControlLaw<T: RealField + Copy>: Controller<T> + Clone + PartialEq + D
     /// per-run models); the gains and the internal state are kept.
     #[must_use]
     fn with_inertia(&self, inertia: Inertia<T>) -> Self;
+
+    /// The same law at width `W` (the batch engine's SIMD lanes, `W::Element = T`).
+    type Lanes<W: SimdRealField<Element = T> + Copy>: Controller<W>;
+
+    /// `W::LANES` controllers of this law side by side: lane `i` computes exactly what
+    /// `lanes[i]` computes alone. `None` unless there is one controller per lane and they
+    /// share what is not per-lane state (the sign mode).
+    fn lanes<W: SimdRealField<Element = T> + Copy>(lanes: &[Self]) -> Option<Self::Lanes<W>>;
 
     /// Calls `visit` with each parameter except the model, by its API name, in the order of
     /// the API's constructor.

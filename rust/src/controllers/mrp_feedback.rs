@@ -17,12 +17,14 @@
 //! [`Desired::t`]); the first command after a reset only records `t` (Basilisk's `dt = 0` on
 //! its first update).
 
-use nalgebra::{Matrix3, RealField, Vector3, Vector4};
+use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4};
 
 use super::feedforward::feed_forward;
 use super::sign::{Sign, SignMode};
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value, matched};
 use crate::error::{ParamError, Rule, finite, finite_all, positive};
+use crate::fixed::{cross, mat_vec};
+use crate::lanes::{MAX_LANES, clamp, gather, gather_matrix};
 use crate::inertia::{Inertia, check_gain};
 use crate::s3::vec_part;
 use crate::tracking::TrackingError;
@@ -43,7 +45,7 @@ use crate::tracking::TrackingError;
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MrpFeedback<T: RealField + Copy> {
+pub struct MrpFeedback<T: SimdRealField + Copy> {
     inertia: Inertia<T>,
     k: T,
     p: Matrix3<T>,
@@ -103,6 +105,45 @@ impl<T: RealField + Copy> MrpFeedback<T> {
         self.integral = Vector3::zeros();
         self.t_prev = None;
         Ok(self)
+    }
+
+}
+
+/// The law at any width: at `L` lanes, lane `i` is the controller of run `i`.
+impl<T: SimdRealField + Copy> MrpFeedback<T> {
+    /// `L` controllers side by side, lane `i` holding `lanes[i]` (`M̂`, the gains, `h`, the integral and `t_prev` per lane; whether `K_i`, its limit and `t_prev` are set is shared by all lanes, and the lanes of one batch always agree on it). `None`
+    /// unless there is one per lane, all with one sign mode.
+    #[must_use]
+    pub fn from_lanes(lanes: &[MrpFeedback<T::Element>]) -> Option<Self>
+    where
+        T::Element: RealField + Copy,
+    {
+        let first = lanes.first().filter(|_| lanes.len() == T::LANES)?;
+        let same = |l: &MrpFeedback<T::Element>| {
+            l.ki.is_some() == first.ki.is_some()
+                && l.integral_limit.is_some() == first.integral_limit.is_some()
+                && l.t_prev.is_some() == first.t_prev.is_some()
+        };
+        if !lanes.iter().all(same) {
+            return None;
+        }
+        let inertias: [Inertia<T::Element>; MAX_LANES] =
+            core::array::from_fn(|i| lanes.get(i).unwrap_or(first).inertia);
+        let signs: [Sign<T::Element>; MAX_LANES] =
+            core::array::from_fn(|i| lanes.get(i).unwrap_or(first).sign);
+        let zero = nalgebra::zero::<T::Element>();
+        Some(Self {
+            inertia: Inertia::from_lanes(&inertias[..T::LANES])?,
+            k: gather(|i| lanes[i].k),
+            p: gather_matrix(|i| lanes[i].p),
+            ki: first.ki.map(|_| gather(|i| lanes[i].ki.unwrap_or(zero))),
+            integral_limit: first
+                .integral_limit
+                .map(|_| gather(|i| lanes[i].integral_limit.unwrap_or(zero))),
+            sign: Sign::from_lanes(&signs[..T::LANES])?,
+            integral: gather_matrix(|i| lanes[i].integral),
+            t_prev: first.t_prev.map(|_| gather(|i| lanes[i].t_prev.unwrap_or(zero))),
+        })
     }
 
     /// `K`.
@@ -175,36 +216,40 @@ impl<T: RealField + Copy> MrpFeedback<T> {
     /// assert_eq!(MrpFeedback::sigma(&e, 1.0), Vector3::new(1.0, 0.0, 0.0)); // 180°: ‖σ‖ = 1
     /// ```
     #[must_use]
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     pub fn sigma(e: &TrackingError<T>, h: T) -> Vector3<T> {
         vec_part(&e.q_e) * h / (T::one() + h * e.q_e[0])
     }
 }
 
-impl<T: RealField + Copy> Controller<T> for MrpFeedback<T> {
+impl<T: SimdRealField + Copy> Controller<T> for MrpFeedback<T> {
     /// Picks the MRP set from the measured `q0,e`, advances the integral, then
     /// `τ = −Kσ − P(ω_e + K_i z) + FF − (ω_e − K_i z) × (M̂ω)`.
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Command<T> {
         let e = TrackingError::new(q, omega, &d.q_d, &d.omega_d);
         let h = self.sign.update(e.q_e[0]);
         let sigma = Self::sigma(&e, h);
         let m = self.inertia.matrix();
-        let m_omega = m * omega;
+        let m_omega = mat_vec(m, omega);
         // z = K ∫σ dt + M̂ ω_e, with K_i applied (zero without integral action).
         let ki_z = match self.ki {
             Some(ki) => {
-                let dt = self.t_prev.map_or(T::zero(), |t0| (d.t - t0).max(T::zero()));
+                let dt = self
+                    .t_prev
+                    .map_or(T::zero(), |t0| (d.t - t0).simd_max(T::zero()));
                 self.integral += sigma * (self.k * dt);
                 if let Some(limit) = self.integral_limit {
-                    self.integral = self.integral.map(|x| x.clamp(-limit, limit));
+                    self.integral = self.integral.map(|x| clamp(x, -limit, limit));
                 }
-                (self.integral + m * e.omega_e) * ki
+                (self.integral + mat_vec(m, &e.omega_e)) * ki
             }
             None => Vector3::zeros(),
         };
         self.t_prev = Some(d.t);
-        let tau = -sigma * self.k - self.p * (e.omega_e + ki_z)
+        let tau = -sigma * self.k - mat_vec(&self.p, &(e.omega_e + ki_z))
             + feed_forward(&self.inertia, omega, &e, &d.omega_d_dot)
-            - (e.omega_e - ki_z).cross(&m_omega);
+            - cross(&(e.omega_e - ki_z), &m_omega);
         Command {
             tau,
             diagnostics: Some(Diagnostics { s: None, h: Some(h) }),
@@ -213,6 +258,7 @@ impl<T: RealField + Copy> Controller<T> for MrpFeedback<T> {
     }
 
     /// The MRP set in use (`h = −1`: the shadow set); the law has no sliding variable.
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn diagnostics(&self, _q: &Vector4<T>, _omega: &Vector3<T>, _d: &Desired<T>) -> Diagnostics<T> {
         Diagnostics {
             s: None,
@@ -253,6 +299,12 @@ impl<T: RealField + Copy> ControlLaw<T> for MrpFeedback<T> {
 
     fn with_inertia(&self, inertia: Inertia<T>) -> Self {
         Self { inertia, ..*self }
+    }
+
+    type Lanes<W: SimdRealField<Element = T> + Copy> = MrpFeedback<W>;
+
+    fn lanes<W: SimdRealField<Element = T> + Copy>(lanes: &[Self]) -> Option<MrpFeedback<W>> {
+        MrpFeedback::from_lanes(lanes)
     }
 
     fn visit_params(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {

@@ -8,11 +8,13 @@
 //! from every start except `q_e = −1̄` exactly. From `q0,e < 0` it therefore turns the long
 //! way round (unwinding), like the GSMC's paper law.
 
-use nalgebra::{Matrix3, RealField, Vector3, Vector4};
+use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4};
 
 use super::feedforward::feed_forward;
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value, matched};
 use crate::error::{ParamError, positive};
+use crate::fixed::mat_vec;
+use crate::lanes::{MAX_LANES, gather, gather_matrix};
 use crate::inertia::{Inertia, check_gain};
 use crate::s3::vec_part;
 use crate::tracking::TrackingError;
@@ -31,8 +33,9 @@ use crate::tracking::TrackingError;
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct QuaternionPd<T: RealField + Copy> {
-    inertia: Inertia<T>,
+pub struct QuaternionPd<T: SimdRealField + Copy> {
+    /// `M̂` (read by the hybrid law, which wraps this one).
+    pub(super) inertia: Inertia<T>,
     k_p: T,
     k_d: Matrix3<T>,
 }
@@ -56,6 +59,27 @@ impl<T: RealField + Copy> QuaternionPd<T> {
             inertia,
             k_p: positive(k_p, "k_p")?,
             k_d: check_gain(&k_d, "k_d")?,
+        })
+    }
+
+}
+
+/// The law at any width: at `L` lanes, lane `i` is the controller of run `i`.
+impl<T: SimdRealField + Copy> QuaternionPd<T> {
+    /// `L` controllers side by side, lane `i` holding `lanes[i]` (`M̂`, `k_p`, `K_d` per lane). `None`
+    /// unless there is one per lane.
+    #[must_use]
+    pub fn from_lanes(lanes: &[QuaternionPd<T::Element>]) -> Option<Self>
+    where
+        T::Element: RealField + Copy,
+    {
+        let first = lanes.first().filter(|_| lanes.len() == T::LANES)?;
+        let inertias: [Inertia<T::Element>; MAX_LANES] =
+            core::array::from_fn(|i| lanes.get(i).unwrap_or(first).inertia);
+        Some(Self {
+            inertia: Inertia::from_lanes(&inertias[..T::LANES])?,
+            k_p: gather(|i| lanes[i].k_p),
+            k_d: gather_matrix(|i| lanes[i].k_d),
         })
     }
 
@@ -89,13 +113,15 @@ impl<T: RealField + Copy> QuaternionPd<T> {
     }
 
     /// The feedback `−k_p h q⃗_e − k_d ω_e` for the sign `h` (the hybrid law shares it).
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     pub(crate) fn feedback(&self, e: &TrackingError<T>, h: T) -> Vector3<T> {
-        -vec_part(&e.q_e) * (self.k_p * h) - self.k_d * e.omega_e
+        -vec_part(&e.q_e) * (self.k_p * h) - mat_vec(&self.k_d, &e.omega_e)
     }
 }
 
-impl<T: RealField + Copy> Controller<T> for QuaternionPd<T> {
+impl<T: SimdRealField + Copy> Controller<T> for QuaternionPd<T> {
     /// `τ = −k_p q⃗_e − k_d ω_e + FF`.
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Command<T> {
         let e = TrackingError::new(q, omega, &d.q_d, &d.omega_d);
         let tau = self.feedback(&e, T::one()) + feed_forward(&self.inertia, omega, &e, &d.omega_d_dot);
@@ -107,6 +133,7 @@ impl<T: RealField + Copy> Controller<T> for QuaternionPd<T> {
     }
 
     /// The PD law has neither a sliding variable nor a sign.
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn diagnostics(&self, _q: &Vector4<T>, _omega: &Vector3<T>, _d: &Desired<T>) -> Diagnostics<T> {
         Diagnostics::default()
     }
@@ -134,6 +161,12 @@ impl<T: RealField + Copy> ControlLaw<T> for QuaternionPd<T> {
 
     fn with_inertia(&self, inertia: Inertia<T>) -> Self {
         Self { inertia, ..*self }
+    }
+
+    type Lanes<W: SimdRealField<Element = T> + Copy> = QuaternionPd<W>;
+
+    fn lanes<W: SimdRealField<Element = T> + Copy>(lanes: &[Self]) -> Option<QuaternionPd<W>> {
+        QuaternionPd::from_lanes(lanes)
     }
 
     fn visit_params(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {

@@ -8,11 +8,12 @@
 //! 2011) flips `h` only past a margin δ, so that measurement noise near `q0,e = 0` cannot make
 //! it chatter. Every law that switches uses this one rule and state.
 
-use nalgebra::{RealField, convert};
+use nalgebra::{RealField, SimdRealField, convert};
 
 use super::Value;
 
 use crate::error::{ParamError, Rule, in_open_unit_interval};
+use crate::lanes::gather;
 
 /// Which of the two antipodal quaternions `±1̄` (the same attitude) a law drives `q_e` to.
 ///
@@ -97,7 +98,7 @@ impl SignMode {
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sign<T: RealField + Copy> {
+pub struct Sign<T: SimdRealField + Copy> {
     mode: SignMode,
     delta: T,
     h: T,
@@ -122,7 +123,11 @@ impl<T: RealField + Copy> Sign<T> {
             h: T::one(),
         })
     }
+}
 
+/// The rule at any width: at `L` lanes, lane `i` is the sign state of run `i` (one mode for
+/// all lanes, δ and `h` per lane), and the branches are lane masks.
+impl<T: SimdRealField + Copy> Sign<T> {
     /// `h = +1` forever with δ = 0.1: the law as printed.
     ///
     /// # Examples
@@ -200,22 +205,14 @@ impl<T: RealField + Copy> Sign<T> {
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     #[must_use]
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     pub fn next(&self, q0e: T) -> T {
         match self.mode {
             SignMode::None => T::one(),
-            SignMode::Memoryless => {
-                if q0e < T::zero() {
-                    -T::one()
-                } else {
-                    T::one()
-                }
-            }
+            SignMode::Memoryless => (-T::one()).select(q0e.simd_lt(T::zero()), T::one()),
             SignMode::Hysteresis => {
-                if self.h * q0e < -self.delta {
-                    -self.h
-                } else {
-                    self.h
-                }
+                let flip = (self.h * q0e).simd_lt(-self.delta);
+                (-self.h).select(flip, self.h)
             }
         }
     }
@@ -230,6 +227,7 @@ impl<T: RealField + Copy> Sign<T> {
     /// assert_eq!(sign.h(), -1.0);
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     pub fn update(&mut self, q0e: T) -> T {
         self.h = self.next(q0e);
         self.h
@@ -250,6 +248,37 @@ impl<T: RealField + Copy> Sign<T> {
         self.h = T::one();
     }
 
+    /// `L` sign states side by side, lane `i` holding `lanes[i]`. `None` unless there is one
+    /// state per lane and all share one mode.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{controllers::sign::Sign, SignMode};
+    /// use nalgebra::SimdValue;
+    /// use simba::simd::AutoF64x2;
+    /// let (a, b) = (Sign::new(SignMode::Hysteresis, 0.1)?, Sign::new(SignMode::Hysteresis, 0.3)?);
+    /// assert_eq!(Sign::<AutoF64x2>::from_lanes(&[a, b]).unwrap().delta().extract(1), 0.3);
+    /// assert!(Sign::<AutoF64x2>::from_lanes(&[a, Sign::paper()]).is_none());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn from_lanes(lanes: &[Sign<T::Element>]) -> Option<Self>
+    where
+        T::Element: RealField + Copy,
+    {
+        let mode = lanes.first()?.mode;
+        if lanes.len() != T::LANES || lanes.iter().any(|s| s.mode != mode) {
+            return None;
+        }
+        Some(Self {
+            mode,
+            delta: gather(|i| lanes[i].delta),
+            h: gather(|i| lanes[i].h),
+        })
+    }
+}
+
+impl<T: RealField + Copy> Sign<T> {
     /// Restores a saved `h` (e.g. after unpickling).
     ///
     /// # Errors

@@ -1,0 +1,191 @@
+//! Small fixed-size products written out: `M v`, `Mᵀ v`, `A B`, `Mᵀ`, the cross and dot
+//! products.
+//!
+//! nalgebra's generic products give the same numbers, but at SIMD widths the compiler often
+//! leaves them out of line. Then a step dispatched to AVX2 or AVX-512 (`#[target_feature]`)
+//! calls the baseline (SSE2) copy of each product through memory, and the lanes serialize:
+//! that was most of the batch engine's lost speed (`objdump` of the dispatched step showed a
+//! call per product). These are `#[inline(always)]` on x86-64 and aarch64, so the whole step is
+//! compiled for the dispatched features. On Thumb the compiler decides (inlining everything
+//! cost 650 instructions per step on the Cortex-M4F).
+//!
+//! The sums run in nalgebra's order (`(m₀v₀ + m₁v₁) + m₂v₂`, a column at a time), so the
+//! scalar results are the same bits as before.
+
+use nalgebra::{SMatrix, SVector, SimdRealField, Vector3};
+
+/// `M v` for an `R×C` matrix, each entry `((m_{i0} v_0 + m_{i1} v_1) + …)`.
+///
+/// # Examples
+/// ```
+/// use geosmc::fixed::mat_vec;
+/// use nalgebra::{Matrix3, Vector3};
+/// let m = Matrix3::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0);
+/// let v = Vector3::new(0.5, -1.0, 2.0);
+/// assert_eq!(mat_vec(&m, &v), m * v);
+/// ```
+#[must_use]
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn mat_vec<T: SimdRealField + Copy, const R: usize, const C: usize>(
+    m: &SMatrix<T, R, C>,
+    v: &SVector<T, C>,
+) -> SVector<T, R> {
+    // Loops, not closures: a closure is not covered by `inline(always)`, and at 16 lanes the
+    // compiler left one out of line. Constant bounds unroll completely.
+    let mut out = SVector::<T, R>::zeros();
+    for i in 0..R {
+        let mut acc = m[(i, 0)] * v[0];
+        for j in 1..C {
+            acc += m[(i, j)] * v[j];
+        }
+        out[i] = acc;
+    }
+    out
+}
+
+/// `Mᵀ v` for an `R×C` matrix, in nalgebra's order for `m.transpose() * v`.
+///
+/// # Examples
+/// ```
+/// use geosmc::fixed::tr_mat_vec;
+/// use nalgebra::{Matrix4x3, Vector4};
+/// let m = Matrix4x3::from_fn(|i, j| (i * 3 + j) as f64 * 0.3 - 1.0);
+/// let v = Vector4::new(0.5, -1.0, 2.0, 0.25);
+/// assert_eq!(tr_mat_vec(&m, &v), m.transpose() * v);
+/// ```
+#[must_use]
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn tr_mat_vec<T: SimdRealField + Copy, const R: usize, const C: usize>(
+    m: &SMatrix<T, R, C>,
+    v: &SVector<T, R>,
+) -> SVector<T, C> {
+    let mut out = SVector::<T, C>::zeros();
+    for j in 0..C {
+        let mut acc = m[(0, j)] * v[0];
+        for i in 1..R {
+            acc += m[(i, j)] * v[i];
+        }
+        out[j] = acc;
+    }
+    out
+}
+
+/// `aᵀ b`, in nalgebra's order for `a.dot(&b)` (sizes 2 to 4).
+///
+/// # Examples
+/// ```
+/// use geosmc::fixed::dot;
+/// use nalgebra::Vector4;
+/// let (a, b) = (Vector4::new(1.0, 2.0, 3.0, 4.0), Vector4::new(0.1, -0.2, 0.3, 1e-3));
+/// assert_eq!(dot(&a, &b), a.dot(&b));
+/// ```
+#[must_use]
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn dot<T: SimdRealField + Copy, const N: usize>(a: &SVector<T, N>, b: &SVector<T, N>) -> T {
+    if N == 4 {
+        // nalgebra pairs the four products: (a₀b₀ + a₂b₂) + (a₁b₁ + a₃b₃).
+        return (a[0] * b[0] + a[2] * b[2]) + (a[1] * b[1] + a[3] * b[3]);
+    }
+    let mut acc = a[0] * b[0];
+    for i in 1..N {
+        acc += a[i] * b[i];
+    }
+    acc
+}
+
+/// `A B`, a column of `B` at a time as nalgebra's product does.
+///
+/// # Examples
+/// ```
+/// use geosmc::fixed::mat_mat;
+/// use nalgebra::Matrix3;
+/// let a = Matrix3::from_fn(|i, j| (i * 3 + j) as f64 * 0.3 - 1.0);
+/// let b = Matrix3::from_fn(|i, j| (i + 2 * j) as f64 * 0.7 - 0.9);
+/// assert_eq!(mat_mat(&a, &b), a * b);
+/// ```
+#[must_use]
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn mat_mat<T: SimdRealField + Copy, const R: usize, const K: usize, const C: usize>(
+    a: &SMatrix<T, R, K>,
+    b: &SMatrix<T, K, C>,
+) -> SMatrix<T, R, C> {
+    let mut out = SMatrix::<T, R, C>::zeros();
+    for j in 0..C {
+        let col: SVector<T, K> = b.fixed_columns::<1>(j).into_owned();
+        out.fixed_columns_mut::<1>(j).copy_from(&mat_vec(a, &col));
+    }
+    out
+}
+
+/// `Mᵀ`.
+///
+/// # Examples
+/// ```
+/// use geosmc::fixed::transpose;
+/// use nalgebra::Matrix3;
+/// let a = Matrix3::from_fn(|i, j| (i * 3 + j) as f64);
+/// assert_eq!(transpose(&a), a.transpose());
+/// ```
+#[must_use]
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn transpose<T: SimdRealField + Copy, const R: usize, const C: usize>(
+    m: &SMatrix<T, R, C>,
+) -> SMatrix<T, C, R> {
+    let mut out = SMatrix::<T, C, R>::zeros();
+    for i in 0..R {
+        for j in 0..C {
+            out[(j, i)] = m[(i, j)];
+        }
+    }
+    out
+}
+
+/// `a × b`.
+///
+/// # Examples
+/// ```
+/// use geosmc::fixed::cross;
+/// use nalgebra::Vector3;
+/// let (a, b) = (Vector3::new(1.0, 2.0, 3.0), Vector3::new(-0.5, 0.25, 4.0));
+/// assert_eq!(cross(&a, &b), a.cross(&b));
+/// ```
+#[must_use]
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn cross<T: SimdRealField + Copy>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3<T> {
+    Vector3::new(
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix3, Matrix4, Matrix4x3, Vector4};
+
+    /// The same bits as nalgebra's products, on awkward values (the order of the sums).
+    #[test]
+    fn bits_equal_nalgebra() {
+        let mut x = 0.123_456_789_f64;
+        let mut next = || {
+            x = (x * 3.7 + 0.31).fract();
+            (x - 0.5) * 1e3_f64.powf(x - 0.5)
+        };
+        for _ in 0..1000 {
+            let m3 = Matrix3::from_fn(|_, _| next());
+            let m4 = Matrix4::from_fn(|_, _| next());
+            let (a, b) = (Vector3::from_fn(|_, _| next()), Vector3::from_fn(|_, _| next()));
+            let v4 = Vector4::from_fn(|_, _| next());
+            let m43 = Matrix4x3::from_fn(|_, _| next());
+            assert_eq!(mat_vec(&m3, &a), m3 * a);
+            assert_eq!(mat_vec(&m4, &v4), m4 * v4);
+            assert_eq!(tr_mat_vec(&m43, &v4), m43.transpose() * v4);
+            assert_eq!(dot(&v4, &m4.column(0).into_owned()), v4.dot(&m4.column(0)));
+            assert_eq!(cross(&a, &b), a.cross(&b));
+            assert_eq!(dot(&a, &b), a.dot(&b));
+            assert_eq!(mat_mat(&m3, &m3.transpose()), m3 * m3.transpose());
+            assert_eq!(transpose(&m43), m43.transpose());
+        }
+    }
+}

@@ -1,0 +1,143 @@
+//! The batch engine's closed loop (`Study::run_lanes`, `closed_loop::run_lanes`): every lane
+//! equals the scalar run of its index, bit for bit, for every controller of the registry and
+//! every sign mode, at every width, in f64 and f32.
+//!
+//! The studies are built so that lanes fall on both sides of what would branch in a scalar
+//! run: uniform start attitudes put `q0,e` of about half the lanes below zero (the sign rules
+//! choose `h = −1` there and `+1` elsewhere), the hysteresis margin is crossed by some lanes
+//! and not others, a torque limit saturates some lanes' torques and not others', a sinusoidal
+//! reference makes `ω̇_d ≠ 0` (the feed-forward branch), and a noisy study draws each lane's
+//! noise from its own stream. Outcomes compare by their `Debug` text, which is the shortest
+//! round-trip form of every float, so equal text means equal bits (NaN aside; none occurs).
+
+use geosmc::monte_carlo::{Draw, Spread, Study};
+use geosmc::controllers::MrpFeedback;
+use geosmc::{AnyController, ControlLaw, Gsmc, Inertia, NoiseLevel, Options, Profile, SignMode};
+use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, convert};
+use simba::simd::{AutoF32x4, AutoF32x8, AutoF32x16, AutoF64x2, AutoF64x4, AutoF64x8};
+
+fn m<T: RealField + Copy>() -> Inertia<T> {
+    let m = Matrix3::new(
+        3.6046, -0.0706, 0.1491, -0.0706, 8.6868, 0.0449, 0.1491, 0.0449, 9.3484,
+    );
+    Inertia::new(m.map(convert::<f64, T>)).expect("eq:M is valid")
+}
+
+/// The controllers under test: every registry law at its Table 1 gains, the GSMC in both
+/// switching modes and the MRP law with (limited) integral action.
+fn controllers<T: RealField + Copy>() -> Vec<(String, AnyController<T>)> {
+    let mut out: Vec<(String, AnyController<T>)> = AnyController::<T>::NAMES
+        .iter()
+        .map(|name| (name.to_string(), AnyController::table1(name, m()).unwrap()))
+        .collect();
+    for mode in [SignMode::Memoryless, SignMode::Hysteresis] {
+        let g = Gsmc::table1(m()).with_sign_mode(mode, convert(0.1)).unwrap();
+        out.push((format!("gsmc/{}", mode.name()), g.into()));
+    }
+    let mrp = MrpFeedback::table1(m())
+        .with_integral(convert(0.002), Some(convert(0.5)))
+        .unwrap();
+    out.push(("mrp_feedback/integral".into(), mrp.into()));
+    out
+}
+
+/// A study whose lanes differ: uniform starts, ±20 % inertia models, rates, and the options.
+fn study<T: RealField + Copy>(c: AnyController<T>, options: Options<T>) -> Study<T> {
+    let spread = Spread::new(Draw::Uniform, Draw::Uniform)
+        .unwrap()
+        .with_inertia_spread(convert(0.2))
+        .unwrap()
+        .with_omega0(Vector3::zeros(), convert(0.3))
+        .unwrap();
+    let profile = Profile::sinusoid(
+        Vector3::new(0.0, 0.0, 0.1).map(convert),
+        Vector3::new(0.05, 0.0, 0.02).map(convert),
+        convert(0.7),
+    )
+    .unwrap();
+    Study::new(m(), c, spread, profile, options, 2024)
+}
+
+/// The option sets: plain; saturated at 0.2 N m (Table 1's laws exceed it at the start of
+/// most runs, not all); noisy.
+fn option_sets<T: RealField + Copy>() -> Vec<(&'static str, Options<T>)> {
+    let base = Options::new(convert(1e-3), 3000).unwrap();
+    vec![
+        ("plain", base),
+        ("saturated", base.with_tau_max(convert(0.2)).unwrap()),
+        (
+            "noisy",
+            base.with_noise(NoiseLevel::PAPER, 11).with_record_every(7).unwrap(),
+        ),
+    ]
+}
+
+fn lanes_equal_scalar<W>(runs: u64)
+where
+    W: SimdRealField + Copy,
+    W::Element: RealField + Copy,
+{
+    let n = W::LANES as u64;
+    for (name, c) in controllers::<W::Element>() {
+        for (which, options) in option_sets::<W::Element>() {
+            let study = study(c, options);
+            let mut sides = [0_usize; 2];
+            for start in (0..runs).step_by(W::LANES) {
+                let indices: Vec<u64> = (start..start + n).collect();
+                let mut out: Vec<_> = indices.iter().map(|_| study.run(0)).collect();
+                assert!(study.run_lanes::<W>(&indices, &|| false, &mut out), "{name}");
+                for (lane, &i) in indices.iter().enumerate() {
+                    let scalar = study.run(i);
+                    assert_eq!(
+                        format!("{:?}", out[lane]),
+                        format!("{scalar:?}"),
+                        "{name}, {which}, {} lanes, lane {lane} (run {i})",
+                        W::LANES
+                    );
+                    // q0,e = (q_d* ⊗ q)₀ = q_d · q at t = 0.
+                    let q0e_negative = scalar.spec.q0.dot(&scalar.spec.q_d0) < nalgebra::zero();
+                    sides[usize::from(q0e_negative)] += 1;
+                }
+            }
+            assert!(sides[0] > 0 && sides[1] > 0, "lanes on both sides of q0,e = 0");
+        }
+    }
+}
+
+#[test]
+fn f64_two_lanes() {
+    lanes_equal_scalar::<AutoF64x2>(8);
+}
+
+#[test]
+fn f64_four_lanes() {
+    lanes_equal_scalar::<AutoF64x4>(8);
+}
+
+#[test]
+fn f64_eight_lanes() {
+    lanes_equal_scalar::<AutoF64x8>(16);
+}
+
+#[test]
+fn f32_four_and_eight_lanes() {
+    lanes_equal_scalar::<AutoF32x4>(8);
+    lanes_equal_scalar::<AutoF32x8>(8);
+}
+
+#[test]
+fn f32_sixteen_lanes() {
+    lanes_equal_scalar::<AutoF32x16>(16);
+}
+
+/// The wrong number of indices or outcomes is refused and leaves `out` untouched.
+#[test]
+fn wrong_lane_counts_are_refused() {
+    let study = study::<f64>(AnyController::table1("gsmc", m()).unwrap(), option_sets()[0].1);
+    let before = study.run(0);
+    let mut out = vec![before; 3];
+    assert!(!study.run_lanes::<AutoF64x4>(&[1, 2, 3], &|| false, &mut out));
+    assert!(!study.run_lanes::<AutoF64x2>(&[1, 2], &|| false, &mut out));
+    assert!(!study.run_lanes::<AutoF64x2>(&[], &|| false, &mut out[..2]));
+    assert!(out.iter().all(|o| format!("{o:?}") == format!("{before:?}")));
+}
