@@ -10,8 +10,8 @@
 //! noise from its own stream. Outcomes compare by their `Debug` text, which is the shortest
 //! round-trip form of every float, so equal text means equal bits (NaN aside; none occurs).
 
-use geosmc::monte_carlo::{Draw, Spread, Study};
 use geosmc::controllers::MrpFeedback;
+use geosmc::monte_carlo::{Draw, Spread, Study};
 use geosmc::{AnyController, ControlLaw, Gsmc, Inertia, NoiseLevel, Options, Profile, SignMode};
 use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, convert};
 use simba::simd::{AutoF32x4, AutoF32x8, AutoF32x16, AutoF64x2, AutoF64x4, AutoF64x8};
@@ -31,7 +31,9 @@ fn controllers<T: RealField + Copy>() -> Vec<(String, AnyController<T>)> {
         .map(|name| (name.to_string(), AnyController::table1(name, m()).unwrap()))
         .collect();
     for mode in [SignMode::Memoryless, SignMode::Hysteresis] {
-        let g = Gsmc::table1(m()).with_sign_mode(mode, convert(0.1)).unwrap();
+        let g = Gsmc::table1(m())
+            .with_sign_mode(mode, convert(0.1))
+            .unwrap();
         out.push((format!("gsmc/{}", mode.name()), g.into()));
     }
     let mrp = MrpFeedback::table1(m())
@@ -67,7 +69,9 @@ fn option_sets<T: RealField + Copy>() -> Vec<(&'static str, Options<T>)> {
         ("saturated", base.with_tau_max(convert(0.2)).unwrap()),
         (
             "noisy",
-            base.with_noise(NoiseLevel::PAPER, 11).with_record_every(7).unwrap(),
+            base.with_noise(NoiseLevel::PAPER, 11)
+                .with_record_every(7)
+                .unwrap(),
         ),
     ]
 }
@@ -85,7 +89,10 @@ where
             for start in (0..runs).step_by(W::LANES) {
                 let indices: Vec<u64> = (start..start + n).collect();
                 let mut out: Vec<_> = indices.iter().map(|_| study.run(0)).collect();
-                assert!(study.run_lanes::<W>(&indices, &|| false, &mut out), "{name}");
+                assert!(
+                    study.run_lanes::<W>(&indices, &|| false, &mut out),
+                    "{name}"
+                );
                 for (lane, &i) in indices.iter().enumerate() {
                     let scalar = study.run(i);
                     assert_eq!(
@@ -99,7 +106,10 @@ where
                     sides[usize::from(q0e_negative)] += 1;
                 }
             }
-            assert!(sides[0] > 0 && sides[1] > 0, "lanes on both sides of q0,e = 0");
+            assert!(
+                sides[0] > 0 && sides[1] > 0,
+                "lanes on both sides of q0,e = 0"
+            );
         }
     }
 }
@@ -133,11 +143,17 @@ fn f32_sixteen_lanes() {
 /// The wrong number of indices or outcomes is refused and leaves `out` untouched.
 #[test]
 fn wrong_lane_counts_are_refused() {
-    let study = study::<f64>(AnyController::table1("gsmc", m()).unwrap(), option_sets()[0].1);
+    let study = study::<f64>(
+        AnyController::table1("gsmc", m()).unwrap(),
+        option_sets()[0].1,
+    );
     let before = study.run(0);
     let mut out = vec![before; 3];
     assert!(!study.run_lanes::<AutoF64x4>(&[1, 2, 3], &|| false, &mut out));
     assert!(!study.run_lanes::<AutoF64x2>(&[1, 2], &|| false, &mut out));
     assert!(!study.run_lanes::<AutoF64x2>(&[], &|| false, &mut out[..2]));
-    assert!(out.iter().all(|o| format!("{o:?}") == format!("{before:?}")));
+    assert!(
+        out.iter()
+            .all(|o| format!("{o:?}") == format!("{before:?}"))
+    );
 }

@@ -222,6 +222,8 @@ def monte_carlo(
     dt: float = 1e-3,
     tol: float = 1e-3,
     errors: str = "warn",
+    lanes: int | str = "auto",
+    isa: str = "auto",
     **overrides: Any,
 ) -> MonteCarloResult:
     """Runs a Monte Carlo study of the closed loop of a Table 1 scenario.
@@ -246,7 +248,7 @@ def monte_carlo(
         progress: show a tqdm progress bar when there is more than one chunk.
         executor: any ``concurrent.futures.Executor`` or a ``dask.distributed.Client``:
             chunks are submitted to it and gathered in order.
-        chunk_size: runs per chunk (default: about 20 chunks, at least 8 runs each).
+        chunk_size: runs per chunk (default: about 20 chunks, each a multiple of 16 runs).
         t_final, dt: the length and sample time of each run (s).
         tol: the convergence threshold of ``converged`` / ``attitude_converged``.
         errors: what a run whose state becomes non-finite does: ``"warn"`` (a
@@ -254,6 +256,13 @@ def monte_carlo(
             ``"raise"`` (a :class:`geosmc.SimulationError` for the first such run, after the
             study) or ``"ignore"``. Its metrics are NaN and ``failed_step`` says when;
             :attr:`MonteCarloResult.failed` counts them.
+        lanes: how many runs advance side by side in SIMD lanes (the batch engine):
+            ``"auto"`` (4 with AVX2, else 2), 1 (one run at a time, the scalar path), 2, 4 or
+            8.
+            Every run's metrics are the same bits at any width.
+        isa: the instruction set of the lanes: ``"auto"`` (AVX2 + FMA if the CPU has them,
+            else the build's baseline), ``"baseline"`` (SSE2 on x86-64) or ``"avx2"``; one the
+            CPU lacks is a ``ValueError``. Results do not depend on it.
         **overrides: the keys of :data:`geosmc.TABLE1` except ``plant``, ``q0``, ``q_d0`` and
             ``noise`` (arguments above); the model (``inertia_model`` or ``inertia_scale``);
             with a controller name, that law's gains.
@@ -308,12 +317,15 @@ def monte_carlo(
         seed=int(seed),
         t_final=t_final,
         dt=dt,
+        lanes=lanes,
+        isa=isa,
     )
     if threads is not None:
         threads = check_count(threads, "threads", low=1, high=MAX_THREADS)
     workers = threads or os.cpu_count() or 1
     if chunk_size is None:
-        size = max(8, math.ceil(runs / 20), workers)
+        # A multiple of 16 runs: whole batches of lanes at every width.
+        size = 16 * math.ceil(max(8, math.ceil(runs / 20), workers) / 16)
     else:
         size = check_count(chunk_size, "chunk_size", low=1)
     chunks = _chunks(runs, size) or [(0, 0)]

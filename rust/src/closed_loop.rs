@@ -12,7 +12,7 @@ use nalgebra::{RealField, SimdBool, SimdRealField, Vector3, Vector4, convert};
 
 use crate::controllers::{Controller, Desired, Diagnostics};
 use crate::error::{ParamError, Rule, finite, finite_all, positive};
-use crate::fixed::dot;
+use crate::fixed::{dot, norm};
 use crate::lanes::{self, clamp, extract, replace};
 use crate::noise::{Noise, NoiseLevel};
 use crate::plant::Plant;
@@ -322,7 +322,7 @@ impl<T: RealField + Copy> Options<T> {
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sample<T: RealField + Copy> {
+pub struct Sample<T: SimdRealField + Copy> {
     /// The step index `k`.
     pub step: usize,
     /// `t_k` (s).
@@ -351,6 +351,32 @@ pub struct Sample<T: RealField + Copy> {
     pub q_err_measured: T,
     /// `E(t_k) = (Σ_{j<k} τ_jᵀ τ_j dt)^½`.
     pub energy: T,
+}
+
+impl<W: SimdRealField + Copy> Sample<W>
+where
+    W::Element: RealField + Copy,
+{
+    /// Lane `lane` of the samples of `L` runs.
+    #[must_use]
+    pub fn lane(&self, lane: usize) -> Sample<W::Element> {
+        Sample {
+            step: self.step,
+            t: self.t.extract(lane),
+            q: extract(&self.q, lane),
+            omega: extract(&self.omega, lane),
+            q_d: extract(&self.q_d, lane),
+            omega_d: extract(&self.omega_d, lane),
+            tau: extract(&self.tau, lane),
+            diagnostics: self.diagnostics.lane(lane),
+            diagnostics_measured: self.diagnostics_measured.lane(lane),
+            q_e: extract(&self.q_e, lane),
+            omega_e: extract(&self.omega_e, lane),
+            q_err: self.q_err.extract(lane),
+            q_err_measured: self.q_err_measured.extract(lane),
+            energy: self.energy.extract(lane),
+        }
+    }
 }
 
 /// Receives the recorded samples.
@@ -409,8 +435,9 @@ pub struct SimulationError<T> {
 }
 
 /// `‖q_e − 1̄‖` of `(q, q_d)`, `q_e = q_d⁻¹ ⊗ q`.
-fn attitude_error<T: RealField + Copy>(q: &Vector4<T>, q_d: &Vector4<T>) -> T {
-    (qmul(&conj(q_d), q) - identity::<T>()).norm()
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+fn attitude_error<T: SimdRealField + Copy>(q: &Vector4<T>, q_d: &Vector4<T>) -> T {
+    norm(&(qmul(&conj(q_d), q) - identity::<T>()))
 }
 
 /// Runs the loop from `(q0, ω0)` at `t = 0` for `options.steps()` steps and returns the
@@ -472,18 +499,29 @@ where
     result
 }
 
-/// Where [`run_lanes`] sends the samples of lane `lane`: [`Recorder`]s, one per lane.
-pub trait LaneRecorders<T: RealField + Copy> {
-    /// Takes a recorded sample of lane `lane`.
-    fn record(&mut self, lane: usize, sample: &Sample<T>);
+/// Where [`run_lanes`] sends the samples of its lanes: scalar [`Recorder`]s, one per lane
+/// (`[R]`, each gets its lane's [`Sample`]), or a recorder that works at the batch's width
+/// (the Monte Carlo metrics).
+pub trait LaneRecorders<W: SimdRealField + Copy>
+where
+    W::Element: RealField + Copy,
+{
+    /// Takes a recorded sample of the lanes; bit `i` of `active` is set while lane `i` runs
+    /// (the others' entries are to be ignored).
+    fn record(&mut self, sample: &Sample<W>, active: u32);
     /// Whether lane `lane` stops before step `step` (see [`Recorder::stop`]).
     fn stop(&mut self, lane: usize, step: usize) -> bool;
 }
 
-impl<T: RealField + Copy, R: Recorder<T>> LaneRecorders<T> for [R] {
-    fn record(&mut self, lane: usize, sample: &Sample<T>) {
-        if let Some(r) = self.get_mut(lane) {
-            r.record(sample);
+impl<W: SimdRealField + Copy, R: Recorder<W::Element>> LaneRecorders<W> for [R]
+where
+    W::Element: RealField + Copy,
+{
+    fn record(&mut self, sample: &Sample<W>, active: u32) {
+        for (lane, r) in self.iter_mut().enumerate() {
+            if active >> lane & 1 == 1 {
+                r.record(&sample.lane(lane));
+            }
         }
     }
 
@@ -492,9 +530,12 @@ impl<T: RealField + Copy, R: Recorder<T>> LaneRecorders<T> for [R] {
     }
 }
 
-impl<T: RealField + Copy, X: LaneRecorders<T> + ?Sized> LaneRecorders<T> for &mut X {
-    fn record(&mut self, lane: usize, sample: &Sample<T>) {
-        (**self).record(lane, sample);
+impl<W: SimdRealField + Copy, X: LaneRecorders<W> + ?Sized> LaneRecorders<W> for &mut X
+where
+    W::Element: RealField + Copy,
+{
+    fn record(&mut self, sample: &Sample<W>, active: u32) {
+        (**self).record(sample, active);
     }
 
     fn stop(&mut self, lane: usize, step: usize) -> bool {
@@ -506,7 +547,7 @@ impl<T: RealField + Copy, X: LaneRecorders<T> + ?Sized> LaneRecorders<T> for &mu
 struct One<'a, R: ?Sized>(&'a mut R);
 
 impl<T: RealField + Copy, R: Recorder<T> + ?Sized> LaneRecorders<T> for One<'_, R> {
-    fn record(&mut self, _lane: usize, sample: &Sample<T>) {
+    fn record(&mut self, sample: &Sample<T>, _active: u32) {
         self.0.record(sample);
     }
 
@@ -580,7 +621,7 @@ where
     W::Element: RealField + Copy,
     P: Plant<W> + ?Sized,
     C: Controller<W> + ?Sized,
-    R: LaneRecorders<W::Element>,
+    R: LaneRecorders<W>,
 {
     let Lanes {
         references,
@@ -659,34 +700,28 @@ where
             } else {
                 measured
             };
-            for lane in (0..n).filter(|l| active >> l & 1 == 1) {
-                let q_e = extract(&truth.q_e, lane);
-                let q_d = extract(&desired.q_d, lane);
-                let q_err = (q_e - identity::<W::Element>()).norm();
-                recorders.record(
-                    lane,
-                    &Sample {
-                        step: k,
-                        t,
-                        q: extract(&q, lane),
-                        omega: extract(&omega, lane),
-                        q_d,
-                        omega_d: extract(&desired.omega_d, lane),
-                        tau: extract(&tau, lane),
-                        diagnostics: diagnostics.lane(lane),
-                        diagnostics_measured: measured.lane(lane),
-                        q_e,
-                        omega_e: extract(&truth.omega_e, lane),
-                        q_err,
-                        q_err_measured: if noisy {
-                            attitude_error(&extract(&q_m, lane), &q_d)
-                        } else {
-                            q_err
-                        },
-                        energy: nalgebra::ComplexField::sqrt(energy_sq.extract(lane)),
-                    },
-                );
-            }
+            let q_err = norm(&(truth.q_e - identity::<W>()));
+            let sample = Sample {
+                step: k,
+                t: W::splat(t),
+                q,
+                omega,
+                q_d: desired.q_d,
+                omega_d: desired.omega_d,
+                tau,
+                diagnostics,
+                diagnostics_measured: measured,
+                q_e: truth.q_e,
+                omega_e: truth.omega_e,
+                q_err,
+                q_err_measured: if noisy {
+                    attitude_error(&q_m, &desired.q_d)
+                } else {
+                    q_err
+                },
+                energy: energy_sq.simd_sqrt(),
+            };
+            recorders.record(&sample, active);
         }
         if k == options.steps {
             break;
@@ -717,14 +752,14 @@ where
     W: SimdRealField + Copy,
     W::Element: RealField + Copy,
 {
-    let first = references[0].desired();
+    let z = W::zero();
     let mut d = Desired::new(
-        first.q_d.map(W::splat),
-        first.omega_d.map(W::splat),
-        first.omega_d_dot.map(W::splat),
+        Vector4::new(z, z, z, z),
+        Vector3::new(z, z, z),
+        Vector3::new(z, z, z),
         W::splat(t),
     );
-    for (lane, r) in references.iter().enumerate().skip(1) {
+    for (lane, r) in references.iter().enumerate() {
         let x = r.desired();
         replace(&mut d.q_d, lane, &x.q_d);
         replace(&mut d.omega_d, lane, &x.omega_d);

@@ -9,10 +9,14 @@
 //! compiled for the dispatched features. On Thumb the compiler decides (inlining everything
 //! cost 650 instructions per step on the Cortex-M4F).
 //!
+//! They also build their results from arrays: nalgebra's `zeros()` goes through a generic
+//! iterator that the compiler left out of line at SIMD widths (58 % of a batched step's time
+//! in `perf`).
+//!
 //! The sums run in nalgebra's order (`(m₀v₀ + m₁v₁) + m₂v₂`, a column at a time), so the
 //! scalar results are the same bits as before.
 
-use nalgebra::{SMatrix, SVector, SimdRealField, Vector3};
+use nalgebra::{ArrayStorage, SMatrix, SVector, SimdRealField, Vector3};
 
 /// `M v` for an `R×C` matrix, each entry `((m_{i0} v_0 + m_{i1} v_1) + …)`.
 ///
@@ -32,15 +36,15 @@ pub fn mat_vec<T: SimdRealField + Copy, const R: usize, const C: usize>(
 ) -> SVector<T, R> {
     // Loops, not closures: a closure is not covered by `inline(always)`, and at 16 lanes the
     // compiler left one out of line. Constant bounds unroll completely.
-    let mut out = SVector::<T, R>::zeros();
-    for i in 0..R {
+    let mut out = [T::zero(); R];
+    for (i, o) in out.iter_mut().enumerate() {
         let mut acc = m[(i, 0)] * v[0];
         for j in 1..C {
             acc += m[(i, j)] * v[j];
         }
-        out[i] = acc;
+        *o = acc;
     }
-    out
+    SVector::from(out)
 }
 
 /// `Mᵀ v` for an `R×C` matrix, in nalgebra's order for `m.transpose() * v`.
@@ -59,15 +63,15 @@ pub fn tr_mat_vec<T: SimdRealField + Copy, const R: usize, const C: usize>(
     m: &SMatrix<T, R, C>,
     v: &SVector<T, R>,
 ) -> SVector<T, C> {
-    let mut out = SVector::<T, C>::zeros();
-    for j in 0..C {
+    let mut out = [T::zero(); C];
+    for (j, o) in out.iter_mut().enumerate() {
         let mut acc = m[(0, j)] * v[0];
         for i in 1..R {
             acc += m[(i, j)] * v[i];
         }
-        out[j] = acc;
+        *o = acc;
     }
-    out
+    SVector::from(out)
 }
 
 /// `aᵀ b`, in nalgebra's order for `a.dot(&b)` (sizes 2 to 4).
@@ -109,12 +113,15 @@ pub fn mat_mat<T: SimdRealField + Copy, const R: usize, const K: usize, const C:
     a: &SMatrix<T, R, K>,
     b: &SMatrix<T, K, C>,
 ) -> SMatrix<T, R, C> {
-    let mut out = SMatrix::<T, R, C>::zeros();
-    for j in 0..C {
-        let col: SVector<T, K> = b.fixed_columns::<1>(j).into_owned();
-        out.fixed_columns_mut::<1>(j).copy_from(&mat_vec(a, &col));
+    let mut out = [[T::zero(); R]; C];
+    for (j, o) in out.iter_mut().enumerate() {
+        let mut col = [T::zero(); K];
+        for (k, c) in col.iter_mut().enumerate() {
+            *c = b[(k, j)];
+        }
+        *o = mat_vec(a, &SVector::from(col)).into();
     }
-    out
+    SMatrix::from_array_storage(ArrayStorage(out))
 }
 
 /// `Mᵀ`.
@@ -131,13 +138,54 @@ pub fn mat_mat<T: SimdRealField + Copy, const R: usize, const K: usize, const C:
 pub fn transpose<T: SimdRealField + Copy, const R: usize, const C: usize>(
     m: &SMatrix<T, R, C>,
 ) -> SMatrix<T, C, R> {
-    let mut out = SMatrix::<T, C, R>::zeros();
-    for i in 0..R {
-        for j in 0..C {
-            out[(j, i)] = m[(i, j)];
+    let mut out = [[T::zero(); C]; R];
+    for (i, col) in out.iter_mut().enumerate() {
+        for (j, x) in col.iter_mut().enumerate() {
+            *x = m[(i, j)];
         }
     }
-    out
+    SMatrix::from_array_storage(ArrayStorage(out))
+}
+
+/// The `A` entries of `x` from `start` (`x.fixed_rows::<A>(start)`, built from an array; past
+/// the end, zeros).
+///
+/// # Examples
+/// ```
+/// use geosmc::fixed::rows;
+/// use nalgebra::{SVector, Vector3};
+/// let x = SVector::<f64, 7>::from_fn(|i, _| i as f64);
+/// assert_eq!(rows::<f64, 3, 7>(&x, 4), Vector3::new(4.0, 5.0, 6.0));
+/// ```
+#[must_use]
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn rows<T: SimdRealField + Copy, const A: usize, const N: usize>(
+    x: &SVector<T, N>,
+    start: usize,
+) -> SVector<T, A> {
+    // A loop, not `array::from_fn` (a closure, left out of line at SIMD widths).
+    let mut out = [T::zero(); A];
+    for (i, o) in out.iter_mut().enumerate() {
+        if let Some(v) = x.get(start + i) {
+            *o = *v;
+        }
+    }
+    SVector::from(out)
+}
+
+/// `‖v‖ = √(vᵀv)`, as nalgebra's `norm` (sizes 2 to 4).
+///
+/// # Examples
+/// ```
+/// use geosmc::fixed::norm;
+/// use nalgebra::Vector4;
+/// let v = Vector4::new(0.1, -0.7, 0.3, 2.0);
+/// assert_eq!(norm(&v), v.norm());
+/// ```
+#[must_use]
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn norm<T: SimdRealField + Copy, const N: usize>(v: &SVector<T, N>) -> T {
+    dot(v, v).simd_sqrt()
 }
 
 /// `a × b`.
@@ -175,7 +223,10 @@ mod tests {
         for _ in 0..1000 {
             let m3 = Matrix3::from_fn(|_, _| next());
             let m4 = Matrix4::from_fn(|_, _| next());
-            let (a, b) = (Vector3::from_fn(|_, _| next()), Vector3::from_fn(|_, _| next()));
+            let (a, b) = (
+                Vector3::from_fn(|_, _| next()),
+                Vector3::from_fn(|_, _| next()),
+            );
             let v4 = Vector4::from_fn(|_, _| next());
             let m43 = Matrix4x3::from_fn(|_, _| next());
             assert_eq!(mat_vec(&m3, &a), m3 * a);
@@ -184,6 +235,7 @@ mod tests {
             assert_eq!(dot(&v4, &m4.column(0).into_owned()), v4.dot(&m4.column(0)));
             assert_eq!(cross(&a, &b), a.cross(&b));
             assert_eq!(dot(&a, &b), a.dot(&b));
+            assert_eq!((norm(&a), norm(&v4)), (a.norm(), v4.norm()));
             assert_eq!(mat_mat(&m3, &m3.transpose()), m3 * m3.transpose());
             assert_eq!(transpose(&m43), m43.transpose());
         }

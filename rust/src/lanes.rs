@@ -30,7 +30,11 @@ pub fn extract<T: SimdRealField + Copy, const N: usize>(
 where
     T::Element: Scalar + Copy,
 {
-    v.map(|x| x.extract(lane))
+    let mut out = [v[0].extract(lane); N];
+    for (o, x) in out.iter_mut().zip(v.iter()) {
+        *o = x.extract(lane);
+    }
+    SVector::from(out)
 }
 
 /// Writes the scalar vector `x` into lane `lane` of `v`.

@@ -22,6 +22,7 @@
 //! | [`lanes`] | SIMD lanes: masks, selects and per-lane access for the batch engine |
 //! | [`fixed`] | small fixed-size products written out, so that SIMD code inlines them |
 //! | [`error`] | the one error type: a named parameter and the rule it broke |
+//! | [`batch`] | the batch engine's entry: lane width and instruction set chosen at run time (feature `std`) |
 //! | `parallel` | the parallel map over runs (feature `parallel`, rayon) |
 //!
 //! # Example: the paper's Table 1 run
@@ -52,10 +53,14 @@
 //! inertial coordinates. The core is `no_std` without the default `std` feature, never
 //! allocates, never panics, and is generic over the scalar (`f64` or `f32`).
 #![cfg_attr(not(feature = "std"), no_std)]
-#![forbid(unsafe_code)]
+// `unsafe` is denied everywhere but in `batch`, which calls the functions compiled for the
+// instruction sets it has detected.
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 #![warn(clippy::missing_errors_doc)]
 
+#[cfg(feature = "std")]
+pub mod batch;
 pub mod closed_loop;
 pub mod controllers;
 pub mod error;

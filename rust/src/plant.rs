@@ -4,7 +4,7 @@
 
 use nalgebra::{RealField, SVector, SimdBool, SimdRealField, Vector3, Vector4, convert};
 
-use crate::fixed::{cross, mat_vec};
+use crate::fixed::{cross, mat_vec, rows};
 use crate::inertia::Inertia;
 use crate::lagrange::{Lagrangian, body_rate};
 use crate::rk4::{Rk4, System};
@@ -71,10 +71,12 @@ pub fn pack<T: SimdRealField + Copy, const A: usize, const B: usize, const N: us
     a: &SVector<T, A>,
     b: &SVector<T, B>,
 ) -> SVector<T, N> {
-    let mut x = SVector::<T, N>::zeros();
-    x.fixed_rows_mut::<A>(0).copy_from(a);
-    x.fixed_rows_mut::<B>(A).copy_from(b);
-    x
+    // From an array, not `zeros()` (see `fixed`); entries past `N` are dropped.
+    let mut x = [T::zero(); N];
+    for (slot, v) in x.iter_mut().zip(a.iter().chain(b.iter())) {
+        *slot = *v;
+    }
+    SVector::from(x)
 }
 
 /// Projects the attitude onto S³; a zero or non-finite `q` is left as it is so that the
@@ -84,7 +86,7 @@ fn renormalize_q<T: SimdRealField + Copy, const N: usize>(x: &mut SVector<T, N>)
 where
     T::Element: RealField + Copy,
 {
-    let q: Vector4<T> = x.fixed_rows::<4>(0).into_owned();
+    let q: Vector4<T> = rows(x, 0);
     // Fast path: after a step ‖q‖ ≈ 1, so the plain norm cannot overflow or underflow.
     let n = q.norm();
     let (lo, hi): (T, T) = (convert(0.5), convert(2.0));
@@ -104,7 +106,9 @@ where
             }
         }
     }
-    x.fixed_rows_mut::<4>(0).copy_from(&u);
+    for (slot, v) in x.iter_mut().zip(u.iter()) {
+        *slot = *v;
+    }
 }
 
 /// Euler's equations (eq:KinQ, eq:DynB) with the state `x = [q, ω] ∈ ℝ⁷` and a held torque.
@@ -132,8 +136,8 @@ where
 {
     #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn rhs(&self, _t: T, x: &SVector<T, 7>) -> SVector<T, 7> {
-        let q: Vector4<T> = x.fixed_rows::<4>(0).into_owned();
-        let w: Vector3<T> = x.fixed_rows::<3>(4).into_owned();
+        let q: Vector4<T> = rows(x, 0);
+        let w: Vector3<T> = rows(x, 4);
         pack(
             &kinematics(&q, &w),
             &euler_dynamics(&self.inertia, &w, &self.tau),
@@ -251,10 +255,7 @@ where
             tau: *tau,
         };
         let x = self.rk4.step(&plant, T::zero(), &pack(q, omega), dt);
-        (
-            x.fixed_rows::<4>(0).into_owned(),
-            x.fixed_rows::<3>(4).into_owned(),
-        )
+        (rows(&x, 0), rows(&x, 4))
     }
 }
 
@@ -284,6 +285,7 @@ impl<T: SimdRealField + Copy> Plant<T> for RigidBody<T>
 where
     T::Element: RealField + Copy,
 {
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn advance(
         &self,
         q: &Vector4<T>,

@@ -142,7 +142,11 @@ impl<T: SimdRealField + Copy> TrackingError<T> {
         if all(constant) {
             gyro
         } else {
-            select(constant, &gyro, &(gyro + mat_vec(m, &mat_vec(&self.rt, omega_d_dot))))
+            select(
+                constant,
+                &gyro,
+                &(gyro + mat_vec(m, &mat_vec(&self.rt, omega_d_dot))),
+            )
         }
     }
 }

@@ -53,6 +53,10 @@ pub fn feed_forward<T: SimdRealField + Copy>(
     if all(constant) {
         ff
     } else {
-        select(constant, &ff, &(ff + mat_vec(m, &mat_vec(&e.rt, omega_d_dot))))
+        select(
+            constant,
+            &ff,
+            &(ff + mat_vec(m, &mat_vec(&e.rt, omega_d_dot))),
+        )
     }
 }

@@ -244,7 +244,7 @@ impl<T: SimdRealField + Copy> Controller<T> for MrpFeedback<T> {
                 }
                 (self.integral + mat_vec(m, &e.omega_e)) * ki
             }
-            None => Vector3::zeros(),
+            None => Vector3::new(T::zero(), T::zero(), T::zero()),
         };
         self.t_prev = Some(d.t);
         let tau = -sigma * self.k - mat_vec(&self.p, &(e.omega_e + ki_z))

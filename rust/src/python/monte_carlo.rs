@@ -11,6 +11,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use super::args::{noise_pair, options, profile};
 use super::controllers::compiled_law;
 use super::convert::{Count, Real, bad, inertia, quat, real_opt, value_error, vec3};
+use crate::batch::{Engine, Isa};
 use crate::monte_carlo::{Draw, Metrics, Outcome, Spread, Study};
 use crate::parallel::run_batch;
 
@@ -83,6 +84,40 @@ fn interruptible<R: Send>(
 /// depend on the thread count).
 const MAX_THREADS: u64 = 256;
 
+/// The batch engine of the `lanes` and `isa` arguments (`None` or `"auto"`: the default).
+fn engine(lanes: Option<&Bound<'_, PyAny>>, isa: Option<&Bound<'_, PyAny>>) -> PyResult<Engine> {
+    let auto = |o: Option<&Bound<'_, PyAny>>| {
+        o.is_none_or(|o| o.extract::<String>().is_ok_and(|s| s == "auto"))
+    };
+    let isa = if auto(isa) {
+        Isa::best()
+    } else {
+        let name: String = isa
+            .map(|o| o.extract())
+            .transpose()
+            .ok()
+            .flatten()
+            .unwrap_or_default();
+        let isa = [Isa::Baseline, Isa::Avx2]
+            .into_iter()
+            .find(|i| i.name() == name)
+            .ok_or_else(|| bad("isa", "must be 'auto', 'baseline' or 'avx2'"))?;
+        if !isa.available() {
+            return Err(bad("isa", format!("'{name}' is not available on this CPU")));
+        }
+        isa
+    };
+    if auto(lanes) {
+        return Ok(Engine::auto_on::<f64>(isa));
+    }
+    let width = lanes
+        .filter(|o| !o.is_instance_of::<pyo3::types::PyBool>())
+        .and_then(|o| o.extract::<usize>().ok());
+    width
+        .and_then(|w| Engine::new::<f64>(w, isa).ok())
+        .ok_or_else(|| bad("lanes", "must be 'auto' or one of 1, 2, 4, 8 (float64)"))
+}
+
 type Metric = (&'static str, fn(&Metrics<f64>) -> f64);
 
 /// The metric columns, written once: (name, value of a run's metrics). NaN for a run whose
@@ -147,11 +182,11 @@ fn outcomes_dict<'py>(py: Python<'py>, outcomes: &[Outcome<f64>]) -> PyResult<Bo
     controller, *, start, stop, threads=None, inertia, inertia_spread=Real::of(0.0), q0=None,
     omega0=None, omega0_max=Real::of(0.0), q_d0=None, omega_d, omega_d_amplitude=None,
     omega_d_frequency=Real::of(0.0), noise=None, seed=Count::of(0), tau_max=None,
-    disturbance=None, t_final=Real::of(100.0), dt=Real::of(1e-3)
+    disturbance=None, t_final=Real::of(100.0), dt=Real::of(1e-3), lanes=None, isa=None
 ), text_signature = "(controller, *, start, stop, threads=None, inertia, \
     inertia_spread=0.0, q0=None, omega0=None, omega0_max=0.0, q_d0=None, omega_d, \
     omega_d_amplitude=None, omega_d_frequency=0.0, noise=None, seed=0, tau_max=None, \
-    disturbance=None, t_final=100.0, dt=0.001)")]
+    disturbance=None, t_final=100.0, dt=0.001, lanes='auto', isa='auto')")]
 #[allow(clippy::too_many_arguments)]
 fn monte_carlo<'py>(
     py: Python<'py>,
@@ -174,7 +209,10 @@ fn monte_carlo<'py>(
     disturbance: Option<&Bound<'py, PyAny>>,
     t_final: Real,
     dt: Real,
+    lanes: Option<&Bound<'py, PyAny>>,
+    isa: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let engine = engine(lanes, isa)?;
     let (start, stop) = (start.get("start")?, stop.get("stop")?);
     let threads = threads.map(|n| n.get("threads")).transpose()?;
     let seed = seed.get("seed")?;
@@ -230,8 +268,10 @@ fn monte_carlo<'py>(
         )?,
         seed,
     );
-    let outcomes = interruptible(py, |halt| run_batch(&study, start, stop, threads, halt))?
-        .map_err(|e| PyRuntimeError::new_err(format!("could not start the thread pool: {e}")))?;
+    let outcomes = interruptible(py, |halt| {
+        run_batch(&study, start, stop, threads, engine, halt)
+    })?
+    .map_err(|e| PyRuntimeError::new_err(format!("could not start the thread pool: {e}")))?;
     outcomes_dict(py, &outcomes)
 }
 
