@@ -1,49 +1,63 @@
+//! Times the batch engine per lane-step against the scalar path, one thread, side by side:
+//! 32 runs of 10 s at 1 ms of a Monte Carlo study (uniform starts, ±30 % inertia models) with
+//! the law named by the first argument (default `gsmc`), at each width and instruction set.
+//! A second argument `w` runs only width `w` on the baseline (for `perf record`).
+//!
+//! `cargo run --release --example mc_probe [law] [w]`
+
+use std::time::Instant;
+
 use geosmc::batch::{Engine, Isa};
 use geosmc::monte_carlo::{Draw, Spread, Study};
 use geosmc::{AnyController, Inertia, Options, Profile};
-use nalgebra::{Matrix3, Vector3};
-use std::time::Instant;
+use nalgebra::{Matrix3, Vector3, Vector4};
+
+const RUNS: u64 = 32;
+const STEPS: u64 = 10_000;
+
 fn main() {
     let m = Inertia::new(Matrix3::new(
         3.6046, -0.0706, 0.1491, -0.0706, 8.6868, 0.0449, 0.1491, 0.0449, 9.3484,
     ))
-    .unwrap();
-    let law = std::env::args().nth(1).unwrap_or("gsmc".into());
-    let study = Study::new(
-        m,
-        AnyController::table1(&law, m).unwrap(),
-        Spread::new(
-            Draw::Uniform,
-            Draw::Fixed(nalgebra::Vector4::new(1.0, 0.0, 0.0, 0.0)),
-        )
-        .unwrap()
-        .with_inertia_spread(0.3)
-        .unwrap(),
-        Profile::constant(Vector3::new(0.0, 0.0, 0.1)).unwrap(),
-        Options::from_duration(10.0, 1e-3).unwrap(),
-        0,
-    );
-    let only: Option<usize> = std::env::args().nth(2).map(|s| s.parse().unwrap());
-    for (w, isa) in [
+    .expect("eq:M is valid");
+    let law = std::env::args().nth(1).unwrap_or_else(|| "gsmc".into());
+    let only: Option<usize> = std::env::args().nth(2).and_then(|s| s.parse().ok());
+    let Some(controller) = AnyController::table1(&law, m) else {
+        eprintln!(
+            "unknown law {law}; one of {:?}",
+            AnyController::<f64>::NAMES
+        );
+        std::process::exit(2);
+    };
+    let spread = Spread::new(Draw::Uniform, Draw::Fixed(Vector4::new(1.0, 0.0, 0.0, 0.0)))
+        .and_then(|s| s.with_inertia_spread(0.3))
+        .expect("a valid spread");
+    let profile = Profile::constant(Vector3::new(0.0, 0.0, 0.1)).expect("finite");
+    let options = Options::new(1e-3, STEPS as usize).expect("dt > 0");
+    let study = Study::new(m, controller, spread, profile, options, 0);
+    let configs = [
         (1, Isa::Baseline),
         (2, Isa::Baseline),
         (4, Isa::Baseline),
         (8, Isa::Baseline),
         (4, Isa::Avx2),
         (8, Isa::Avx2),
-    ] {
+    ];
+    for (w, isa) in configs {
         if only.is_some_and(|o| o != w || isa != Isa::Baseline) {
             continue;
         }
-        let e = Engine::new::<f64>(w, isa).unwrap();
-        let t = Instant::now();
-        let out = e.run(&study, 0..32, &|| false);
-        let el = t.elapsed().as_secs_f64();
+        let Ok(engine) = Engine::new::<f64>(w, isa) else {
+            println!("{law} {w} lanes, {}: not available here", isa.name());
+            continue;
+        };
+        let start = Instant::now();
+        let out = engine.run(&study, 0..RUNS, &|| false);
+        let ns = start.elapsed().as_secs_f64() / (RUNS * STEPS) as f64 * 1e9;
+        let q_err = out[3].metrics.map(|x| x.q_err_final);
         println!(
-            "{law} w={w} {:?}: {:.1} ns/lane-step  {:?}",
-            isa,
-            el / (32.0 * 10000.0) * 1e9,
-            out[3].metrics.map(|m| m.q_err_final)
+            "{law} {w} lanes, {}: {ns:.1} ns per lane-step (run 3: {q_err:?})",
+            isa.name()
         );
     }
 }

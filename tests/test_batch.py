@@ -26,7 +26,9 @@ def test_every_width_gives_the_scalar_metrics_bit_for_bit(controller):
         for isa in ("baseline", "auto"):
             batched = geosmc.monte_carlo(13, controller=controller, lanes=lanes, isa=isa, **STUDY)
             for key, values in metrics(scalar).items():
-                np.testing.assert_array_equal(batched.data[key], values, err_msg=f"{key} {lanes} {isa}")
+                np.testing.assert_array_equal(
+                    batched.data[key], values, err_msg=f"{key} {lanes} {isa}"
+                )
 
 
 def test_noisy_saturated_runs_are_the_same_in_lanes():

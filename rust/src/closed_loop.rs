@@ -556,6 +556,9 @@ impl<T: RealField + Copy, R: Recorder<T> + ?Sized> LaneRecorders<T> for One<'_, 
     }
 }
 
+/// The outcome of one run: its final `(q, ω)`, or where and why it stopped.
+pub type RunResult<T> = Result<(Vector4<T>, Vector3<T>), SimulationError<T>>;
+
 /// What [`run_lanes`] keeps per lane, owned by the caller (nothing is allocated): lane `i`'s
 /// reference (a working copy; it is reset first), its noise generator (none at all without
 /// noise), its recorder, and where its outcome goes.
@@ -567,7 +570,7 @@ pub struct Lanes<'a, T: RealField + Copy, R> {
     /// The recorders.
     pub recorders: R,
     /// The final `(q, ω)` of each lane, or where and why it stopped.
-    pub results: &'a mut [Result<(Vector4<T>, Vector3<T>), SimulationError<T>>],
+    pub results: &'a mut [RunResult<T>],
 }
 
 /// The sampled-data loop of `L` runs at once, one per SIMD lane of `W` (the batch engine;
@@ -654,9 +657,9 @@ where
     };
     for k in 0..=options.steps {
         let t: W::Element = convert::<f64, W::Element>(k as f64) * dt;
-        for lane in 0..n {
+        for (lane, result) in results.iter_mut().enumerate() {
             if active >> lane & 1 == 1 && recorders.stop(lane, k) {
-                results[lane] = Err(stopped(Failure::Stopped, k));
+                *result = Err(stopped(Failure::Stopped, k));
                 active &= !(1 << lane);
             }
         }

@@ -182,9 +182,15 @@ pub fn clamp<T: SimdRealField + Copy>(x: T, lo: T, hi: T) -> T {
 #[must_use]
 #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
 pub fn finite<T: SimdRealField + Copy, const N: usize>(v: &SVector<T, N>) -> T::SimdBool {
-    let mut mask = (v[0] - v[0]).simd_eq(T::zero());
+    // A function, not a closure: `inline(always)` does not reach closures.
+    #[allow(clippy::eq_op)] // x − x is the test, not a mistake
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+    fn gap<T: SimdRealField + Copy>(x: T) -> T::SimdBool {
+        (x - x).simd_eq(T::zero())
+    }
+    let mut mask = gap(v[0]);
     for i in 1..N {
-        mask = mask & (v[i] - v[i]).simd_eq(T::zero());
+        mask = mask & gap(v[i]);
     }
     mask
 }
