@@ -176,8 +176,8 @@ pub fn clamp<T: SimdRealField + Copy>(x: T, lo: T, hi: T) -> T {
 /// ```
 /// use geosmc::lanes::finite;
 /// use nalgebra::Vector3;
-/// assert!(finite(&Vector3::new(1.0, -2.0, 1e308)));
-/// assert!(!finite(&Vector3::new(1.0, f64::INFINITY, 0.0)));
+/// assert!(finite(&Vector3::new(1.0_f64, -2.0, 1e308)));
+/// assert!(!finite(&Vector3::new(1.0_f64, f64::INFINITY, 0.0)));
 /// ```
 #[must_use]
 #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
