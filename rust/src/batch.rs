@@ -18,8 +18,8 @@
 //! - **No FMA contraction.** Enabling the `fma` feature lets LLVM use FMA instructions where
 //!   the source asks for them (`mul_add`); Rust never fuses a separate multiply and add, so
 //!   each lane stays equal to its scalar run bit for bit on every instruction set
-//!   (`tests/batch_loop.rs` checks the dispatched path too). A contracted variant is not
-//!   offered.
+//!   (`tests/batch_loop.rs` checks the baseline lanes of every law, `tests/test_batch.py` the
+//!   AVX2 path from Python). A contracted variant is not offered.
 
 #![allow(unsafe_code)]
 
