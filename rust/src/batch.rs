@@ -31,6 +31,12 @@ use crate::lanes::MAX_LANES;
 use crate::monte_carlo::{Outcome, Study};
 
 /// The instruction sets the engine can run on.
+///
+/// # Examples
+/// ```
+/// use geosmc::batch::Isa;
+/// assert!(Isa::Baseline.available());
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Isa {
     /// What the build targets (SSE2 on a portable x86-64 wheel, NEON on aarch64).
@@ -41,6 +47,12 @@ pub enum Isa {
 
 impl Isa {
     /// The names, in the API's spelling.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::batch::Isa;
+    /// assert_eq!(Isa::NAMES, [Isa::Baseline.name(), Isa::Avx2.name()]);
+    /// ```
     pub const NAMES: &'static [&'static str] = &["baseline", "avx2"];
 
     /// The name.
@@ -91,7 +103,13 @@ impl Isa {
     }
 }
 
-/// A scalar the engine batches: `f64` or `f32`, with its lane widths.
+/// A scalar the engine batches (`f64`), with its lane widths.
+///
+/// # Examples
+/// ```
+/// use geosmc::batch::Lanes;
+/// assert_eq!(f64::WIDTHS, [2, 4, 8]);
+/// ```
 pub trait Lanes: RealField + Copy {
     /// The widths it runs, besides 1.
     const WIDTHS: &'static [usize];
@@ -177,6 +195,14 @@ impl Lanes for f64 {
 }
 
 /// How a batch runs: `width` lanes (1: the scalar path) on `isa`.
+///
+/// # Examples
+/// ```
+/// use geosmc::batch::{Engine, Isa};
+/// let e = Engine::new::<f64>(2, Isa::Baseline)?;
+/// assert_eq!((e.width(), e.isa()), (2, Isa::Baseline));
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Engine {
     width: usize,
@@ -249,12 +275,25 @@ impl Engine {
     }
 
     /// The lane width (1: scalar).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::batch::{Engine, Isa};
+    /// assert_eq!(Engine::new::<f64>(1, Isa::Baseline)?.width(), 1);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn width(&self) -> usize {
         self.width
     }
 
     /// The instruction set.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::batch::{Engine, Isa};
+    /// assert!(Engine::auto::<f64>().isa().available());
+    /// ```
     #[must_use]
     pub fn isa(&self) -> Isa {
         self.isa

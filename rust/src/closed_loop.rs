@@ -359,7 +359,7 @@ where
 {
     /// Lane `lane` of the samples of `L` runs.
     #[must_use]
-    pub fn lane(&self, lane: usize) -> Sample<W::Element> {
+    pub(crate) fn lane(&self, lane: usize) -> Sample<W::Element> {
         Sample {
             step: self.step,
             t: self.t.extract(lane),
@@ -502,6 +502,16 @@ where
 /// Where [`run_lanes`] sends the samples of its lanes: scalar [`Recorder`]s, one per lane
 /// (`[R]`, each gets its lane's [`Sample`]), or a recorder that works at the batch's width
 /// (the Monte Carlo metrics).
+///
+/// # Examples
+/// ```
+/// use geosmc::closed_loop::LaneRecorders;
+/// use geosmc::monte_carlo::MetricsRecorder;
+/// use simba::simd::AutoF64x2;
+/// let mut recorders = [MetricsRecorder::<f64>::default(), MetricsRecorder::default()];
+/// let mut lanes: &mut [MetricsRecorder<f64>] = &mut recorders;
+/// assert!(!LaneRecorders::<AutoF64x2>::stop(&mut lanes, 1, 0));
+/// ```
 pub trait LaneRecorders<W: SimdRealField + Copy>
 where
     W::Element: RealField + Copy,
@@ -557,11 +567,33 @@ impl<T: RealField + Copy, R: Recorder<T> + ?Sized> LaneRecorders<T> for One<'_, 
 }
 
 /// The outcome of one run: its final `(q, ω)`, or where and why it stopped.
+///
+/// # Examples
+/// ```
+/// use geosmc::closed_loop::RunResult;
+/// use nalgebra::{Vector3, Vector4};
+/// let r: RunResult<f64> = Ok((Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::zeros()));
+/// assert!(r.is_ok());
+/// ```
 pub type RunResult<T> = Result<(Vector4<T>, Vector3<T>), SimulationError<T>>;
 
 /// What [`run_lanes`] keeps per lane, owned by the caller (nothing is allocated): lane `i`'s
 /// reference (a working copy; it is reset first), its noise generator (none at all without
-/// noise), its recorder, and where its outcome goes.
+/// noise), its recorder, and where its outcome goes. [`run_lanes`] shows it in use.
+///
+/// # Examples
+/// ```
+/// use geosmc::closed_loop::Lanes;
+/// use geosmc::monte_carlo::MetricsRecorder;
+/// use geosmc::{Profile, Reference};
+/// use nalgebra::{Vector3, Vector4};
+/// let r = Reference::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Profile::constant(Vector3::zeros())?)?;
+/// let mut recorders = [MetricsRecorder::<f64>::default(), MetricsRecorder::default()];
+/// let mut results = [Ok((Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::zeros())); 2];
+/// let lanes = Lanes { references: &mut [r, r], noise: &mut [], recorders: &mut recorders[..], results: &mut results };
+/// assert_eq!(lanes.references.len(), 2);
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 pub struct Lanes<'a, T: RealField + Copy, R> {
     /// The references, one per lane.
     pub references: &'a mut [Reference<T>],

@@ -7,9 +7,15 @@
 //! computed lane-wise (validation, a careful fallback) is done per lane with the scalar code,
 //! via [`extract`] and [`replace`].
 
-use nalgebra::{SMatrix, SVector, Scalar, SimdBool, SimdRealField, SimdValue};
+use nalgebra::{SMatrix, SVector, Scalar, SimdRealField, SimdValue};
 
 /// The widest batch the engine runs (`f32 × 16`); fixed-size per-lane storage uses it.
+///
+/// # Examples
+/// ```
+/// use nalgebra::SimdValue;
+/// assert_eq!(geosmc::lanes::MAX_LANES, simba::simd::AutoF32x16::LANES);
+/// ```
 pub const MAX_LANES: usize = 16;
 
 /// Lane `lane` of a vector of lanes.
@@ -99,13 +105,6 @@ pub fn all_zero<T: SimdRealField + Copy, const N: usize>(v: &SVector<T, N>) -> T
         mask = mask & v[i].simd_eq(T::zero());
     }
     mask
-}
-
-/// Whether every lane of `mask` is set (at width 1, the `bool` itself).
-#[must_use]
-#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
-pub fn all<B: SimdBool>(mask: B) -> bool {
-    mask.all()
 }
 
 /// The lanes `f(0), f(1), …, f(L − 1)` of a scalar (packing per-lane values).

@@ -441,7 +441,7 @@ impl<T: RealField + Copy> Recorder<T> for MetricsRecorder<T> {
 /// [`lane`](Self::lane) gives the scalar recorder's state to the bit. (Recording lane by lane
 /// would take each sample apart into scalars at every step: most of a batched step's time.)
 #[derive(Clone, Copy, Debug)]
-pub struct MetricsLanes<W: SimdRealField + Copy> {
+pub(crate) struct MetricsLanes<W: SimdRealField + Copy> {
     t_005: W,
     t_001: W,
     t_2deg: W,
@@ -482,7 +482,7 @@ where
 {
     /// The scalar recorder of lane `lane`, as if it had recorded that lane's samples.
     #[must_use]
-    pub fn lane(&self, lane: usize) -> MetricsRecorder<W::Element> {
+    pub(crate) fn lane(&self, lane: usize) -> MetricsRecorder<W::Element> {
         let x = |v: W| v.extract(lane);
         let zero = nalgebra::zero::<W::Element>();
         MetricsRecorder {
@@ -513,7 +513,7 @@ where
 
     /// [`MetricsRecorder`]'s `record`, lane-wise.
     #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
-    pub fn record(&mut self, x: &Sample<W>) {
+    pub(crate) fn record(&mut self, x: &Sample<W>) {
         let (c005, c001): (W, W) = (convert(0.05), convert(0.01));
         self.t_005 = x.t.select(x.q_err.simd_gt(c005), self.t_005);
         self.t_001 = x.t.select(x.q_err.simd_gt(c001), self.t_001);

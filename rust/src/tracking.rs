@@ -4,10 +4,10 @@
 //! `q_e = Qᵀ(q_d) q = q_d⁻¹ ⊗ q`, `ω_e = ω − Rᵀ(q_e) ω_d`, `q̇_e = ½ J(q_e) ω_e`, and the error
 //! obeys `D(q_e) q̈_e + C(q_e, q̇_e; w_r) q̇_e = ½ J(q_e) τ_c` (eq:ER-model).
 
-use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4, convert};
+use nalgebra::{Matrix3, RealField, SimdBool, SimdRealField, Vector3, Vector4, convert};
 
 use crate::fixed::{cross, mat_vec, transpose};
-use crate::lanes::{all, all_zero, select};
+use crate::lanes::{all_zero, select};
 
 use crate::inertia::Inertia;
 use crate::plant::kinematics;
@@ -139,7 +139,7 @@ impl<T: SimdRealField + Copy> TrackingError<T> {
         // M Rᵀ(q_e) ω̇_d is exactly zero for a constant ω_d; skip its two products then (in
         // the lanes where ω̇_d = 0, so that a lane's bits do not depend on its neighbours).
         let constant = all_zero(omega_d_dot);
-        if all(constant) {
+        if constant.all() {
             gyro
         } else {
             select(

@@ -90,6 +90,17 @@ impl<T: RealField + Copy> EuclideanSmc<T> {
 impl<T: SimdRealField + Copy> EuclideanSmc<T> {
     /// `L` controllers side by side, lane `i` holding `lanes[i]` (`M̂`, `m0`, `Λ`, `K_s` per lane). `None`
     /// unless there is one per lane.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::controllers::EuclideanSmc;
+    /// use geosmc::{ControlLaw, Inertia};
+    /// use simba::simd::AutoF64x2;
+    /// let c = EuclideanSmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity() * 6.0)?);
+    /// assert!(EuclideanSmc::<AutoF64x2>::from_lanes(&[c, c]).is_some());
+    /// assert!(EuclideanSmc::<AutoF64x2>::from_lanes(&[c]).is_none());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn from_lanes(lanes: &[EuclideanSmc<T::Element>]) -> Option<Self>
     where

@@ -13,10 +13,10 @@
 //! (The GSMC's eq:Tff is the same cancellation written for its 4-DOF error model; the
 //! baseline works in ℝ⁴ and has its own.)
 
-use nalgebra::{SimdRealField, Vector3};
+use nalgebra::{SimdBool, SimdRealField, Vector3};
 
 use crate::fixed::{cross, mat_vec};
-use crate::lanes::{all, all_zero, select};
+use crate::lanes::{all_zero, select};
 
 use crate::inertia::Inertia;
 use crate::tracking::TrackingError;
@@ -50,7 +50,7 @@ pub fn feed_forward<T: SimdRealField + Copy>(
     // M̂ R_eᵀ ω̇_d is exactly zero for a constant ω_d; skip its two products then (lane by
     // lane, as in `TrackingError::applied_torque`).
     let constant = all_zero(omega_d_dot);
-    if all(constant) {
+    if constant.all() {
         ff
     } else {
         select(

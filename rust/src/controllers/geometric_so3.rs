@@ -68,6 +68,17 @@ impl<T: RealField + Copy> GeometricSo3<T> {
 impl<T: SimdRealField + Copy> GeometricSo3<T> {
     /// `L` controllers side by side, lane `i` holding `lanes[i]` (`M̂`, `k_R`, `k_Ω` per lane). `None`
     /// unless there is one per lane.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::controllers::GeometricSo3;
+    /// use geosmc::{ControlLaw, Inertia};
+    /// use simba::simd::AutoF64x2;
+    /// let c = GeometricSo3::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity() * 6.0)?);
+    /// assert!(GeometricSo3::<AutoF64x2>::from_lanes(&[c, c]).is_some());
+    /// assert!(GeometricSo3::<AutoF64x2>::from_lanes(&[c]).is_none());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn from_lanes(lanes: &[GeometricSo3<T::Element>]) -> Option<Self>
     where

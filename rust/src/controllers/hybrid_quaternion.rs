@@ -67,6 +67,17 @@ impl<T: RealField + Copy> HybridQuaternion<T> {
 impl<T: SimdRealField + Copy> HybridQuaternion<T> {
     /// `L` controllers side by side, lane `i` holding `lanes[i]` (the PD gains, `M̂`, δ and `h` per lane). `None`
     /// unless there is one per lane, all with one sign mode.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::controllers::HybridQuaternion;
+    /// use geosmc::{ControlLaw, Inertia};
+    /// use simba::simd::AutoF64x2;
+    /// let c = HybridQuaternion::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity() * 6.0)?);
+    /// assert!(HybridQuaternion::<AutoF64x2>::from_lanes(&[c, c]).is_some());
+    /// assert!(HybridQuaternion::<AutoF64x2>::from_lanes(&[c]).is_none());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn from_lanes(lanes: &[HybridQuaternion<T::Element>]) -> Option<Self>
     where

@@ -113,6 +113,17 @@ impl<T: RealField + Copy> MrpFeedback<T> {
 impl<T: SimdRealField + Copy> MrpFeedback<T> {
     /// `L` controllers side by side, lane `i` holding `lanes[i]` (`M̂`, the gains, `h`, the integral and `t_prev` per lane; whether `K_i`, its limit and `t_prev` are set is shared by all lanes, and the lanes of one batch always agree on it). `None`
     /// unless there is one per lane, all with one sign mode.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::controllers::MrpFeedback;
+    /// use geosmc::{ControlLaw, Inertia};
+    /// use simba::simd::AutoF64x2;
+    /// let c = MrpFeedback::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity() * 6.0)?);
+    /// assert!(MrpFeedback::<AutoF64x2>::from_lanes(&[c, c]).is_some());
+    /// assert!(MrpFeedback::<AutoF64x2>::from_lanes(&[c]).is_none());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn from_lanes(lanes: &[MrpFeedback<T::Element>]) -> Option<Self>
     where

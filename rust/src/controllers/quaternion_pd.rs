@@ -68,6 +68,17 @@ impl<T: RealField + Copy> QuaternionPd<T> {
 impl<T: SimdRealField + Copy> QuaternionPd<T> {
     /// `L` controllers side by side, lane `i` holding `lanes[i]` (`M̂`, `k_p`, `K_d` per lane). `None`
     /// unless there is one per lane.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::controllers::QuaternionPd;
+    /// use geosmc::{ControlLaw, Inertia};
+    /// use simba::simd::AutoF64x2;
+    /// let c = QuaternionPd::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity() * 6.0)?);
+    /// assert!(QuaternionPd::<AutoF64x2>::from_lanes(&[c, c]).is_some());
+    /// assert!(QuaternionPd::<AutoF64x2>::from_lanes(&[c]).is_none());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn from_lanes(lanes: &[QuaternionPd<T::Element>]) -> Option<Self>
     where

@@ -185,8 +185,6 @@ macro_rules! registry {
             /// assert_eq!(c.visit(Name), "euclidean_smc");
             /// # Ok::<(), geosmc::ParamError>(())
             /// ```
-            // Inlined so that the visitor's work is compiled for the caller's instruction set
-            // (the batch engine's dispatched functions).
             #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
             pub fn visit<V: LawVisitor<T>>(&mut self, visitor: V) -> V::Output {
                 match self {
