@@ -744,7 +744,8 @@ impl<T: RealField + Copy> Study<T> {
     }
 
     /// A placeholder for run `index` before it has run: its parameters, and a run that
-    /// stopped before its first step.
+    /// stopped before its first step (the batch engine's padding, feature `std`).
+    #[cfg(feature = "std")]
     pub(crate) fn pending(&self, index: u64) -> Outcome<T> {
         Outcome {
             index,
