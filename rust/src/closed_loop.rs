@@ -614,7 +614,7 @@ pub struct Lanes<'a, T: RealField + Copy, R> {
 ///
 /// # Errors
 /// Refuses (with nothing run) lanes of the wrong size: one reference, recorder and result per
-/// lane, and one noise generator per lane exactly when `options` has noise.
+/// lane, and one noise generator per lane exactly when `options` has noise (at most 32 lanes).
 ///
 /// # Examples
 /// ```
@@ -666,7 +666,8 @@ where
     } = lanes;
     let n = W::LANES;
     let noise_lanes = if options.noise.is_some() { n } else { 0 };
-    if references.len() != n || results.len() != n || noise.len() != noise_lanes {
+    // The lanes' states are bits of a `u32`.
+    if n > 32 || references.len() != n || results.len() != n || noise.len() != noise_lanes {
         return Err(ParamError::new("lanes", Rule::NotOnePerLane { lanes: n }));
     }
     controller.reset();

@@ -6,7 +6,7 @@ use nalgebra::{Matrix4, RealField, SimdRealField, Vector3, Vector4, convert};
 use crate::error::ParamError;
 use crate::fixed::{cross, dot, mat_vec, tr_mat_vec};
 use crate::inertia::Inertia;
-use crate::lanes::{MAX_LANES, gather};
+use crate::lanes::{field, gather};
 use crate::s3::{conj, hat, jmap, pure, qmat, qmul, vec_part};
 
 /// eq:bTau — `τ̄ = ½ J(q) τ`, the body torque as a generalized force in ℝ⁴.
@@ -97,11 +97,8 @@ impl<T: SimdRealField + Copy> Lagrangian<T> {
     where
         T::Element: RealField + Copy,
     {
-        let first = lanes.first().filter(|_| lanes.len() == T::LANES)?;
-        let inertias: [Inertia<T::Element>; MAX_LANES] =
-            core::array::from_fn(|i| lanes.get(i).unwrap_or(first).inertia);
         Some(Self {
-            inertia: Inertia::from_lanes(inertias.get(..T::LANES)?)?,
+            inertia: Inertia::from_lanes(&field::<T, _, _>(lanes, |l| l.inertia)?)?,
             m0: gather(|i| lanes[i].m0),
         })
     }

@@ -193,3 +193,34 @@ pub fn finite<T: SimdRealField + Copy, const N: usize>(v: &SVector<T, N>) -> T::
     }
     mask
 }
+
+/// `f(lanes[i])` for every lane, for a packer that takes a slice (`Inertia::from_lanes`, …):
+/// fixed-size storage, no allocation. `None` unless there is exactly one entry per lane of
+/// `T` (at most [`MAX_LANES`]), so the packers that call it never index past the end.
+pub(crate) fn field<T: SimdValue, L, X: Copy>(
+    lanes: &[L],
+    f: impl Fn(&L) -> X,
+) -> Option<PerLane<X>> {
+    let first = lanes
+        .first()
+        .filter(|_| lanes.len() == T::LANES && T::LANES <= MAX_LANES)?;
+    let items = core::array::from_fn(|i| f(lanes.get(i).unwrap_or(first)));
+    Some(PerLane {
+        items,
+        len: lanes.len(),
+    })
+}
+
+/// What [`field`] returns: one value per lane, as a slice.
+pub(crate) struct PerLane<X> {
+    items: [X; MAX_LANES],
+    len: usize,
+}
+
+impl<X> core::ops::Deref for PerLane<X> {
+    type Target = [X];
+
+    fn deref(&self) -> &[X] {
+        self.items.get(..self.len).unwrap_or(&[])
+    }
+}

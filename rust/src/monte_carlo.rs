@@ -763,7 +763,8 @@ impl<T: RealField + Copy> Study<T> {
     /// The runs `indices` side by side in the SIMD lanes of `W` (one index per lane): the
     /// batch engine. Each outcome equals [`run_until`](Self::run_until)'s for its index, to
     /// the bit. Returns `false`, with `out` untouched, if the lanes cannot be formed (the
-    /// wrong number of indices or outcomes, or a reference start that is refused); run those
+    /// wrong number of indices or outcomes, more than [`MAX_LANES`] lanes, or a reference
+    /// start that is refused); run those
     /// indices one by one then.
     ///
     /// # Examples
@@ -793,7 +794,8 @@ impl<T: RealField + Copy> Study<T> {
         W: SimdRealField<Element = T> + Copy,
     {
         let n = W::LANES;
-        let (Some(&first), true) = (indices.first(), indices.len() == n && out.len() == n) else {
+        let fits = n <= MAX_LANES && indices.len() == n && out.len() == n;
+        let (Some(&first), true) = (indices.first(), fits) else {
             return false;
         };
         let index = |lane: usize| indices.get(lane).copied().unwrap_or(first);

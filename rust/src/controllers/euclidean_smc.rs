@@ -15,7 +15,7 @@ use nalgebra::{Matrix4, RealField, SimdRealField, Vector3, Vector4, convert};
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value};
 use crate::error::ParamError;
 use crate::fixed::mat_vec;
-use crate::lanes::{MAX_LANES, gather_matrix};
+use crate::lanes::{field, gather_matrix};
 use crate::inertia::{check_gain, Inertia};
 use crate::lagrange::{tau_from_bar, Lagrangian};
 use crate::s3::jmap;
@@ -106,11 +106,8 @@ impl<T: SimdRealField + Copy> EuclideanSmc<T> {
     where
         T::Element: RealField + Copy,
     {
-        let first = lanes.first().filter(|_| lanes.len() == T::LANES)?;
-        let models: [Lagrangian<T::Element>; MAX_LANES] =
-            core::array::from_fn(|i| lanes.get(i).unwrap_or(first).model);
         Some(Self {
-            model: Lagrangian::from_lanes(&models[..T::LANES])?,
+            model: Lagrangian::from_lanes(&field::<T, _, _>(lanes, |l| l.model)?)?,
             lambda: gather_matrix(|i| lanes[i].lambda),
             k_s: gather_matrix(|i| lanes[i].k_s),
         })

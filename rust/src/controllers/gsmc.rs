@@ -15,7 +15,7 @@ use super::sign::{Sign, SignMode};
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value};
 use crate::error::{ParamError, positive};
 use crate::fixed::mat_vec;
-use crate::lanes::{MAX_LANES, gather, gather_matrix};
+use crate::lanes::{field, gather, gather_matrix};
 use crate::inertia::{check_gain, Inertia};
 use crate::lagrange::{tau_from_bar, Lagrangian};
 use crate::s3::identity;
@@ -119,16 +119,11 @@ impl<T: SimdRealField + Copy> Gsmc<T> {
     where
         T::Element: RealField + Copy,
     {
-        let first = lanes.first().filter(|_| lanes.len() == T::LANES)?;
-        let models: [Lagrangian<T::Element>; MAX_LANES] =
-            core::array::from_fn(|i| lanes.get(i).unwrap_or(first).model);
-        let signs: [Sign<T::Element>; MAX_LANES] =
-            core::array::from_fn(|i| lanes.get(i).unwrap_or(first).sign);
         Some(Self {
-            model: Lagrangian::from_lanes(&models[..T::LANES])?,
+            model: Lagrangian::from_lanes(&field::<T, _, _>(lanes, |l| l.model)?)?,
             lambda: gather(|i| lanes[i].lambda),
             k_r: gather_matrix(|i| lanes[i].k_r),
-            sign: Sign::from_lanes(&signs[..T::LANES])?,
+            sign: Sign::from_lanes(&field::<T, _, _>(lanes, |l| l.sign)?)?,
         })
     }
 

@@ -16,7 +16,7 @@ use super::sign::{Sign, SignMode};
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value};
 use crate::error::ParamError;
 use crate::inertia::Inertia;
-use crate::lanes::MAX_LANES;
+use crate::lanes::field;
 use crate::tracking::TrackingError;
 
 /// The hybrid law: the PD feedback on `h q_e` with a hysteretic sign.
@@ -83,14 +83,9 @@ impl<T: SimdRealField + Copy> HybridQuaternion<T> {
     where
         T::Element: RealField + Copy,
     {
-        let first = lanes.first().filter(|_| lanes.len() == T::LANES)?;
-        let pds: [QuaternionPd<T::Element>; MAX_LANES] =
-            core::array::from_fn(|i| lanes.get(i).unwrap_or(first).pd);
-        let signs: [Sign<T::Element>; MAX_LANES] =
-            core::array::from_fn(|i| lanes.get(i).unwrap_or(first).sign);
         Some(Self {
-            pd: QuaternionPd::from_lanes(&pds[..T::LANES])?,
-            sign: Sign::from_lanes(&signs[..T::LANES])?,
+            pd: QuaternionPd::from_lanes(&field::<T, _, _>(lanes, |l| l.pd)?)?,
+            sign: Sign::from_lanes(&field::<T, _, _>(lanes, |l| l.sign)?)?,
         })
     }
 

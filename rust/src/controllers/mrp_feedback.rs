@@ -24,7 +24,7 @@ use super::sign::{Sign, SignMode};
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value, matched};
 use crate::error::{ParamError, Rule, finite, finite_all, positive};
 use crate::fixed::{cross, mat_vec};
-use crate::lanes::{MAX_LANES, clamp, gather, gather_matrix};
+use crate::lanes::{field, clamp, gather, gather_matrix};
 use crate::inertia::{Inertia, check_gain};
 use crate::s3::vec_part;
 use crate::tracking::TrackingError;
@@ -138,20 +138,16 @@ impl<T: SimdRealField + Copy> MrpFeedback<T> {
         if !lanes.iter().all(same) {
             return None;
         }
-        let inertias: [Inertia<T::Element>; MAX_LANES] =
-            core::array::from_fn(|i| lanes.get(i).unwrap_or(first).inertia);
-        let signs: [Sign<T::Element>; MAX_LANES] =
-            core::array::from_fn(|i| lanes.get(i).unwrap_or(first).sign);
         let zero = nalgebra::zero::<T::Element>();
         Some(Self {
-            inertia: Inertia::from_lanes(&inertias[..T::LANES])?,
+            inertia: Inertia::from_lanes(&field::<T, _, _>(lanes, |l| l.inertia)?)?,
             k: gather(|i| lanes[i].k),
             p: gather_matrix(|i| lanes[i].p),
             ki: first.ki.map(|_| gather(|i| lanes[i].ki.unwrap_or(zero))),
             integral_limit: first
                 .integral_limit
                 .map(|_| gather(|i| lanes[i].integral_limit.unwrap_or(zero))),
-            sign: Sign::from_lanes(&signs[..T::LANES])?,
+            sign: Sign::from_lanes(&field::<T, _, _>(lanes, |l| l.sign)?)?,
             integral: gather_matrix(|i| lanes[i].integral),
             t_prev: first.t_prev.map(|_| gather(|i| lanes[i].t_prev.unwrap_or(zero))),
         })

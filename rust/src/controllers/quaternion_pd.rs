@@ -14,7 +14,7 @@ use super::feedforward::feed_forward;
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value, matched};
 use crate::error::{ParamError, positive};
 use crate::fixed::mat_vec;
-use crate::lanes::{MAX_LANES, gather, gather_matrix};
+use crate::lanes::{field, gather, gather_matrix};
 use crate::inertia::{Inertia, check_gain};
 use crate::s3::vec_part;
 use crate::tracking::TrackingError;
@@ -84,11 +84,8 @@ impl<T: SimdRealField + Copy> QuaternionPd<T> {
     where
         T::Element: RealField + Copy,
     {
-        let first = lanes.first().filter(|_| lanes.len() == T::LANES)?;
-        let inertias: [Inertia<T::Element>; MAX_LANES] =
-            core::array::from_fn(|i| lanes.get(i).unwrap_or(first).inertia);
         Some(Self {
-            inertia: Inertia::from_lanes(&inertias[..T::LANES])?,
+            inertia: Inertia::from_lanes(&field::<T, _, _>(lanes, |l| l.inertia)?)?,
             k_p: gather(|i| lanes[i].k_p),
             k_d: gather_matrix(|i| lanes[i].k_d),
         })
