@@ -199,11 +199,86 @@ def cpu_model() -> str:
     return platform.processor() or "unknown"
 
 
+def simd_flags() -> str:
+    """The CPU's SIMD features the batch engine can use (from /proc/cpuinfo)."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("flags"):
+                    have = set(line.split(":", 1)[1].split())
+                    return " ".join(x for x in ("sse2", "avx2", "fma", "avx512f") if x in have)
+    except OSError:
+        pass
+    return "unknown"
+
+
 def fmt_time(seconds: float) -> str:
     for unit, scale in (("s", 1.0), ("ms", 1e-3), ("µs", 1e-6), ("ns", 1e-9)):
         if seconds >= scale:
             return f"{seconds / scale:.3f} {unit}"
     return f"{seconds / 1e-9:.3f} ns"
+
+
+def interleaved(fns: dict[str, Callable[[], object]], repeats: int) -> dict[str, float]:
+    """The median time of each of ``fns``, run in turn ``repeats`` times (side by side, so
+    that the machine's load changes all of them alike)."""
+    times: dict[str, list[float]] = {k: [] for k in fns}
+    for _ in range(repeats):
+        for k, fn in fns.items():
+            t0 = time.perf_counter()
+            fn()
+            times[k].append(time.perf_counter() - t0)
+    return {k: float(np.median(v)) for k, v in times.items()}
+
+
+def batch_rows(runs: int, repeats: int) -> list[tuple[str, float, str, str]]:
+    """(g) the Monte Carlo at lanes=1 and lanes='auto' (GSMC, metrics only, 2 threads);
+    (h) simulate_batch of ``runs`` Table 1 runs from uniform starts; (i) every controller's
+    batched Monte Carlo against the GSMC's."""
+    per_step = 1e9 / (runs * 100_000)
+    rows = []
+
+    def mc(controller: str, lanes: int | str) -> Callable[[], object]:
+        return lambda: geosmc.monte_carlo(
+            runs, controller=controller, lanes=lanes, threads=2, progress=False
+        )
+
+    g = interleaved({"1": mc("gsmc", 1), "auto": mc("gsmc", "auto")}, repeats)
+    for lanes in ("1", "auto"):
+        rows.append(
+            (
+                f"(g) monte_carlo {runs} × 100 s, threads=2, lanes={lanes}",
+                g[lanes],
+                f"{g['1'] / g[lanes]:.2f}",
+                f"{g[lanes] * per_step:.1f}",
+            )
+        )
+    rng = np.random.default_rng(0)
+    q0 = rng.normal(size=(runs, 4))
+    q0 /= np.linalg.norm(q0, axis=1, keepdims=True)
+    t_h = interleaved(
+        {"h": lambda: geosmc.simulate_batch("gsmc", q0=q0, threads=2, record_every=100)},
+        repeats,
+    )["h"]
+    rows.append(
+        (
+            f"(h) simulate_batch {runs} Table 1 runs, record_every=100",
+            t_h,
+            "-",
+            f"{t_h * per_step:.1f}",
+        )
+    )
+    i = interleaved({c: mc(c, "auto") for c in geosmc.controllers.REGISTRY}, repeats)
+    for c, t in i.items():
+        rows.append(
+            (
+                f"(i) monte_carlo {runs} × 100 s, lanes='auto', {c}",
+                t,
+                f"{t / i['gsmc']:.2f}",
+                f"{t * per_step:.1f}",
+            )
+        )
+    return rows
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -217,6 +292,9 @@ def main(argv: list[str] | None = None) -> int:
         "--mc-repeats", type=int, default=3, help="repeats of each Monte Carlo (default 3)"
     )
     parser.add_argument("--skip-mc", action="store_true", help="skip the Monte Carlo (e)")
+    parser.add_argument(
+        "--skip-batch", action="store_true", help="skip the batch engine (g), (h), (i)"
+    )
     args = parser.parse_args(argv)
 
     import scipy
@@ -224,6 +302,7 @@ def main(argv: list[str] | None = None) -> int:
 
     print("geosmc Python benchmark")
     print(f"  CPU      : {cpu_model()} ({os.cpu_count()} logical CPUs)")
+    print(f"  SIMD     : {simd_flags()} (lanes='auto': AVX2 + FMA when present, else SSE2)")
     print(f"  platform : {platform.platform()}")
     print(f"  python   : {sys.version.split()[0]}")
     print(f"  geosmc {geosmc.__version__}, numpy {np.__version__}, scipy {scipy.__version__}")
@@ -382,13 +461,20 @@ def main(argv: list[str] | None = None) -> int:
             )
         )
 
+    # (g) (h) (i): the batch engine, each timing interleaved with the one it is compared to.
+    if not args.skip_batch:
+        rows.extend(batch_rows(args.runs, args.mc_repeats))
+
     print(
         f"medians: (a) of {args.repeats}, (b) (c) of {args.slow_repeats}, (d) of 15 batches, "
-        f"(e) of {args.mc_repeats}"
+        f"(e) (g) (h) (i) of {args.mc_repeats}"
     )
     print("(b) and (c) are run for 10 s (10 000 steps) and multiplied by 10 to compare with 100 s")
     print("ns/step for (c): wall time / 10 000 (the 1 ms steps it replaces), not per RK45 step")
-    print("ratio: against geosmc ((a) for (b), (c), (f); GSMC.torque for (d'); threads=2 for (e))")
+    print(
+        "ratio: against geosmc ((a) for (b), (c), (f); GSMC.torque for (d'); threads=2 for (e)); "
+        "(g) lanes=1 over lanes='auto'; (i) the controller over the GSMC"
+    )
     print("ns/step: wall time per 1 ms step; for (e) wall time / (runs × 100 000 steps)")
     print()
     width = max(len(r[0]) for r in rows)

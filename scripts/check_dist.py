@@ -25,6 +25,11 @@ WHEEL = re.compile(
 )
 LICENSES = ("LICENSE-MIT", "LICENSE-APACHE")
 PACKAGE = ("__init__.py", "__main__.py", "_core.pyi", "py.typed", "benchmark.py", "simulation.py")
+#: The most bytes the stripped extension may take. It catches a build that is not stripped or
+#: not optimized (several times larger), not the batch engine's deliberate copies of the loop:
+#: one per law, lane width and instruction set (``nm -S``: 165–630 kB each, 2.5 MB of the
+#: 3.6 MB in all; benches/README.md, "Batched lanes").
+MAX_EXTENSION_BYTES = 4_500_000
 SDIST = ("Cargo.toml", "Cargo.lock", "pyproject.toml", "README.md", "rust/src/lib.rs")
 
 
@@ -54,8 +59,10 @@ def check_wheel(path: Path) -> list[str]:
                 if ".symtab" in sections or ".debug_info" in sections:
                     bad.append(f"{path.name}: the extension is not stripped")
                 size = lib.stat().st_size
-                if size > 2_000_000:
-                    bad.append(f"{path.name}: the extension is {size} bytes (> 2 MB)")
+                if size > MAX_EXTENSION_BYTES:
+                    bad.append(
+                        f"{path.name}: the extension is {size} bytes (> {MAX_EXTENSION_BYTES})"
+                    )
         metadata = z.read(f"{info}/METADATA").decode()
         if "License-Expression: MIT OR Apache-2.0" not in metadata:
             bad.append(f"{path.name}: METADATA has no License-Expression: MIT OR Apache-2.0")

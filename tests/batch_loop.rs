@@ -10,10 +10,15 @@
 //! noise from its own stream. Outcomes compare by their `Debug` text, which is the shortest
 //! round-trip form of every float, so equal text means equal bits (NaN aside; none occurs).
 
+use geosmc::batch::{Batch, Isa, Start, simulate};
+use geosmc::closed_loop::run;
 use geosmc::controllers::MrpFeedback;
 use geosmc::monte_carlo::{Draw, Spread, Study};
-use geosmc::{AnyController, ControlLaw, Gsmc, Inertia, NoiseLevel, Options, Profile, SignMode};
-use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, convert};
+use geosmc::{
+    AnyController, ControlLaw, Gsmc, Inertia, Noise, NoiseLevel, Options, Profile, Recorder,
+    Reference, RigidBody, Sample, SignMode,
+};
+use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4, convert};
 use simba::simd::{AutoF32x4, AutoF32x8, AutoF32x16, AutoF64x2, AutoF64x4, AutoF64x8};
 
 fn m<T: RealField + Copy>() -> Inertia<T> {
@@ -156,4 +161,86 @@ fn wrong_lane_counts_are_refused() {
         out.iter()
             .all(|o| format!("{o:?}") == format!("{before:?}"))
     );
+}
+
+/// Every sample's state, torque, errors and sliding variable, in order.
+#[derive(Clone, Default)]
+struct Trace(Vec<f64>);
+
+impl Recorder<f64> for Trace {
+    fn record(&mut self, s: &Sample<f64>) {
+        self.0.extend([s.t, s.q_err, s.q_err_measured, s.energy]);
+        self.0
+            .extend(s.q.iter().chain(&s.omega).chain(&s.tau).chain(&s.q_d));
+        self.0.extend(s.diagnostics.s.iter().flatten());
+        self.0.extend(s.diagnostics.h);
+    }
+}
+
+/// `batch::simulate`: each of 7 runs (a partial last batch at every width) from its own start,
+/// reference and noise seed equals the scalar `closed_loop::run` of it, on every instruction
+/// set this CPU has, for every controller and option set.
+#[test]
+fn simulate_equals_scalar_runs() {
+    let profile = Profile::sinusoid(
+        Vector3::new(0.0, 0.0, 0.1),
+        Vector3::new(0.05, 0.0, 0.02),
+        0.7,
+    )
+    .unwrap();
+    let starts = |options: &Options<f64>| -> Vec<Start<f64>> {
+        (0..7)
+            .map(|i| {
+                let a = 0.9 * i as f64;
+                let q0 = Vector4::new(a.cos(), a.sin() * 0.6, -a.sin() * 0.8, 0.0);
+                let q_d0 = Vector4::new(1.0, 0.0, 0.1 * i as f64, 0.0).normalize();
+                Start {
+                    q0,
+                    omega0: Vector3::new(0.05 * i as f64, -0.1, 0.02),
+                    reference: Reference::new(q_d0, profile).unwrap(),
+                    noise: options
+                        .noise_source(0)
+                        .map(|_| Noise::new(NoiseLevel::PAPER, 100 + i, 0)),
+                }
+            })
+            .collect()
+    };
+    for (name, c) in controllers::<f64>() {
+        for (which, options) in option_sets::<f64>() {
+            let starts = starts(&options);
+            for isa in [Isa::Baseline, Isa::Avx2]
+                .into_iter()
+                .filter(|i| i.available())
+            {
+                let mut traces = vec![Trace::default(); starts.len()];
+                let batch = Batch {
+                    body: m(),
+                    controller: &c,
+                    options: &options,
+                };
+                let out = simulate(isa, &batch, &starts, &mut traces).unwrap();
+                for (i, s) in starts.iter().enumerate() {
+                    let mut alone = Trace::default();
+                    let seeded = options.with_noise(NoiseLevel::PAPER, 100 + i as u64);
+                    let options = if s.noise.is_some() { &seeded } else { &options };
+                    let end = run(
+                        &RigidBody::new(m()),
+                        &mut c.clone(),
+                        &s.reference,
+                        &s.q0,
+                        &s.omega0,
+                        options,
+                        &mut alone,
+                    );
+                    let what = format!("{name}, {which}, {}, run {i}", isa.name());
+                    assert_eq!(format!("{:?}", out[i]), format!("{end:?}"), "{what}");
+                    assert_eq!(
+                        format!("{:?}", traces[i].0),
+                        format!("{:?}", alone.0),
+                        "{what}"
+                    );
+                }
+            }
+        }
+    }
 }

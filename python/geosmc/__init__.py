@@ -12,7 +12,8 @@ A Rust core with numpy bindings. Public API:
   :class:`MRPFeedback`, all with ``torque``, ``diagnostics``, ``reset``, ``with_inertia``,
   ``params``; ``REGISTRY`` by name;
 - :func:`simulate` — the paper's sampled-data closed loop, scenarios of Table 1, for a
-  controller object, a name, or a controller written in Python;
+  controller object, a name, or a controller written in Python; :func:`simulate_batch`
+  runs it from N initial conditions at once (SIMD lanes, threads);
 - :func:`monte_carlo` — batch studies in parallel (rayon, or any executor / dask);
 - :func:`benchmark` — every controller on every scenario, one set of metrics (the module
   ``geosmc.benchmark`` holds its scenarios, controllers and metrics);
@@ -30,8 +31,10 @@ from geosmc.simulation import (
     PAPER_INERTIA,
     SCENARIOS,
     TABLE1,
+    SimulationBatch,
     SimulationResult,
     simulate,
+    simulate_batch,
 )
 
 __all__ = [
@@ -41,6 +44,7 @@ __all__ = [
     "MonteCarloResult",
     "RigidBody",
     "SimulationError",
+    "SimulationBatch",
     "SimulationResult",
     "__version__",
     "benchmark",
@@ -48,5 +52,6 @@ __all__ = [
     "lie",
     "monte_carlo",
     "simulate",
+    "simulate_batch",
 ]
 __all__ += controllers.__all__

@@ -461,3 +461,148 @@ def simulate(
         **plant,
     )
     return SimulationResult(controller=controller_name(ctrl), scenario=scenario, **out)
+
+
+#: The keys of :data:`TABLE1` that :func:`simulate_batch` takes per run.
+_PER_RUN = ("q0", "omega0", "q_d0")
+
+
+class SimulationBatch:
+    """The records of N runs of :func:`simulate_batch`: every column of
+    :class:`SimulationResult` with a leading run axis (``r.q`` has shape ``(N, samples, 4)``,
+    ``r.t`` ``(N, samples)``; an optional column is ``None`` for a controller without it).
+    ``r[i]`` is run ``i`` as a :class:`SimulationResult`; ``len(r)`` is N.
+    """
+
+    def __init__(self, controller: str, scenario: str, arrays: Mapping[str, Any]) -> None:
+        self.controller = controller
+        self.scenario = scenario
+        self._arrays = {n: arrays[n] for n in SimulationResult.columns()}
+
+    def __getattr__(self, name: str) -> Any:
+        arrays = self.__dict__.get("_arrays", {})
+        if name in arrays:
+            return arrays[name]
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+    def __dir__(self) -> list[str]:
+        return sorted({*super().__dir__(), *self._arrays})
+
+    def __len__(self) -> int:
+        return int(self._arrays["t"].shape[0])
+
+    def __getitem__(self, i: int) -> SimulationResult:
+        """Run ``i`` (negative counts from the end)."""
+        n = len(self)
+        if isinstance(i, bool | np.bool_) or not isinstance(i, int | np.integer):
+            raise TypeError(f"run index: must be an integer, got {type(i).__name__}")
+        index = int(i) + n if i < 0 else int(i)
+        if not 0 <= index < n:
+            raise IndexError(f"run {i} of a batch of {n}")
+        return SimulationResult(
+            controller=self.controller,
+            scenario=self.scenario,
+            **{k: None if a is None else a[index] for k, a in self._arrays.items()},
+        )
+
+    def __iter__(self) -> Any:
+        return (self[i] for i in range(len(self)))
+
+    def to_dict(self) -> dict[str, Any]:
+        """A plain dict of the arrays (and the two names)."""
+        return {"controller": self.controller, "scenario": self.scenario, **self._arrays}
+
+
+def _per_run(value: Any, name: str, width: int, runs: int, default: Any) -> list[Any]:
+    """``value`` as one row per run: an ``(N, width)`` array, or one ``(width,)`` row for
+    every run (``None``: ``default``)."""
+    a = np.asarray(default if value is None else value)
+    if a.ndim == 1 and a.shape == (width,):
+        return [a] * runs
+    if a.shape != (runs, width):
+        raise ValueError(
+            f"{name}: must have shape ({runs}, {width}) (one row per run of q0) or ({width},), "
+            f"got {a.shape}"
+        )
+    return list(a)
+
+
+def simulate_batch(
+    controller: Any = "gsmc",
+    scenario: str = "ideal",
+    *,
+    q0: Any,
+    omega0: Any = None,
+    q_d0: Any = None,
+    t_final: float = 100.0,
+    dt: float = 1e-3,
+    record_every: int = 100,
+    seed: Any = 0,
+    threads: int | None = None,
+    isa: str = "auto",
+    **overrides: Any,
+) -> SimulationBatch:
+    """Runs the closed loop of :func:`simulate` from N given initial conditions at once.
+
+    Run ``i`` is exactly ``simulate(controller, scenario, q0=q0[i], omega0=omega0[i],
+    q_d0=q_d0[i], seed=seeds[i], ...)``, to the bit. The runs of a compiled controller on
+    the Euler plant advance side by side in SIMD lanes (the batch engine, see
+    :func:`geosmc.monte_carlo`) on ``threads`` threads with the GIL released; a Python
+    controller or ``plant="lagrange"`` runs them one after the other.
+
+    Args:
+        controller, scenario, t_final, dt, **overrides: as for :func:`simulate` (every
+            override but ``q0``, ``omega0`` and ``q_d0``, which are per run here).
+        q0: the initial attitudes, an ``(N, 4)`` array (N ≥ 1; each row is normalized).
+        omega0: the initial rates, ``(N, 3)``, or one ``(3,)`` rate for every run (default:
+            Table 1's, at rest).
+        q_d0: the references' initial attitudes, ``(N, 4)`` or one ``(4,)`` for every run
+            (default: Table 1's identity).
+        record_every: record every k-th sample. The default, 100 (every 0.1 s at 1 ms),
+            keeps 1000 Table 1 runs at 0.4 GB; every sample of them would be 38 GB. The
+            whole record is limited to 2 GiB.
+        seed: the noise seeds: one int, for seeds ``seed, seed + 1, …, seed + N − 1``, or
+            N ints.
+        threads: worker threads (None: all cores); the result does not depend on it.
+        isa: the lanes' instruction set, ``"auto"``, ``"baseline"`` or ``"avx2"``.
+
+    Returns:
+        A :class:`SimulationBatch`: ``r.q`` has shape ``(N, samples, 4)``; ``r[i]`` is run
+        ``i``'s :class:`SimulationResult`.
+
+    Raises:
+        TypeError, ValueError: as :func:`simulate` (an array of the wrong shape names it).
+        SimulationError: a run's state became non-finite (the message names the run).
+    """
+    own = tuple(inspect.signature(simulate_batch).parameters)
+    plant_keys = tuple(k for k in TABLE1 if k not in _PER_RUN)
+    ctrl, plant = resolve(
+        controller, scenario, overrides, caller="simulate_batch", plant_keys=plant_keys, own=own
+    )
+    q = np.asarray(q0)
+    if q.ndim != 2 or q.shape[1] != 4 or q.shape[0] < 1:
+        raise ValueError(f"q0: must have shape (N, 4) with N >= 1 (one row per run), got {q.shape}")
+    runs = q.shape[0]
+    if isinstance(seed, int | np.integer) and not isinstance(seed, bool | np.bool_):
+        first = check_count(seed, "seed", high=2**64 - runs)
+        seeds = [first + i for i in range(runs)]
+    else:
+        items = seed if isinstance(seed, list | tuple | np.ndarray) else [seed]
+        seeds = [check_count(s, f"seed[{i}]") for i, s in enumerate(items)]
+        if len(seeds) != runs:
+            raise ValueError(f"seed: must be an int or one seed per run ({runs}), got {len(seeds)}")
+    record_every = check_count(record_every, "record_every", low=1, high=2**64 - 1)
+    out = _core.simulate_batch(
+        ctrl,
+        q0=list(q),
+        omega0=_per_run(omega0, "omega0", 3, runs, TABLE1["omega0"]),
+        q_d0=_per_run(q_d0, "q_d0", 4, runs, TABLE1["q_d0"]),
+        seeds=seeds,
+        t_final=t_final,
+        dt=dt,
+        record_every=int(min(record_every, 2**62)),
+        threads=threads,
+        isa=isa,
+        **plant,
+    )
+    return SimulationBatch(controller_name(ctrl), scenario, out)

@@ -23,12 +23,18 @@
 
 #![allow(unsafe_code)]
 
-use nalgebra::{RealField, SimdRealField};
+use nalgebra::{RealField, SimdRealField, Vector3, Vector4};
 use simba::simd::{AutoF64x2, AutoF64x4, AutoF64x8};
 
+use crate::closed_loop::{Lanes as PerLane, Options, Recorder, RunResult, run_lanes};
+use crate::controllers::{AnyController, ControlLaw, LawVisitor};
 use crate::error::{ParamError, Rule};
-use crate::lanes::MAX_LANES;
+use crate::inertia::Inertia;
+use crate::lanes::{MAX_LANES, gather_matrix};
 use crate::monte_carlo::{Outcome, Study};
+use crate::noise::Noise;
+use crate::plant::RigidBody;
+use crate::reference::Reference;
 
 /// The instruction sets the engine can run on.
 ///
@@ -127,6 +133,22 @@ pub trait Lanes: RealField + Copy {
         halt: &(dyn Fn() -> bool + Sync),
         out: &mut [Outcome<Self>],
     ) -> bool;
+
+    /// The closed loops of `starts` (at most [`simulate_width`](Self::simulate_width)`(isa)`
+    /// of them) side by side on `isa`, into `recorders` and `results` (one each per start);
+    /// `false`, with nothing run, if the lanes cannot be formed or the CPU lacks `isa`.
+    fn simulate_lanes<R: Recorder<Self>>(
+        isa: Isa,
+        run: &Batch<'_, Self>,
+        starts: &[Start<Self>],
+        recorders: &mut [R],
+        results: &mut [RunResult<Self>],
+    ) -> bool;
+
+    /// The width [`simulate`] runs at on `isa` (its default, [`auto_width`](Self::auto_width)).
+    fn simulate_width(isa: Isa) -> usize {
+        Self::auto_width(isa)
+    }
 }
 
 /// `Study::run_lanes::<W>` compiled for `$features`, to be called only where the CPU has them.
@@ -166,6 +188,130 @@ fn run_on<W: SimdRealField<Element = T> + Copy, T: RealField + Copy>(
     }
 }
 
+/// The closed loops of `starts` in the lanes of `W`, padded with copies of the last start
+/// (their samples and outcomes are dropped).
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+fn simulate_in<W: SimdRealField<Element = T> + Copy, T: RealField + Copy, R: Recorder<T>>(
+    run: &Batch<'_, T>,
+    starts: &[Start<T>],
+    recorders: &mut [R],
+    results: &mut [RunResult<T>],
+) -> bool {
+    let (n, count) = (W::LANES, starts.len());
+    let Some(last) = starts.last() else {
+        return false;
+    };
+    if n > MAX_LANES || count > n || recorders.len() != count || results.len() != count {
+        return false;
+    }
+    let pick = |lane: usize| starts.get(lane).unwrap_or(last);
+    let mut references: [Reference<T>; MAX_LANES] =
+        core::array::from_fn(|lane| pick(lane).reference);
+    let mut noise: [Option<Noise>; MAX_LANES] =
+        core::array::from_fn(|lane| pick(lane).noise.clone());
+    let noisy = run.options.noise_source(0).is_some();
+    if noise[..n].iter().any(|g| g.is_some() != noisy) {
+        return false;
+    }
+    let Some(n0) = noise[0].clone() else {
+        return simulate_with::<W, T, R>(run, starts, &mut references, &mut [], recorders, results);
+    };
+    let mut noise: [Noise; MAX_LANES] =
+        core::array::from_fn(|lane| noise[lane].take().unwrap_or_else(|| n0.clone()));
+    simulate_with::<W, T, R>(
+        run,
+        starts,
+        &mut references,
+        &mut noise[..n],
+        recorders,
+        results,
+    )
+}
+
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+fn simulate_with<W: SimdRealField<Element = T> + Copy, T: RealField + Copy, R: Recorder<T>>(
+    run: &Batch<'_, T>,
+    starts: &[Start<T>],
+    references: &mut [Reference<T>; MAX_LANES],
+    noise: &mut [Noise],
+    recorders: &mut [R],
+    results: &mut [RunResult<T>],
+) -> bool {
+    let (n, count) = (W::LANES, starts.len());
+    let Some(last) = starts.last() else {
+        return false;
+    };
+    let pick = |lane: usize| starts.get(lane).unwrap_or(last);
+    let bodies = [run.body; MAX_LANES];
+    let Some(body) = Inertia::<W>::from_lanes(&bodies[..n]) else {
+        return false;
+    };
+    let mut lane_results: [RunResult<T>; MAX_LANES] = [Ok((last.q0, last.omega0)); MAX_LANES];
+    let visitor = Simulation::<W, T, R> {
+        plant: RigidBody::new(body),
+        q0: gather_matrix(|lane| pick(lane).q0),
+        omega0: gather_matrix(|lane| pick(lane).omega0),
+        options: run.options,
+        lanes: PerLane {
+            references: &mut references[..n],
+            noise,
+            recorders,
+            results: &mut lane_results[..n],
+        },
+    };
+    let mut controller = *run.controller;
+    if !controller.visit(visitor) {
+        return false;
+    }
+    results.copy_from_slice(&lane_results[..count]);
+    true
+}
+
+/// The lanes of one [`simulate`] batch, handed to the controller's law so that the loop is
+/// compiled for that law alone.
+struct Simulation<'a, W: SimdRealField<Element = T> + Copy, T: RealField + Copy, R> {
+    plant: RigidBody<W>,
+    q0: Vector4<W>,
+    omega0: Vector3<W>,
+    options: &'a Options<T>,
+    lanes: PerLane<'a, T, &'a mut [R]>,
+}
+
+impl<W: SimdRealField<Element = T> + Copy, T: RealField + Copy, R: Recorder<T>> LawVisitor<T>
+    for Simulation<'_, W, T, R>
+{
+    type Output = bool;
+
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+    fn visit<L: ControlLaw<T>>(self, law: &mut L) -> bool {
+        let laws: [L; MAX_LANES] = core::array::from_fn(|_| law.clone());
+        let Some(mut lanes) = L::lanes::<W>(&laws[..W::LANES]) else {
+            return false;
+        };
+        run_lanes(
+            &self.plant,
+            &mut lanes,
+            &self.q0,
+            &self.omega0,
+            self.options,
+            self.lanes,
+        )
+        .is_ok()
+    }
+}
+
+/// [`simulate_in`] compiled for AVX2 + FMA, to be called only where the CPU has them.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn simulate_avx2<W: SimdRealField<Element = T> + Copy, T: RealField + Copy, R: Recorder<T>>(
+    run: &Batch<'_, T>,
+    starts: &[Start<T>],
+    recorders: &mut [R],
+    results: &mut [RunResult<T>],
+) -> bool {
+    simulate_in::<W, T, R>(run, starts, recorders, results)
+}
+
 impl Lanes for f64 {
     const WIDTHS: &'static [usize] = &[2, 4, 8];
     /// 4 lanes on AVX2 (one ymm register per value), 2 on the baseline: on the benchmark
@@ -192,6 +338,168 @@ impl Lanes for f64 {
             _ => false,
         }
     }
+
+    /// Only the default widths (2 on the baseline, 4 on AVX2): each is one more copy of the
+    /// loop per law, with the recorder of the samples.
+    fn simulate_lanes<R: Recorder<f64>>(
+        isa: Isa,
+        run: &Batch<'_, f64>,
+        starts: &[Start<f64>],
+        recorders: &mut [R],
+        results: &mut [RunResult<f64>],
+    ) -> bool {
+        if !isa.available() {
+            return false;
+        }
+        match isa {
+            Isa::Baseline => simulate_in::<AutoF64x2, f64, R>(run, starts, recorders, results),
+            // SAFETY: `available()` has just found the features it is compiled for.
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2 => unsafe {
+                simulate_avx2::<AutoF64x4, f64, R>(run, starts, recorders, results)
+            },
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => false,
+        }
+    }
+}
+
+/// What every run of a [`simulate`] batch shares: the rigid body's inertia, the controller
+/// (each run gets a fresh copy of it) and the options.
+///
+/// # Examples
+/// ```
+/// use geosmc::batch::Batch;
+/// use geosmc::{AnyController, Inertia, Options};
+/// let m = Inertia::new(nalgebra::Matrix3::identity() * 6.0)?;
+/// let c = AnyController::table1("gsmc", m).unwrap();
+/// let batch = Batch { body: m, controller: &c, options: &Options::new(1e-2, 10)? };
+/// assert_eq!(batch.controller.name(), "gsmc");
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+#[derive(Clone, Copy, Debug)]
+pub struct Batch<'a, T: RealField + Copy> {
+    /// The body's inertia `M`.
+    pub body: Inertia<T>,
+    /// The controller.
+    pub controller: &'a AnyController<T>,
+    /// The step, the duration, the recording, the noise level, the limit and the disturbance.
+    pub options: &'a Options<T>,
+}
+
+/// One run of a [`simulate`] batch: where the body starts, its reference, and its noise
+/// generator (exactly when the options have noise; `closed_loop::run` draws from
+/// `options.noise_source(stream)`).
+///
+/// # Examples
+/// ```
+/// use geosmc::batch::Start;
+/// use geosmc::{Profile, Reference};
+/// use nalgebra::{Vector3, Vector4};
+/// let reference = Reference::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Profile::constant(Vector3::zeros())?)?;
+/// let start = Start { q0: Vector4::new(0.0, 1.0, 0.0, 0.0), omega0: Vector3::zeros(), reference, noise: None };
+/// assert_eq!(start.q0[1], 1.0);
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct Start<T: RealField + Copy> {
+    /// The initial attitude (used as given, as by `closed_loop::run`).
+    pub q0: Vector4<T>,
+    /// The initial body rate (rad/s).
+    pub omega0: Vector3<T>,
+    /// The reference (it is started at `t = 0`).
+    pub reference: Reference<T>,
+    /// The run's noise generator.
+    pub noise: Option<Noise>,
+}
+
+/// The closed loops of `starts` on the rigid body of `run`, side by side in the lanes of
+/// `isa` ([`Lanes::simulate_width`]; the scalar loop where `isa` is not available): run `i`
+/// is recorded by `recorders[i]` and equals the scalar `closed_loop::run` of its start, to
+/// the bit. A run that fails gets its error and the others go on.
+///
+/// # Errors
+/// One recorder per start, and a noise generator in each start exactly when `run.options`
+/// has noise.
+///
+/// # Examples
+/// ```
+/// use geosmc::batch::{simulate, Batch, Isa, Start};
+/// use geosmc::closed_loop::run;
+/// use geosmc::monte_carlo::MetricsRecorder;
+/// use geosmc::{AnyController, Inertia, Options, Profile, Reference, RigidBody};
+/// use nalgebra::{Matrix3, Vector3, Vector4};
+/// let m = Inertia::new(Matrix3::identity() * 6.0)?;
+/// let c = AnyController::table1("gsmc", m).unwrap();
+/// let options = Options::from_duration(1.0, 1e-2)?;
+/// let reference = Reference::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Profile::constant(Vector3::zeros())?)?;
+/// let starts: Vec<Start<f64>> = (0..3)
+///     .map(|i| Start { q0: Vector4::new(0.6, 0.8, 0.0, 0.0), omega0: Vector3::new(0.1 * i as f64, 0.0, 0.0), reference, noise: None })
+///     .collect();
+/// let mut recorders = vec![MetricsRecorder::default(); 3];
+/// let batch = Batch { body: m, controller: &c, options: &options };
+/// let out = simulate(Isa::Baseline, &batch, &starts, &mut recorders)?;
+/// let mut one = MetricsRecorder::default();
+/// let alone = run(&RigidBody::new(m), &mut c.clone(), &reference, &starts[2].q0, &starts[2].omega0, &options, &mut one);
+/// assert_eq!((out[2], recorders[2].metrics()), (alone, one.metrics()));
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+pub fn simulate<T: Lanes, R: Recorder<T>>(
+    isa: Isa,
+    run: &Batch<'_, T>,
+    starts: &[Start<T>],
+    recorders: &mut [R],
+) -> Result<Vec<RunResult<T>>, ParamError> {
+    let runs = starts.len();
+    if recorders.len() != runs {
+        return Err(ParamError::new(
+            "recorders",
+            Rule::NotOnePerLane { lanes: runs },
+        ));
+    }
+    let noisy = run.options.noise_source(0).is_some();
+    if starts.iter().any(|s| s.noise.is_some() != noisy) {
+        return Err(ParamError::new(
+            "noise",
+            Rule::NotOnePerLane { lanes: runs },
+        ));
+    }
+    let width = if isa.available() {
+        T::simulate_width(isa).clamp(1, MAX_LANES)
+    } else {
+        1
+    };
+    let plant = RigidBody::new(run.body);
+    let mut out = Vec::with_capacity(runs);
+    for (batch, recs) in starts.chunks(width).zip(recorders.chunks_mut(width)) {
+        let first = Ok((batch[0].q0, batch[0].omega0));
+        let mut results = [first; MAX_LANES];
+        let results = &mut results[..batch.len()];
+        if width == 1 || !T::simulate_lanes(isa, run, batch, recs, results) {
+            for ((start, rec), result) in batch.iter().zip(recs.iter_mut()).zip(results.iter_mut())
+            {
+                let mut references = [start.reference];
+                let mut noise = start.noise.clone();
+                let lanes = PerLane {
+                    references: &mut references,
+                    noise: noise.as_mut().map_or(&mut [][..], core::slice::from_mut),
+                    recorders: core::slice::from_mut(rec),
+                    results: core::slice::from_mut(result),
+                };
+                let mut controller = *run.controller;
+                run_lanes(
+                    &plant,
+                    &mut controller,
+                    &start.q0,
+                    &start.omega0,
+                    run.options,
+                    lanes,
+                )?;
+            }
+        }
+        out.extend_from_slice(results);
+    }
+    Ok(out)
 }
 
 /// How a batch runs: `width` lanes (1: the scalar path) on `isa`.

@@ -4,7 +4,9 @@
 
 use rayon::prelude::*;
 
-use crate::batch::{Engine, Lanes};
+use crate::batch::{self, Batch, Engine, Isa, Lanes, Start};
+use crate::closed_loop::{Recorder, RunResult};
+use crate::error::ParamError;
 use crate::monte_carlo::{Outcome, Study};
 
 /// Runs `study` for the indices `start..stop` on `threads` threads (`None`: all cores), in
@@ -56,4 +58,69 @@ where
             })
             .collect()
     }))
+}
+
+/// [`batch::simulate`] on `threads` threads (`None`: all cores), one task per batch of lanes:
+/// the same results, in run order, for any thread count. Where the thread pool cannot be
+/// built, the runs go on the calling thread.
+///
+/// # Errors
+/// As [`batch::simulate`]: one recorder per start, a noise generator exactly with noise.
+///
+/// # Examples
+/// ```
+/// use geosmc::batch::{simulate, Batch, Isa, Start};
+/// use geosmc::monte_carlo::MetricsRecorder;
+/// use geosmc::parallel::simulate_batch;
+/// use geosmc::{AnyController, Inertia, Options, Profile, Reference};
+/// use nalgebra::{Matrix3, Vector3, Vector4};
+/// let m = Inertia::new(Matrix3::identity() * 6.0)?;
+/// let c = AnyController::table1("gsmc", m).unwrap();
+/// let options = Options::from_duration(1.0, 1e-2)?;
+/// let reference = Reference::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Profile::constant(Vector3::zeros())?)?;
+/// let starts: Vec<Start<f64>> = (0..9)
+///     .map(|i| Start { q0: Vector4::new(0.6, 0.0, 0.8, 0.0), omega0: Vector3::new(0.0, 0.01 * i as f64, 0.0), reference, noise: None })
+///     .collect();
+/// let batch = Batch { body: m, controller: &c, options: &options };
+/// let mut a = vec![MetricsRecorder::default(); 9];
+/// let mut b = a.clone();
+/// let one = simulate(Isa::best(), &batch, &starts, &mut a)?;
+/// let two = simulate_batch(Isa::best(), &batch, &starts, &mut b, Some(2))?;
+/// assert_eq!((one, a), (two, b));
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+pub fn simulate_batch<T, R>(
+    isa: Isa,
+    run: &Batch<'_, T>,
+    starts: &[Start<T>],
+    recorders: &mut [R],
+    threads: Option<usize>,
+) -> Result<Vec<RunResult<T>>, ParamError>
+where
+    T: Lanes + Send + Sync,
+    R: Recorder<T> + Send,
+{
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        builder = builder.num_threads(n);
+    }
+    let Ok(pool) = builder.build() else {
+        return batch::simulate(isa, run, starts, recorders);
+    };
+    if recorders.len() != starts.len() {
+        return batch::simulate(isa, run, starts, recorders);
+    }
+    let width = if isa.available() {
+        T::simulate_width(isa).max(1)
+    } else {
+        1
+    };
+    let blocks: Result<Vec<Vec<RunResult<T>>>, ParamError> = pool.install(|| {
+        starts
+            .par_chunks(width)
+            .zip(recorders.par_chunks_mut(width))
+            .map(|(s, r)| batch::simulate(isa, run, s, r))
+            .collect()
+    });
+    Ok(blocks?.into_iter().flatten().collect())
 }

@@ -14,9 +14,10 @@ use crate::noise::NoiseLevel;
 use crate::plant::{LagrangeBody, Plant, RigidBody};
 use crate::reference::Profile;
 
-/// The most bytes one run's record may take: 2 GiB.
-const MAX_RECORD_BYTES: usize = 2 << 30;
-const BYTES_PER_SAMPLE: usize = super::record::FLOATS_PER_SAMPLE * 8;
+/// The most bytes the record of one call (`simulate`, `simulate_batch`) may take: 2 GiB.
+pub const MAX_RECORD_BYTES: usize = 2 << 30;
+/// The bytes of one recorded sample.
+pub const BYTES_PER_SAMPLE: usize = super::record::FLOATS_PER_SAMPLE * 8;
 
 /// The plants `simulate` can integrate.
 pub const PLANTS: &[&str] = &["euler", "lagrange"];

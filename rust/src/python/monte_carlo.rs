@@ -42,7 +42,7 @@ fn resume_studies() {
 /// Runs `work` on a worker thread with the GIL released while this thread checks for
 /// signals every 10 ms; on one (Ctrl-C), `work`'s `halt()` turns true, the work winds down
 /// (within 1024 steps of each run in flight) and the signal's error is returned.
-fn interruptible<R: Send>(
+pub fn interruptible<R: Send>(
     py: Python<'_>,
     work: impl FnOnce(&(dyn Fn() -> bool + Sync)) -> R + Send,
 ) -> PyResult<R> {
@@ -82,14 +82,15 @@ fn interruptible<R: Send>(
 
 /// The most threads one study may ask for: more only adds start-up cost (results do not
 /// depend on the thread count).
-const MAX_THREADS: u64 = 256;
+pub const MAX_THREADS: u64 = 256;
 
-/// The batch engine of the `lanes` and `isa` arguments (`None` or `"auto"`: the default).
-fn engine(lanes: Option<&Bound<'_, PyAny>>, isa: Option<&Bound<'_, PyAny>>) -> PyResult<Engine> {
-    let auto = |o: Option<&Bound<'_, PyAny>>| {
-        o.is_none_or(|o| o.extract::<String>().is_ok_and(|s| s == "auto"))
-    };
-    let isa = if auto(isa) {
+fn is_auto(o: Option<&Bound<'_, PyAny>>) -> bool {
+    o.is_none_or(|o| o.extract::<String>().is_ok_and(|s| s == "auto"))
+}
+
+/// The instruction set of the `isa` argument (`None` or `"auto"`: [`Isa::best`]).
+pub fn isa_arg(isa: Option<&Bound<'_, PyAny>>) -> PyResult<Isa> {
+    Ok(if is_auto(isa) {
         Isa::best()
     } else {
         let name: String = isa
@@ -106,8 +107,13 @@ fn engine(lanes: Option<&Bound<'_, PyAny>>, isa: Option<&Bound<'_, PyAny>>) -> P
             return Err(bad("isa", format!("'{name}' is not available on this CPU")));
         }
         isa
-    };
-    if auto(lanes) {
+    })
+}
+
+/// The batch engine of the `lanes` and `isa` arguments (`None` or `"auto"`: the default).
+fn engine(lanes: Option<&Bound<'_, PyAny>>, isa: Option<&Bound<'_, PyAny>>) -> PyResult<Engine> {
+    let isa = isa_arg(isa)?;
+    if is_auto(lanes) {
         return Ok(Engine::auto_on::<f64>(isa));
     }
     let width = lanes

@@ -3,9 +3,9 @@
 //! `(n, width)` array; an optional column (the sliding variable, the sign) is `None` when the
 //! controller never reported it, and NaN in the rows where it was absent.
 
-use numpy::ndarray::{Array1, Array2};
-use numpy::{PyArray1, PyArray2};
-use pyo3::exceptions::PyRuntimeError;
+use numpy::ndarray::{Array1, Array2, Array3};
+use numpy::{PyArray1, PyArray2, PyArray3};
+use pyo3::exceptions::{PyMemoryError, PyRuntimeError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -19,12 +19,17 @@ struct Column {
 }
 
 impl Column {
-    fn new(width: usize, rows: usize) -> Self {
-        Self {
+    /// An empty column for `rows` rows, or `None` if that much memory cannot be had.
+    fn new(width: usize, rows: usize) -> Option<Self> {
+        let mut values = Vec::new();
+        values
+            .try_reserve_exact(rows.checked_mul(width.max(1))?)
+            .ok()?;
+        Some(Self {
             width,
-            values: Vec::with_capacity(rows * width.max(1)),
+            values,
             present: false,
-        }
+        })
     }
 
     fn push(&mut self, value: Option<&[f64]>) {
@@ -55,6 +60,32 @@ impl Column {
             .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
         Ok(PyArray2::from_owned_array(py, arr).into_any().unbind())
     }
+
+    /// The same column of `runs.len()` runs with equally many rows, stacked along a new first
+    /// axis (`(runs, rows)` or `(runs, rows, width)`); `None` if no run had a value.
+    fn stack(runs: Vec<Column>, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let n = runs.len();
+        let width = runs.first().map_or(0, |c| c.width);
+        if !runs.iter().any(|c| c.present) && runs.iter().any(|c| !c.values.is_empty()) {
+            return Ok(py.None());
+        }
+        let total = runs.iter().map(|c| c.values.len()).sum();
+        let mut values = Vec::new();
+        values
+            .try_reserve_exact(total)
+            .map_err(|_| PyMemoryError::new_err("the batch's record does not fit in memory"))?;
+        for c in runs {
+            values.extend_from_slice(&c.values);
+        }
+        let rows = values.len() / (n.max(1) * width.max(1));
+        let shape_error = |e: numpy::ndarray::ShapeError| PyRuntimeError::new_err(e.to_string());
+        if width == 0 {
+            let arr = Array2::from_shape_vec((n, rows), values).map_err(shape_error)?;
+            return Ok(PyArray2::from_owned_array(py, arr).into_any().unbind());
+        }
+        let arr = Array3::from_shape_vec((n, rows, width), values).map_err(shape_error)?;
+        Ok(PyArray3::from_owned_array(py, arr).into_any().unbind())
+    }
 }
 
 macro_rules! columns {
@@ -81,9 +112,28 @@ macro_rules! columns {
         };
 
         impl Columns {
-            /// Buffers for `rows` samples.
-            pub fn with_capacity(rows: usize) -> Self {
-                Self { $( $name: Column::new($width, rows), )+ }
+            /// Buffers for `rows` samples (a `MemoryError` if they do not fit).
+            pub fn with_capacity(rows: usize) -> PyResult<Self> {
+                let no_room = || {
+                    PyMemoryError::new_err(format!(
+                        "a record of {rows} samples does not fit in memory; raise record_every"
+                    ))
+                };
+                Ok(Self { $( $name: Column::new($width, rows).ok_or_else(no_room)?, )+ })
+            }
+
+            /// The records of runs with equally many samples, as one dict whose arrays have
+            /// a leading run axis (the memory of each column is freed as it is stacked).
+            pub fn stack(mut runs: Vec<Self>, py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+                let out = PyDict::new(py);
+                $(
+                    let parts: Vec<Column> = runs
+                        .iter_mut()
+                        .map(|r| core::mem::replace(&mut r.$name, Column { width: $width, values: Vec::new(), present: false }))
+                        .collect();
+                    out.set_item(stringify!($name), Column::stack(parts, py)?)?;
+                )+
+                Ok(out)
             }
 
             /// The columns as a dict of numpy arrays (or `None`).

@@ -7,11 +7,19 @@ use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use super::args::{noise_pair, options, plant, profile};
+use super::args::{
+    BYTES_PER_SAMPLE, MAX_RECORD_BYTES, noise_level, noise_pair, options, plant, profile,
+};
 use super::controllers::{Callback, compiled_law};
-use super::convert::{Count, Real, Text, inertia, quat, real_opt, value_error, vec3};
+use super::convert::{Count, Real, Text, bad, inertia, quat, real_opt, value_error, vec3};
+use super::monte_carlo::{MAX_THREADS, interruptible, isa_arg};
 use super::record::{self, Columns};
-use crate::closed_loop::{self, Failure, Recorder, Sample, SimulationError as CoreError};
+use crate::batch::{Batch, Start};
+use crate::closed_loop::{
+    self, Failure, Recorder, RunResult, Sample, SimulationError as CoreError,
+};
+use crate::noise::Noise;
+use crate::parallel;
 use crate::reference::Reference;
 
 create_exception!(
@@ -124,7 +132,7 @@ fn simulate<'py>(
         real_opt(tau_max, "tau_max")?,
         disturbance,
     )?;
-    let mut cols = Columns::with_capacity(options.recorded_samples());
+    let mut cols = Columns::with_capacity(options.recorded_samples())?;
     let mut rec = Interruptible {
         cols: &mut cols,
         interrupt: None,
@@ -165,9 +173,226 @@ fn simulate<'py>(
     cols.into_dict(py)
 }
 
-/// Registers `simulate`, `SimulationError` and the record's column names.
+/// A run's record that stops the run once `halt()` says so (checked every 1024 steps).
+struct Halting<'h> {
+    cols: Columns,
+    halt: &'h (dyn Fn() -> bool + Sync),
+}
+
+impl Recorder<f64> for Halting<'_> {
+    fn record(&mut self, sample: &Sample<f64>) {
+        self.cols.record(sample);
+    }
+
+    fn stop(&mut self, step: usize) -> bool {
+        step % 1024 == 0 && (self.halt)()
+    }
+}
+
+/// The error of run `run` of a batch: [`simulation_error`] naming the run.
+fn batch_error(run: usize, e: &CoreError<f64>) -> PyErr {
+    let err = simulation_error(e);
+    Python::attach(|py| {
+        let message = err
+            .value(py)
+            .getattr("args")
+            .and_then(|a| a.get_item(0))
+            .map(|m| m.to_string())
+            .unwrap_or_default();
+        SimulationError::new_err((format!("run {run}: {message}"), e.step, e.t))
+    })
+}
+
+/// The closed loops of `len(q0)` runs that differ only in their start (`q0[i]`, `omega0[i]`,
+/// `q_d0[i]`) and noise seed (`seeds[i]`); see `geosmc.simulate_batch`. Returns the dict of
+/// `simulate` with a leading run axis on every array.
+#[pyfunction]
+#[pyo3(signature = (
+    controller, *, inertia, q0, omega0, q_d0, seeds, omega_d, omega_d_amplitude=None,
+    omega_d_frequency=Real::of(0.0), noise=None, tau_max=None, disturbance=None,
+    t_final=Real::of(100.0), dt=Real::of(1e-3), record_every=Count::of(1),
+    plant=Text::of("euler"), threads=None, isa=None
+), text_signature = "(controller, *, inertia, q0, omega0, q_d0, seeds, omega_d, \
+    omega_d_amplitude=None, omega_d_frequency=0.0, noise=None, tau_max=None, \
+    disturbance=None, t_final=100.0, dt=0.001, record_every=1, plant='euler', threads=None, \
+    isa=None)")]
+#[allow(clippy::too_many_arguments)]
+fn simulate_batch<'py>(
+    py: Python<'py>,
+    controller: &Bound<'py, PyAny>,
+    inertia: &Bound<'py, PyAny>,
+    q0: Vec<Bound<'py, PyAny>>,
+    omega0: Vec<Bound<'py, PyAny>>,
+    q_d0: Vec<Bound<'py, PyAny>>,
+    seeds: Vec<Count>,
+    omega_d: &Bound<'py, PyAny>,
+    omega_d_amplitude: Option<&Bound<'py, PyAny>>,
+    omega_d_frequency: Real,
+    noise: Option<(Real, Real)>,
+    tau_max: Option<Real>,
+    disturbance: Option<&Bound<'py, PyAny>>,
+    t_final: Real,
+    dt: Real,
+    record_every: Count,
+    plant: Text,
+    threads: Option<Count>,
+    isa: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let runs = q0.len();
+    if runs == 0 {
+        return Err(bad("q0", "must hold at least one run"));
+    }
+    for (name, len) in [
+        ("omega0", omega0.len()),
+        ("q_d0", q_d0.len()),
+        ("seeds", seeds.len()),
+    ] {
+        if len != runs {
+            return Err(bad(
+                name,
+                format!("must hold one entry per run ({runs}), got {len}"),
+            ));
+        }
+    }
+    let plant = plant.get("plant")?;
+    let m = self::inertia(inertia, "inertia")?;
+    let body = self::plant(&plant, m)?;
+    let profile = profile(
+        omega_d,
+        omega_d_amplitude,
+        omega_d_frequency.get("omega_d_frequency")?,
+    )?;
+    let noise = noise_pair(noise)?;
+    let level = noise_level(noise)?;
+    let options = options(
+        t_final.get("t_final")?,
+        dt.get("dt")?,
+        record_every.get("record_every")?,
+        noise,
+        0,
+        real_opt(tau_max, "tau_max")?,
+        disturbance,
+    )?;
+    let samples = options.recorded_samples();
+    let bytes = samples
+        .saturating_mul(BYTES_PER_SAMPLE)
+        .saturating_mul(runs);
+    if bytes > MAX_RECORD_BYTES {
+        return Err(bad(
+            "record_every",
+            format!(
+                "recording {runs} runs of {samples} samples needs {:.1} GiB (limit 2 GiB); \
+                 raise record_every or split the batch",
+                bytes as f64 / f64::from(1u32 << 30)
+            ),
+        ));
+    }
+    let threads = threads.map(|n| n.get("threads")).transpose()?;
+    if threads.is_some_and(|n| !(1..=MAX_THREADS).contains(&n)) {
+        return Err(bad(
+            "threads",
+            format!("must be None (all cores) or an integer in [1, {MAX_THREADS}]"),
+        ));
+    }
+    let threads = threads.and_then(|n| usize::try_from(n).ok());
+    let isa = isa_arg(isa)?;
+    let mut starts = Vec::with_capacity(runs);
+    let mut run_seeds = Vec::with_capacity(runs);
+    for (i, seed) in seeds.into_iter().enumerate() {
+        let seed = seed.get(&format!("seeds[{i}]"))?;
+        let reference =
+            Reference::new(quat(&q_d0[i], &format!("q_d0[{i}]"))?, profile).map_err(value_error)?;
+        starts.push(Start {
+            q0: quat(&q0[i], &format!("q0[{i}]"))?,
+            omega0: vec3(&omega0[i], &format!("omega0[{i}]"))?,
+            reference,
+            noise: level.map(|l| Noise::new(l, seed, 0)),
+        });
+        run_seeds.push(seed);
+    }
+    let law = compiled_law(controller)?;
+    let (results, records): (Vec<RunResult<f64>>, Vec<Columns>) = match law {
+        // The batch engine: a compiled law on the rigid body, on worker threads.
+        Some(law) if plant == "euler" => interruptible(py, |halt| {
+            let mut recorders = Vec::with_capacity(runs);
+            for _ in 0..runs {
+                recorders.push(Halting {
+                    cols: Columns::with_capacity(samples)?,
+                    halt,
+                });
+            }
+            let batch = Batch {
+                body: m,
+                controller: &law,
+                options: &options,
+            };
+            let results = parallel::simulate_batch(isa, &batch, &starts, &mut recorders, threads)
+                .map_err(value_error)?;
+            Ok::<_, PyErr>((results, recorders.into_iter().map(|r| r.cols).collect()))
+        })??,
+        // One run after the other: a Python controller (with the GIL), or the Lagrangian plant.
+        law => {
+            let mut callback = match law {
+                Some(_) => None,
+                None => Some(Callback::new(controller)?),
+            };
+            let mut results = Vec::with_capacity(runs);
+            let mut records = Vec::with_capacity(runs);
+            for (start, &seed) in starts.iter().zip(&run_seeds) {
+                let options = level.map_or(options, |l| options.with_noise(l, seed));
+                let mut cols = Columns::with_capacity(samples)?;
+                let mut rec = Interruptible {
+                    cols: &mut cols,
+                    interrupt: None,
+                };
+                let result = match (law, callback.as_mut()) {
+                    (Some(mut law), _) => py.detach(|| {
+                        closed_loop::run(
+                            body.as_ref(),
+                            &mut law,
+                            &start.reference,
+                            &start.q0,
+                            &start.omega0,
+                            &options,
+                            &mut rec,
+                        )
+                    }),
+                    (None, Some(callback)) => {
+                        let result = closed_loop::run(
+                            body.as_ref(),
+                            callback,
+                            &start.reference,
+                            &start.q0,
+                            &start.omega0,
+                            &options,
+                            &mut rec,
+                        );
+                        if let Some(e) = callback.take_error() {
+                            return Err(e);
+                        }
+                        result
+                    }
+                    (None, None) => return Err(PyRuntimeError::new_err("no controller")),
+                };
+                if let Some(e) = rec.interrupt {
+                    return Err(e);
+                }
+                results.push(result);
+                records.push(cols);
+            }
+            (results, records)
+        }
+    };
+    if let Some((run, Err(e))) = results.iter().enumerate().find(|(_, r)| r.is_err()) {
+        return Err(batch_error(run, e));
+    }
+    Columns::stack(records, py)
+}
+
+/// Registers `simulate`, `simulate_batch`, `SimulationError` and the record's column names.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_batch, m)?)?;
     m.add("SimulationError", m.py().get_type::<SimulationError>())?;
     m.add("RECORD_COLUMNS", record::NAMES.to_vec())?;
     m.add("RECORD_WIDTHS", record::WIDTHS.to_vec())?;
