@@ -14,7 +14,7 @@
 //!   instruction set is another copy of the loop. The whole step is `#[inline(always)]`
 //!   into those functions, so it really is compiled for them (`fixed.rs` says why that
 //!   needed the small products written out). On other targets the baseline is all there is
-//!   (NEON on aarch64).
+//!   (NEON on aarch64, checked bit for bit under qemu-user by `scripts/aarch64.sh`).
 //! - **No FMA contraction.** Enabling the `fma` feature lets LLVM use FMA instructions where
 //!   the source asks for them (`mul_add`); Rust never fuses a separate multiply and add, so
 //!   each lane stays equal to its scalar run bit for bit on every instruction set

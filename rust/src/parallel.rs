@@ -104,12 +104,11 @@ where
     if let Some(n) = threads {
         builder = builder.num_threads(n);
     }
-    let Ok(pool) = builder.build() else {
-        return batch::simulate(isa, run, starts, recorders);
+    // A wrong recorder count is refused by `batch::simulate`, as it would be on a thread.
+    let pool = match builder.build() {
+        Ok(pool) if recorders.len() == starts.len() => pool,
+        _ => return batch::simulate(isa, run, starts, recorders),
     };
-    if recorders.len() != starts.len() {
-        return batch::simulate(isa, run, starts, recorders);
-    }
     let width = if isa.available() {
         T::simulate_width(isa).max(1)
     } else {
