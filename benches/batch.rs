@@ -9,13 +9,19 @@
 //!   function chosen at run time (`is_x86_feature_detected!`), without FMA, so the lanes
 //!   stay bit-identical to the scalar runs (tests/batch.rs).
 //!
+//! Then the whole engine (`batch_monte_carlo/gsmc`): the closed loop with the Monte Carlo
+//! metrics, per lane-step, at every width and instruction set, in f64 and f32.
+//!
 //! `cargo bench --bench batch`.
 
 use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use geosmc::{Inertia, RigidBody};
+use geosmc::batch::{Engine, Isa, Lanes};
+use geosmc::monte_carlo::{Draw, Spread, Study};
+use geosmc::precision::Cast;
+use geosmc::{AnyController, Inertia, Options, Profile, RigidBody};
 use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4, convert};
 use simba::simd::{AutoF32x8, AutoF32x16, AutoF64x4, AutoF64x8};
 
@@ -132,11 +138,67 @@ where
     g.finish();
 }
 
+/// The whole engine: 16 runs of 1 s at 1 ms of a GSMC Monte Carlo study (uniform starts,
+/// ±30 % models, metrics only) on one thread, per lane-step, at every width and instruction
+/// set the engine has, in `f64` and in the same study rounded to `f32`. `scalar` is
+/// `lanes=1` in `f64`, the reference of the ratios.
+fn engine(c: &mut Criterion) {
+    const RUNS: u64 = 16;
+    let m = Inertia::new(m::<f64>()).expect("eq:M is valid");
+    let spread = Spread::new(Draw::Uniform, Draw::Fixed(Vector4::new(1.0, 0.0, 0.0, 0.0)))
+        .and_then(|s| s.with_inertia_spread(0.3))
+        .expect("a valid spread");
+    let study = Study::new(
+        m,
+        AnyController::table1("gsmc", m).expect("in the registry"),
+        spread,
+        Profile::constant(Vector3::new(0.0, 0.0, 0.1)).expect("finite"),
+        Options::new(1e-3, STEPS).expect("dt > 0"),
+        0,
+    );
+    let single = study.cast::<f32>();
+    let mut g = c.benchmark_group("batch_monte_carlo/gsmc");
+    g.warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(4))
+        .sample_size(20);
+    g.throughput(Throughput::Elements(RUNS * STEPS as u64));
+    for isa in [Isa::Baseline, Isa::Avx2]
+        .into_iter()
+        .filter(|i| i.available())
+    {
+        for &w in [1].iter().chain(f64::widths(isa)) {
+            if w == 1 && isa != Isa::Baseline {
+                continue;
+            }
+            let engine = Engine::new::<f64>(w, isa).expect("a width of the engine");
+            let name = if w == 1 {
+                "scalar".into()
+            } else {
+                format!("f64x{w}_{}", isa.name())
+            };
+            g.bench_function(name, |b| {
+                b.iter(|| black_box(engine.run(&study, 0..RUNS, &|| false)))
+            });
+        }
+        for &w in [1].iter().chain(f32::widths(isa)) {
+            if w == 1 && isa != Isa::Baseline {
+                continue;
+            }
+            let engine = Engine::new::<f32>(w, isa).expect("a width of the engine");
+            g.bench_function(format!("f32x{w}_{}", isa.name()), |b| {
+                b.iter(|| black_box(engine.run(&single, 0..RUNS, &|| false)))
+            });
+        }
+    }
+    g.finish();
+}
+
 fn batch(c: &mut Criterion) {
     lanes::<AutoF64x4>(c, "batch_rigid_body_step/f64x4", 4);
     lanes::<AutoF64x8>(c, "batch_rigid_body_step/f64x8", 8);
     lanes::<AutoF32x8>(c, "batch_rigid_body_step/f32x8", 8);
     lanes::<AutoF32x16>(c, "batch_rigid_body_step/f32x16", 16);
+    engine(c);
 }
 
 criterion_group!(benches, batch);

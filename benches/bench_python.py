@@ -232,25 +232,39 @@ def interleaved(fns: dict[str, Callable[[], object]], repeats: int) -> dict[str,
 
 
 def batch_rows(runs: int, repeats: int) -> list[tuple[str, float, str, str]]:
-    """(g) the Monte Carlo at lanes=1 and lanes='auto' (GSMC, metrics only, 2 threads);
+    """(g) the Monte Carlo at lanes=1 and lanes='auto', in f64 and f32, against lanes=1 in
+    f64 (GSMC, metrics only, 2 threads);
     (h) simulate_batch of ``runs`` Table 1 runs from uniform starts; (i) every controller's
     batched Monte Carlo against the GSMC's."""
     per_step = 1e9 / (runs * 100_000)
     rows = []
 
-    def mc(controller: str, lanes: int | str) -> Callable[[], object]:
+    def mc(controller: str, lanes: int | str, precision: str = "f64") -> Callable[[], object]:
         return lambda: geosmc.monte_carlo(
-            runs, controller=controller, lanes=lanes, threads=2, progress=False
+            runs,
+            controller=controller,
+            lanes=lanes,
+            precision=precision,
+            threads=2,
+            progress=False,
         )
 
-    g = interleaved({"1": mc("gsmc", 1), "auto": mc("gsmc", "auto")}, repeats)
-    for lanes in ("1", "auto"):
+    g = interleaved(
+        {
+            "1": mc("gsmc", 1),
+            "auto": mc("gsmc", "auto"),
+            "1, f32": mc("gsmc", 1, "f32"),
+            "auto, f32": mc("gsmc", "auto", "f32"),
+        },
+        repeats,
+    )
+    for lanes, t in g.items():
         rows.append(
             (
                 f"(g) monte_carlo {runs} × 100 s, threads=2, lanes={lanes}",
-                g[lanes],
-                f"{g['1'] / g[lanes]:.2f}",
-                f"{g[lanes] * per_step:.1f}",
+                t,
+                f"{g['1'] / t:.2f}",
+                f"{t * per_step:.1f}",
             )
         )
     rng = np.random.default_rng(0)

@@ -1,14 +1,17 @@
 //! Times the batch engine per lane-step against the scalar path, one thread, side by side:
 //! 32 runs of 10 s at 1 ms of a Monte Carlo study (uniform starts, ±30 % inertia models) with
 //! the law named by the first argument (default `gsmc`), at each width and instruction set.
-//! A second argument `w` runs only width `w` on the baseline (for `perf record`).
+//! Then the same study with every number rounded to f32 (`Cast`), at f32's widths.
+//! A second argument `w` runs only width `w` on the baseline (for `perf record`; `0` for
+//! every width), a third (`f64` or `f32`) only that precision.
 //!
-//! `cargo run --release --example mc_probe [law] [w]`
+//! `cargo run --release --example mc_probe [law] [w] [f64|f32]`
 
 use std::time::Instant;
 
-use geosmc::batch::{Engine, Isa};
+use geosmc::batch::{Engine, Isa, Lanes};
 use geosmc::monte_carlo::{Draw, Spread, Study};
+use geosmc::precision::Cast;
 use geosmc::{AnyController, Inertia, Options, Profile};
 use nalgebra::{Matrix3, Vector3, Vector4};
 
@@ -21,7 +24,15 @@ fn main() {
     ))
     .expect("eq:M is valid");
     let law = std::env::args().nth(1).unwrap_or_else(|| "gsmc".into());
-    let only: Option<usize> = std::env::args().nth(2).and_then(|s| s.parse().ok());
+    let only: Option<usize> = std::env::args()
+        .nth(2)
+        .and_then(|s| s.parse().ok())
+        .filter(|&w| w != 0);
+    let precision = std::env::args().nth(3);
+    let (f64_only, f32_only) = (
+        precision.as_deref() == Some("f64"),
+        precision.as_deref() == Some("f32"),
+    );
     let Some(controller) = AnyController::table1(&law, m) else {
         eprintln!(
             "unknown law {law}; one of {:?}",
@@ -44,20 +55,46 @@ fn main() {
         (8, Isa::Avx2),
     ];
     for (w, isa) in configs {
-        if only.is_some_and(|o| o != w || isa != Isa::Baseline) {
+        if only.is_some_and(|o| o != w || isa != Isa::Baseline) || f32_only {
             continue;
         }
         let Ok(engine) = Engine::new::<f64>(w, isa) else {
-            println!("{law} {w} lanes, {}: not available here", isa.name());
+            println!("{law} f64 {w} lanes, {}: not available here", isa.name());
             continue;
         };
-        let start = Instant::now();
-        let out = engine.run(&study, 0..RUNS, &|| false);
-        let ns = start.elapsed().as_secs_f64() / (RUNS * STEPS) as f64 * 1e9;
-        let q_err = out[3].metrics.map(|x| x.q_err_final);
-        println!(
-            "{law} {w} lanes, {}: {ns:.1} ns per lane-step (run 3: {q_err:?})",
-            isa.name()
-        );
+        time(&law, "f64", &study, engine);
     }
+    // The same study with every number rounded to f32 (`Cast`), at f32's widths.
+    let study32 = study.cast::<f32>();
+    let configs32 = [
+        (1, Isa::Baseline),
+        (4, Isa::Baseline),
+        (8, Isa::Baseline),
+        (16, Isa::Baseline),
+        (8, Isa::Avx2),
+        (16, Isa::Avx2),
+    ];
+    for (w, isa) in configs32 {
+        if only.is_some_and(|o| o != w || isa != Isa::Baseline) || f64_only {
+            continue;
+        }
+        let Ok(engine) = Engine::new::<f32>(w, isa) else {
+            println!("{law} f32 {w} lanes, {}: not available here", isa.name());
+            continue;
+        };
+        time(&law, "f32", &study32, engine);
+    }
+}
+
+/// Runs the study's first `RUNS` runs on `engine` and prints the time per lane-step.
+fn time<T: Lanes + std::fmt::Debug>(law: &str, precision: &str, study: &Study<T>, engine: Engine) {
+    let start = Instant::now();
+    let out = engine.run(study, 0..RUNS, &|| false);
+    let ns = start.elapsed().as_secs_f64() / (RUNS * STEPS) as f64 * 1e9;
+    let q_err = out[3].metrics.map(|x| x.q_err_final);
+    println!(
+        "{law} {precision} {} lanes, {}: {ns:.1} ns per lane-step (run 3: {q_err:?})",
+        engine.width(),
+        engine.isa().name()
+    );
 }

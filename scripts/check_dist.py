@@ -27,9 +27,10 @@ LICENSES = ("LICENSE-MIT", "LICENSE-APACHE")
 PACKAGE = ("__init__.py", "__main__.py", "_core.pyi", "py.typed", "benchmark.py", "simulation.py")
 #: The most bytes the stripped extension may take. It catches a build that is not stripped or
 #: not optimized (several times larger), not the batch engine's deliberate copies of the loop:
-#: one per law, lane width and instruction set (``nm -S``: 165–630 kB each, 2.5 MB of the
-#: 3.6 MB in all; benches/README.md, "Batched lanes").
-MAX_EXTENSION_BYTES = 4_500_000
+#: one per law, lane width, instruction set and precision (``nm -S``: 165–630 kB each in
+#: f64, 2.5 MB of the 3.6 MB the extension had before f32; the three f32 copies took it to
+#: 4.73 MB; benches/README.md, "Batched lanes").
+MAX_EXTENSION_BYTES = 5_500_000
 SDIST = ("Cargo.toml", "Cargo.lock", "pyproject.toml", "README.md", "rust/src/lib.rs")
 
 

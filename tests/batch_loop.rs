@@ -10,10 +10,11 @@
 //! noise from its own stream. Outcomes compare by their `Debug` text, which is the shortest
 //! round-trip form of every float, so equal text means equal bits (NaN aside; none occurs).
 
-use geosmc::batch::{Batch, Isa, Start, simulate};
+use geosmc::batch::{Batch, Engine, Isa, Lanes, Start, simulate};
 use geosmc::closed_loop::run;
 use geosmc::controllers::MrpFeedback;
 use geosmc::monte_carlo::{Draw, Spread, Study};
+use geosmc::precision::Cast;
 use geosmc::{
     AnyController, ControlLaw, Gsmc, Inertia, Noise, NoiseLevel, Options, Profile, Recorder,
     Reference, RigidBody, Sample, SignMode,
@@ -243,4 +244,63 @@ fn simulate_equals_scalar_runs() {
             }
         }
     }
+}
+
+/// The `f32` engine (what `monte_carlo(precision="f32")` runs): the `f64` study rounded to
+/// `f32` ([`Cast`]) at every `f32` width of each available instruction set, each outcome equal
+/// to the scalar `f32` run of its index, bit for bit.
+#[test]
+fn f32_engine_equals_the_scalar_runs_of_the_cast_study() {
+    for (name, c) in controllers::<f64>() {
+        for (which, options) in option_sets::<f64>() {
+            let study = study(c, options).cast::<f32>();
+            let scalar: Vec<String> = (0..19).map(|i| format!("{:?}", study.run(i))).collect();
+            for isa in [Isa::Baseline, Isa::Avx2]
+                .into_iter()
+                .filter(|i| i.available())
+            {
+                for &width in f32::widths(isa) {
+                    let engine = Engine::new::<f32>(width, isa).unwrap();
+                    let out = engine.run(&study, 0..19, &|| false);
+                    for (i, o) in out.iter().enumerate() {
+                        assert_eq!(
+                            format!("{o:?}"),
+                            scalar[i],
+                            "{name}, {which}, f32 × {width} on {}, run {i}",
+                            isa.name()
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The cast study is the same study in `f32`: the same draws (rounded), and its runs end
+/// near the `f64` runs. The bound 1e-4 on `‖q_e − 1̄‖` at 3 s is measured, not tuned: the
+/// largest difference over these laws and runs is printed; `tests/f32.rs` finds 1.8e-5 on
+/// the 100 s Table 1 run, and a 3 s run has not converged, so its error is larger and still
+/// moving.
+#[test]
+fn the_cast_study_is_the_same_study_in_f32() {
+    let mut worst = 0.0f64;
+    for (name, c) in controllers::<f64>() {
+        let s64 = study(c, option_sets::<f64>()[0].1);
+        let s32 = s64.cast::<f32>();
+        for i in 0..8 {
+            let (a, b) = (s64.run(i), s32.run(i));
+            assert_eq!(b.spec.q0, a.spec.q0.map(|x| x as f32), "{name}, run {i}");
+            assert_eq!(
+                b.spec.q_d0,
+                a.spec.q_d0.map(|x| x as f32),
+                "{name}, run {i}"
+            );
+            let (ma, mb) = (a.metrics.unwrap(), b.metrics.unwrap());
+            let d = (f64::from(mb.q_err_final) - ma.q_err_final).abs();
+            worst = worst.max(d);
+            assert!(d < 1e-4, "{name}, run {i}: |Δ q_err_final| = {d:e}");
+            assert_eq!(b.cast::<f64>().index, a.index);
+        }
+    }
+    println!("largest |Δ q_err_final| between f64 and f32 runs: {worst:e}");
 }

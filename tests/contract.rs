@@ -8,6 +8,7 @@ mod common;
 
 use common::{EPS, unit_quat, vec3};
 use geosmc::closed_loop::{Options, Recorder, Sample, run};
+use geosmc::precision::Cast;
 use geosmc::s3::identity;
 use geosmc::*;
 use nalgebra::{Vector3, Vector4};
@@ -131,6 +132,40 @@ fn params_and_state_describe_the_law() {
             law.set_state("no such state", Value::Scalar(1.0)).is_err(),
             "{name}"
         );
+    }
+}
+
+/// Every law casts to f32 by rounding each of its numbers: the name and the mode are kept,
+/// each parameter and state value is the f64 one rounded, the model too, and casting to f64
+/// and back changes nothing (f64 holds every f32).
+#[test]
+fn cast_rounds_every_number_of_the_law() {
+    fn rounded(v: Value<f64>) -> Value<f32> {
+        match v {
+            Value::Scalar(x) => Value::Scalar(x as f32),
+            Value::Vector3(x) => Value::Vector3(x.map(|x| x as f32)),
+            Value::Matrix3(x) => Value::Matrix3(x.map(|x| x as f32)),
+            Value::Matrix4(x) => Value::Matrix4(x.map(|x| x as f32)),
+            Value::Text(t) => Value::Text(t),
+        }
+    }
+    let m = common::paper_inertia();
+    for (name, law) in common::every_law(m) {
+        let single: AnyController<f32> = law.cast();
+        assert_eq!(single.name(), law.name());
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        law.visit_params(&mut |n, v| a.push((n, rounded(v))));
+        single.visit_params(&mut |n, v| b.push((n, v)));
+        law.visit_state(&mut |n, v| a.push((n, rounded(v))));
+        single.visit_state(&mut |n, v| b.push((n, v)));
+        assert_eq!(a, b, "{name}");
+        assert_eq!(
+            single.inertia().matrix(),
+            &law.inertia().matrix().map(|x| x as f32),
+            "{name}"
+        );
+        assert_eq!(single.cast::<f64>().cast::<f32>(), single, "{name}");
+        assert_eq!(law.cast::<f64>(), law, "{name}");
     }
 }
 

@@ -361,3 +361,15 @@ def python_loop(
     res["s"] = None if out["s"][0] is None else np.array(out["s"])
     res["energy"] = np.sqrt(np.array(energy_sq))
     return res
+
+
+def available_isas() -> list[str]:
+    """The batch engine's instruction sets this CPU runs (``isa=``): the baseline, and AVX2
+    where the CPU has it (asking for one it lacks is a ValueError)."""
+    out = ["baseline"]
+    try:
+        geosmc.simulate_batch(q0=np.eye(4)[:1], t_final=0.01, isa="avx2")
+        out.append("avx2")
+    except ValueError:
+        pass
+    return out

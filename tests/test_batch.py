@@ -1,4 +1,4 @@
-"""The batch engine from Python: ``monte_carlo(..., lanes=, isa=)``.
+"""The batch engine from Python: ``monte_carlo(..., lanes=, isa=, precision=)``.
 
 Every run's metrics are the same bits at any lane width and on any instruction set (the Rust
 side, ``tests/batch_loop.rs``, checks every controller and sign mode lane by lane); the
@@ -7,6 +7,7 @@ arguments are checked like every other.
 
 import numpy as np
 import pytest
+from helpers import available_isas
 
 import geosmc
 from geosmc.simulation import CONTROLLERS
@@ -48,3 +49,53 @@ def test_a_bad_lane_count_is_a_value_error(lanes):
 def test_a_bad_instruction_set_is_a_value_error():
     with pytest.raises(ValueError, match="isa"):
         geosmc.monte_carlo(2, isa="sse9", **STUDY)
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_f32_lanes_give_the_scalar_f32_metrics_bit_for_bit(controller):
+    single = dict(STUDY, controller=controller, precision="f32")
+    scalar = geosmc.monte_carlo(13, lanes=1, **single)
+    # The widths built for f32: 4 on the baseline, 8 and 16 on AVX2 (where the CPU has it).
+    avx2 = "avx2" in available_isas()
+    configs = [("auto", "baseline"), (4, "baseline")]
+    configs += [("auto", "avx2"), (8, "avx2"), (16, "avx2")] if avx2 else []
+    for lanes, isa in configs:
+        batched = geosmc.monte_carlo(13, lanes=lanes, isa=isa, **single)
+        for key, values in metrics(scalar).items():
+            np.testing.assert_array_equal(batched.data[key], values, err_msg=f"{key} {lanes} {isa}")
+
+
+def test_f32_is_the_same_study_in_single_precision():
+    # The same runs: the same random numbers, rounded to f32 and reported exactly in
+    # float64. The start quaternions are drawn whole and rounded; ω(0) and the models are
+    # computed from the rounded numbers in f32, so they agree to f32's rounding (a few ulp).
+    kw = dict(STUDY, t_final=20.0)
+    double = geosmc.monte_carlo(16, **kw)
+    single = geosmc.monte_carlo(16, precision="f32", **kw)
+    for key in ("q0", "q_d0"):
+        np.testing.assert_array_equal(
+            single.data[key], double.data[key].astype(np.float32), err_msg=key
+        )
+    for key in ("omega0", "inertia_model"):
+        np.testing.assert_allclose(
+            single.data[key], double.data[key], rtol=4 * 2.0**-24, atol=0, err_msg=key
+        )
+    assert single.data["q_err_final"].dtype == np.float64
+    # f32 rounds each step at ~6e-8 relative; over 20 000 steps of a converging loop the
+    # runs end within 1e-4 of each other in ‖q_e − 1̄‖ (tests/f32.rs: 1.8e-5 at 100 s on
+    # the Table 1 run). Not bitwise: that is the point of the precision.
+    diff = np.abs(single.data["q_err_final"] - double.data["q_err_final"])
+    assert diff.max() < 1e-4, diff.max()
+    assert diff.max() > 0
+
+
+@pytest.mark.parametrize("lanes", [2, 3, 8, 16, 32])
+def test_a_lane_count_f32_lacks_on_the_baseline_is_a_value_error(lanes):
+    with pytest.raises(ValueError, match=r"lanes.*'auto' or one of 1, 4 \(precision 'f32'"):
+        geosmc.monte_carlo(2, lanes=lanes, precision="f32", isa="baseline", **STUDY)
+
+
+@pytest.mark.parametrize("precision", ["f16", "float32", 32, None])
+def test_a_bad_precision_is_a_value_error(precision):
+    with pytest.raises(ValueError, match="precision"):
+        geosmc.monte_carlo(2, precision=precision, **STUDY)

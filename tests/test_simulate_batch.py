@@ -5,6 +5,7 @@ of a Python controller and of the Lagrangian plant), with the same checks of its
 
 import numpy as np
 import pytest
+from helpers import available_isas
 
 import geosmc
 from geosmc.simulation import CONTROLLERS
@@ -29,16 +30,6 @@ def one_by_one(controller, scenario, q0, omega0, q_d0, seeds, **kw):
         geosmc.simulate(controller, scenario, q0=q, omega0=w, q_d0=d, seed=s, **{**RUN, **kw})
         for q, w, d, s in zip(q0, omega0, q_d0, seeds, strict=True)
     ]
-
-
-def available_isas():
-    out = ["baseline"]
-    try:
-        geosmc.simulate_batch(q0=np.eye(4)[:1], t_final=0.01, isa="avx2")
-        out.append("avx2")
-    except ValueError:
-        pass
-    return out
 
 
 @pytest.mark.parametrize("controller", CONTROLLERS)

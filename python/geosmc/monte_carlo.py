@@ -224,6 +224,7 @@ def monte_carlo(
     errors: str = "warn",
     lanes: int | str = "auto",
     isa: str = "auto",
+    precision: str = "f64",
     **overrides: Any,
 ) -> MonteCarloResult:
     """Runs a Monte Carlo study of the closed loop of a Table 1 scenario.
@@ -257,12 +258,18 @@ def monte_carlo(
             study) or ``"ignore"``. Its metrics are NaN and ``failed_step`` says when;
             :attr:`MonteCarloResult.failed` counts them.
         lanes: how many runs advance side by side in SIMD lanes (the batch engine):
-            ``"auto"`` (4 with AVX2, else 2), 1 (one run at a time, the scalar path), 2, 4 or
-            8.
-            Every run's metrics are the same bits at any width.
+            ``"auto"`` (one register per value: float64 4 with AVX2, else 2; float32 8 with
+            AVX2, else 4), 1 (one run at a time, the scalar path), or a width: 2, 4 or 8 in
+            float64, 4, 8 or 16 in float32.
+            Every run's metrics are the same bits at any width and instruction set.
         isa: the instruction set of the lanes: ``"auto"`` (AVX2 + FMA if the CPU has them,
             else the build's baseline), ``"baseline"`` (SSE2 on x86-64) or ``"avx2"``; one the
             CPU lacks is a ``ValueError``. Results do not depend on it.
+        precision: ``"f64"`` (the default) or ``"f32"``: the whole study (the body, the
+            controller's gains and model, the draws, the reference, ``dt``) with every number
+            rounded to float32, integrated in float32; the metrics are reported as float64
+            (exactly). Run ``i`` is the same run in either precision (the same random numbers),
+            so the two can be compared run by run.
         **overrides: the keys of :data:`geosmc.TABLE1` except ``plant``, ``q0``, ``q_d0`` and
             ``noise`` (arguments above); the model (``inertia_model`` or ``inertia_scale``);
             with a controller name, that law's gains.
@@ -274,6 +281,8 @@ def monte_carlo(
     """
     if errors not in ("warn", "raise", "ignore"):
         raise ValueError(f"errors: must be 'warn', 'raise' or 'ignore', got {errors!r}")
+    if not (isinstance(precision, str) and precision in ("f64", "f32")):
+        raise ValueError(f"precision: must be 'f64' or 'f32', got {precision!r}")
     runs = check_count(runs, "runs")
     check_seed(seed)
     tol = check_real(tol, "tol")
@@ -319,6 +328,7 @@ def monte_carlo(
         dt=dt,
         lanes=lanes,
         isa=isa,
+        precision=precision,
     )
     if threads is not None:
         threads = check_count(threads, "threads", low=1, high=MAX_THREADS)

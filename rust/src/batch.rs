@@ -2,11 +2,12 @@
 //! in SIMD lanes, with the lane width and the instruction set chosen at run time.
 //!
 //! The loop is the one generic [`Study::run_lanes`]; this module only instantiates it.
-//! - **Widths**: `f64` in 2, 4 or 8 lanes (simba's `AutoSimd` arrays). Width 1 is the scalar
-//!   [`Study::run_until`]. `f32` lanes exist in the core (`Study::<f32>::run_lanes` with
-//!   `AutoF32x8` or `AutoF32x16`, tested bit for bit) but are not instantiated here yet: each
-//!   width and instruction set is one more copy of the whole inlined loop per law, and they
-//!   cost build time (the Python API has no `precision` argument yet).
+//! - **Widths**: `f64` in 2, 4 or 8 lanes, `f32` in 4 (baseline) or 8 and 16 (AVX2); simba's
+//!   `AutoSimd` arrays.
+//!   Width 1 is the scalar [`Study::run_until`]. An `f32` study is an `f64` one rounded
+//!   ([`Cast`](crate::precision::Cast)); [`simulate`] batches `f64` only (`f32` starts run
+//!   one at a time): each width and instruction set is one more copy of the whole inlined
+//!   loop per law, in size and in build time.
 //! - **Instruction sets** (x86-64): the build's baseline (SSE2 for a portable wheel), and the
 //!   same code compiled for AVX2 + FMA (`#[target_feature]`), called only when
 //!   `is_x86_feature_detected!` finds them. AVX-512 is not dispatched to: on the benchmark
@@ -24,7 +25,7 @@
 #![allow(unsafe_code)]
 
 use nalgebra::{RealField, SimdRealField, Vector3, Vector4};
-use simba::simd::{AutoF64x2, AutoF64x4, AutoF64x8};
+use simba::simd::{AutoF32x4, AutoF32x8, AutoF32x16, AutoF64x2, AutoF64x4, AutoF64x8};
 
 use crate::closed_loop::{Lanes as PerLane, Options, Recorder, RunResult, run_lanes};
 use crate::controllers::{AnyController, ControlLaw, LawVisitor};
@@ -109,21 +110,25 @@ impl Isa {
     }
 }
 
-/// A scalar the engine batches (`f64`), with its lane widths.
+/// A scalar the engine batches (`f64`, `f32`), with its lane widths on each instruction set.
 ///
 /// # Examples
 /// ```
-/// use geosmc::batch::Lanes;
-/// assert_eq!(f64::WIDTHS, [2, 4, 8]);
+/// use geosmc::batch::{Isa, Lanes};
+/// assert_eq!(f64::widths(Isa::Baseline), [2, 4, 8]);
+/// assert_eq!(f32::widths(Isa::Avx2), [8, 16]);
 /// ```
 pub trait Lanes: RealField + Copy {
-    /// The widths it runs, besides 1.
-    const WIDTHS: &'static [usize];
+    /// The widths it runs on `isa`, besides 1.
+    fn widths(isa: Isa) -> &'static [usize];
+    /// The `lanes` values it accepts on `isa`, for error messages (`"auto"`, `"1"` and the
+    /// widths).
+    fn lane_names(isa: Isa) -> &'static [&'static str];
     /// The default width on `isa` (the fastest measured, benches/README.md).
     fn auto_width(isa: Isa) -> usize;
 
     /// The runs `indices` (exactly `width` of them) in `width` lanes on `isa`; `false` if the
-    /// width is not one of [`WIDTHS`](Self::WIDTHS), the CPU lacks `isa`, or
+    /// width is not one of [`widths`](Self::widths)`(isa)`, the CPU lacks `isa`, or
     /// [`Study::run_lanes`] refuses.
     fn run_lanes(
         study: &Study<Self>,
@@ -313,7 +318,14 @@ fn simulate_avx2<W: SimdRealField<Element = T> + Copy, T: RealField + Copy, R: R
 }
 
 impl Lanes for f64 {
-    const WIDTHS: &'static [usize] = &[2, 4, 8];
+    fn widths(_isa: Isa) -> &'static [usize] {
+        &[2, 4, 8]
+    }
+
+    fn lane_names(_isa: Isa) -> &'static [&'static str] {
+        &["auto", "1", "2", "4", "8"]
+    }
+
     /// 4 lanes on AVX2 (one ymm register per value), 2 on the baseline: on the benchmark
     /// machine the wider batches were slower, their values spill to the stack.
     fn auto_width(isa: Isa) -> usize {
@@ -361,6 +373,67 @@ impl Lanes for f64 {
             #[cfg(not(target_arch = "x86_64"))]
             _ => false,
         }
+    }
+}
+
+/// `f32` is built only at the widths that were fastest on each instruction set (Monte Carlo
+/// 1000 × 100 s, benches/README.md): 4 lanes on the baseline (one xmm register per value;
+/// 8 and 16 were slower there), 8 and 16 on AVX2. Every (width, instruction set) is one
+/// more copy of the loop per law, and the `f32` copies at every width would have added
+/// 2.4 MB to the extension and minutes to each release build.
+impl Lanes for f32 {
+    fn widths(isa: Isa) -> &'static [usize] {
+        match isa {
+            Isa::Baseline => &[4],
+            Isa::Avx2 => &[8, 16],
+        }
+    }
+
+    fn lane_names(isa: Isa) -> &'static [&'static str] {
+        match isa {
+            Isa::Baseline => &["auto", "1", "4"],
+            Isa::Avx2 => &["auto", "1", "8", "16"],
+        }
+    }
+
+    /// 8 lanes on AVX2 (one ymm register per value), 4 on the baseline (one xmm).
+    fn auto_width(isa: Isa) -> usize {
+        match isa {
+            Isa::Avx2 => 8,
+            Isa::Baseline => 4,
+        }
+    }
+
+    fn run_lanes(
+        study: &Study<f32>,
+        width: usize,
+        isa: Isa,
+        indices: &[u64],
+        halt: &(dyn Fn() -> bool + Sync),
+        out: &mut [Outcome<f32>],
+    ) -> bool {
+        match (isa, width) {
+            (Isa::Baseline, 4) => run_on::<AutoF32x4, f32>(study, isa, indices, halt, out),
+            (Isa::Avx2, 8) => run_on::<AutoF32x8, f32>(study, isa, indices, halt, out),
+            (Isa::Avx2, 16) => run_on::<AutoF32x16, f32>(study, isa, indices, halt, out),
+            _ => false,
+        }
+    }
+
+    /// Not batched: `simulate` runs `f32` starts one at a time (the Python API's
+    /// `simulate_batch` is `f64`; each batched width would be one more copy of the loop).
+    fn simulate_lanes<R: Recorder<f32>>(
+        _isa: Isa,
+        _run: &Batch<'_, f32>,
+        _starts: &[Start<f32>],
+        _recorders: &mut [R],
+        _results: &mut [RunResult<f32>],
+    ) -> bool {
+        false
+    }
+
+    fn simulate_width(_isa: Isa) -> usize {
+        1
     }
 }
 
@@ -521,8 +594,8 @@ impl Engine {
     /// `width` lanes of `T` on `isa`.
     ///
     /// # Errors
-    /// `lanes` must be 1 or one of `T`'s widths (`f64`: 2, 4, 8); `isa` must be available on
-    /// this CPU.
+    /// `isa` must be available on this CPU, and `lanes` 1 or one of `T`'s widths on it
+    /// ([`Lanes::widths`]: `f64` 2, 4, 8; `f32` 4 on the baseline, 8 and 16 on AVX2).
     ///
     /// # Examples
     /// ```
@@ -531,12 +604,12 @@ impl Engine {
     /// assert_eq!(Engine::new::<f64>(16, Isa::Baseline).unwrap_err().param, "lanes");
     /// ```
     pub fn new<T: Lanes>(width: usize, isa: Isa) -> Result<Self, ParamError> {
-        if width != 1 && !T::WIDTHS.contains(&width) {
-            let names: &'static [&'static str] = &["auto", "1", "2", "4", "8"];
-            return Err(ParamError::new("lanes", Rule::NotOneOf(names)).got(width as f64));
-        }
         if !isa.available() {
             return Err(ParamError::new("isa", Rule::NotOneOf(Isa::NAMES)));
+        }
+        if width != 1 && !T::widths(isa).contains(&width) {
+            let names = T::lane_names(isa);
+            return Err(ParamError::new("lanes", Rule::NotOneOf(names)).got(width as f64));
         }
         Ok(Self { width, isa })
     }

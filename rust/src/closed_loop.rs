@@ -16,6 +16,7 @@ use crate::fixed::{dot, norm};
 use crate::lanes::{self, clamp, extract, replace};
 use crate::noise::{Noise, NoiseLevel};
 use crate::plant::Plant;
+use crate::precision::{Cast, round};
 use crate::reference::Reference;
 use crate::s3::{conj, identity, qmul};
 use crate::tracking::TrackingError;
@@ -44,6 +45,25 @@ pub struct Options<T: RealField + Copy> {
     noise_stream: u64,
     disturbance: Vector3<T>,
     tau_max: Option<T>,
+}
+
+impl<T: RealField + Copy> Cast for Options<T> {
+    type In<U: RealField + Copy> = Options<U>;
+
+    /// `dt`, the disturbance and the limit rounded; the step count, the recording and the
+    /// noise (its level and seed) kept.
+    fn cast<U: RealField + Copy>(&self) -> Options<U> {
+        Options {
+            dt: round(self.dt),
+            steps: self.steps,
+            record_every: self.record_every,
+            noise: self.noise,
+            noise_seed: self.noise_seed,
+            noise_stream: self.noise_stream,
+            disturbance: self.disturbance.map(round),
+            tau_max: self.tau_max.map(round),
+        }
+    }
 }
 
 impl<T: RealField + Copy> Options<T> {

@@ -3,6 +3,7 @@
 use nalgebra::{Matrix3, RealField, SMatrix, Scalar, SimdRealField, SymmetricEigen, convert};
 
 use crate::error::{ParamError, Rule, finite};
+use crate::precision::{Cast, round};
 
 /// The eigenvalues of a symmetric 3×3 matrix in ascending order, by nalgebra's symmetric
 /// QR iteration with a bounded number of sweeps (`try_new`: it returns `None` instead of
@@ -62,6 +63,20 @@ pub struct Inertia<T: Scalar + Copy> {
     m_inv: Matrix3<T>,
     lambda_min: T,
     lambda_max: T,
+}
+
+impl<T: RealField + Copy> Cast for Inertia<T> {
+    type In<U: RealField + Copy> = Inertia<U>;
+
+    /// `M`, `M⁻¹`, `λmin` and `λmax`, each rounded (not recomputed).
+    fn cast<U: RealField + Copy>(&self) -> Inertia<U> {
+        Inertia {
+            m: self.m.map(round),
+            m_inv: self.m_inv.map(round),
+            lambda_min: round(self.lambda_min),
+            lambda_max: round(self.lambda_max),
+        }
+    }
 }
 
 /// What the equations read, at any width: a scalar inertia, or `L` inertias side by side in

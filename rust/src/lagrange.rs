@@ -7,6 +7,7 @@ use crate::error::ParamError;
 use crate::fixed::{cross, dot, mat_vec, tr_mat_vec};
 use crate::inertia::Inertia;
 use crate::lanes::{field, gather};
+use crate::precision::{Cast, round};
 use crate::s3::{conj, hat, jmap, pure, qmat, qmul, vec_part};
 
 /// eq:bTau — `τ̄ = ½ J(q) τ`, the body torque as a generalized force in ℝ⁴.
@@ -347,6 +348,17 @@ impl<T: RealField + Copy> Lagrangian<T> {
         match self.d(q).cholesky() {
             Some(ch) => ch.solve(&rhs),
             None => Vector4::repeat(T::zero() / T::zero()),
+        }
+    }
+}
+
+impl<T: RealField + Copy> Cast for Lagrangian<T> {
+    type In<U: RealField + Copy> = Lagrangian<U>;
+
+    fn cast<U: RealField + Copy>(&self) -> Lagrangian<U> {
+        Lagrangian {
+            inertia: self.inertia.cast(),
+            m0: round(self.m0),
         }
     }
 }

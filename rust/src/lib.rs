@@ -20,6 +20,7 @@
 //! | [`closed_loop`] | the sampled-data closed loop |
 //! | [`monte_carlo`] | per-run parameters and metrics for batch studies |
 //! | [`lanes`] | SIMD lanes: masks, selects and per-lane access for the batch engine |
+//! | [`precision`] | the same values in another floating-point precision (rounded to nearest) |
 //! | [`fixed`] | small fixed-size products written out, so that SIMD code inlines them |
 //! | [`error`] | the one error type: a named parameter and the rule it broke |
 //! | [`batch`] | the batch engine's entry: lane width and instruction set chosen at run time (feature `std`) |
@@ -73,6 +74,7 @@ pub mod noise;
 #[cfg(feature = "parallel")]
 pub mod parallel;
 pub mod plant;
+pub mod precision;
 pub mod reference;
 pub mod rk4;
 pub mod s3;

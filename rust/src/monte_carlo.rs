@@ -22,6 +22,7 @@ use crate::inertia::Inertia;
 use crate::lanes::{MAX_LANES, extract, gather_matrix};
 use crate::noise::Noise;
 use crate::plant::RigidBody;
+use crate::precision::{Cast, round};
 use crate::reference::{Profile, Reference};
 use crate::s3::{identity, normalize, unit};
 
@@ -124,6 +125,31 @@ fn checked_draw<T: RealField + Copy>(
         Draw::Fixed(q) => Draw::Fixed(unit(&q, param)?),
         Draw::Uniform => Draw::Uniform,
     })
+}
+
+impl<T: RealField + Copy> Cast for Draw<T> {
+    type In<U: RealField + Copy> = Draw<U>;
+
+    fn cast<U: RealField + Copy>(&self) -> Draw<U> {
+        match self {
+            Self::Fixed(q) => Draw::Fixed(q.map(round)),
+            Self::Uniform => Draw::Uniform,
+        }
+    }
+}
+
+impl<T: RealField + Copy> Cast for Spread<T> {
+    type In<U: RealField + Copy> = Spread<U>;
+
+    fn cast<U: RealField + Copy>(&self) -> Spread<U> {
+        Spread {
+            inertia_spread: round(self.inertia_spread),
+            q0: self.q0.cast(),
+            omega0_max: round(self.omega0_max),
+            omega0: self.omega0.map(round),
+            q_d0: self.q_d0.cast(),
+        }
+    }
 }
 
 impl<T: RealField + Copy> Spread<T> {
@@ -618,6 +644,72 @@ pub struct Outcome<T: RealField + Copy> {
     pub spec: RunSpec<T>,
     /// Its metrics, or where the state became non-finite.
     pub metrics: Result<Metrics<T>, SimulationError<T>>,
+}
+
+impl<T: RealField + Copy> Cast for Metrics<T> {
+    type In<U: RealField + Copy> = Metrics<U>;
+
+    fn cast<U: RealField + Copy>(&self) -> Metrics<U> {
+        Metrics {
+            q_err_final: round(self.q_err_final),
+            attitude_err_final: round(self.attitude_err_final),
+            angle_final_deg: round(self.angle_final_deg),
+            t_last_angle_above_2deg: round(self.t_last_angle_above_2deg),
+            t_last_q_err_above_005: round(self.t_last_q_err_above_005),
+            t_last_q_err_above_001: round(self.t_last_q_err_above_001),
+            t_last_s_above_001: self.t_last_s_above_001.map(round),
+            peak_tau: round(self.peak_tau),
+            energy_final: round(self.energy_final),
+            travel: round(self.travel),
+            switches: self.switches,
+            tau_variation: round(self.tau_variation),
+        }
+    }
+}
+
+impl<T: RealField + Copy> Cast for Outcome<T> {
+    type In<U: RealField + Copy> = Outcome<U>;
+
+    /// The run's parameters and metrics in `U` (the binding reports `f32` studies in `f64`,
+    /// which holds them exactly).
+    fn cast<U: RealField + Copy>(&self) -> Outcome<U> {
+        let spec = &self.spec;
+        Outcome {
+            index: self.index,
+            spec: RunSpec {
+                q0: spec.q0.map(round),
+                omega0: spec.omega0.map(round),
+                q_d0: spec.q_d0.map(round),
+                inertia_model: spec.inertia_model.cast(),
+            },
+            metrics: match &self.metrics {
+                Ok(m) => Ok(m.cast()),
+                Err(e) => Err(SimulationError {
+                    step: e.step,
+                    t: round(e.t),
+                    failure: e.failure,
+                }),
+            },
+        }
+    }
+}
+
+impl<T: RealField + Copy> Cast for Study<T> {
+    type In<U: RealField + Copy> = Study<U>;
+
+    /// The same study in precision `U`: the body, the controller, the spread, the reference
+    /// and the options rounded, the seed kept. Run `i` draws the same random numbers (in
+    /// `f64`) and rounds them to `U`, so it is the same run in the other precision.
+    fn cast<U: RealField + Copy>(&self) -> Study<U> {
+        Study {
+            plant: self.plant.cast(),
+            controller: self.controller.cast(),
+            spread: self.spread.cast(),
+            profile: self.profile.cast(),
+            options: self.options.cast(),
+            seed: self.seed,
+        }
+    }
 }
 
 impl<T: RealField + Copy> Study<T> {

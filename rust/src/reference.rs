@@ -5,6 +5,7 @@ use nalgebra::{RealField, SVector, Vector3, Vector4, convert};
 use crate::controllers::Desired;
 use crate::error::{ParamError, finite, finite_all};
 use crate::plant::kinematics;
+use crate::precision::{Cast, round};
 use crate::rk4::{Rk4, System};
 use crate::s3::{exp, identity, normalize, qmul, unit};
 
@@ -31,6 +32,26 @@ enum Kind<T: RealField + Copy> {
         amplitude: Vector3<T>,
         frequency: T,
     },
+}
+
+impl<T: RealField + Copy> Cast for Profile<T> {
+    type In<U: RealField + Copy> = Profile<U>;
+
+    fn cast<U: RealField + Copy>(&self) -> Profile<U> {
+        let kind = match self.kind {
+            Kind::Constant(w) => Kind::Constant(w.map(round)),
+            Kind::Sinusoid {
+                offset,
+                amplitude,
+                frequency,
+            } => Kind::Sinusoid {
+                offset: offset.map(round),
+                amplitude: amplitude.map(round),
+                frequency: round(frequency),
+            },
+        };
+        Profile { kind }
+    }
 }
 
 impl<T: RealField + Copy> Profile<T> {

@@ -19,6 +19,7 @@ use crate::lanes::{field, gather_matrix};
 use crate::inertia::{check_gain, Inertia};
 use crate::lagrange::{tau_from_bar, Lagrangian};
 use crate::s3::jmap;
+use crate::precision::{Cast, round};
 
 /// The Euclidean sliding-mode controller (reconstruction) with its model (`M̂`, `m0`), `Λ`
 /// and `K_s`.
@@ -244,5 +245,17 @@ impl<T: RealField + Copy> ControlLaw<T> for EuclideanSmc<T> {
         visit("m0", Value::Scalar(self.model.m0()));
         visit("lam", Value::Matrix4(self.lambda));
         visit("k_s", Value::Matrix4(self.k_s));
+    }
+}
+
+impl<T: RealField + Copy> Cast for EuclideanSmc<T> {
+    type In<U: RealField + Copy> = EuclideanSmc<U>;
+
+    fn cast<U: RealField + Copy>(&self) -> EuclideanSmc<U> {
+        EuclideanSmc {
+            model: self.model.cast(),
+            lambda: self.lambda.map(round),
+            k_s: self.k_s.map(round),
+        }
     }
 }

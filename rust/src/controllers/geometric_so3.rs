@@ -19,6 +19,7 @@ use crate::lanes::{field, gather, gather_matrix};
 use crate::inertia::{Inertia, check_gain};
 use crate::so3::attitude_error;
 use crate::tracking::TrackingError;
+use crate::precision::{Cast, round};
 
 /// Lee's law with its model `M̂`, `k_R > 0` and `k_Ω` (3×3 SPD).
 ///
@@ -176,5 +177,17 @@ impl<T: RealField + Copy> ControlLaw<T> for GeometricSo3<T> {
     fn visit_params(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
         visit("k_R", Value::Scalar(self.k_r));
         visit("k_Omega", Value::Matrix3(self.k_omega));
+    }
+}
+
+impl<T: RealField + Copy> Cast for GeometricSo3<T> {
+    type In<U: RealField + Copy> = GeometricSo3<U>;
+
+    fn cast<U: RealField + Copy>(&self) -> GeometricSo3<U> {
+        GeometricSo3 {
+            inertia: self.inertia.cast(),
+            k_r: round(self.k_r),
+            k_omega: self.k_omega.map(round),
+        }
     }
 }

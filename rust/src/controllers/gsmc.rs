@@ -20,6 +20,7 @@ use crate::inertia::{check_gain, Inertia};
 use crate::lagrange::{tau_from_bar, Lagrangian};
 use crate::s3::identity;
 use crate::tracking::TrackingError;
+use crate::precision::{Cast, round};
 
 /// The GSMC with its model (`M̂`, `m0`), `λ`, `K_r` and the sign state `h`.
 ///
@@ -333,5 +334,18 @@ impl<T: RealField + Copy> ControlLaw<T> for Gsmc<T> {
 
     fn set_state(&mut self, name: &str, value: Value<T>) -> Result<(), ParamError> {
         self.sign.set_state(name, value)
+    }
+}
+
+impl<T: RealField + Copy> Cast for Gsmc<T> {
+    type In<U: RealField + Copy> = Gsmc<U>;
+
+    fn cast<U: RealField + Copy>(&self) -> Gsmc<U> {
+        Gsmc {
+            model: self.model.cast(),
+            lambda: round(self.lambda),
+            k_r: self.k_r.map(round),
+            sign: self.sign.cast(),
+        }
     }
 }

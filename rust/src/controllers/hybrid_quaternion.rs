@@ -18,6 +18,7 @@ use crate::error::ParamError;
 use crate::inertia::Inertia;
 use crate::lanes::field;
 use crate::tracking::TrackingError;
+use crate::precision::Cast;
 
 /// The hybrid law: the PD feedback on `h q_e` with a hysteretic sign.
 ///
@@ -185,5 +186,16 @@ impl<T: RealField + Copy> ControlLaw<T> for HybridQuaternion<T> {
 
     fn set_state(&mut self, name: &str, value: Value<T>) -> Result<(), ParamError> {
         self.sign.set_state(name, value)
+    }
+}
+
+impl<T: RealField + Copy> Cast for HybridQuaternion<T> {
+    type In<U: RealField + Copy> = HybridQuaternion<U>;
+
+    fn cast<U: RealField + Copy>(&self) -> HybridQuaternion<U> {
+        HybridQuaternion {
+            pd: self.pd.cast(),
+            sign: self.sign.cast(),
+        }
     }
 }

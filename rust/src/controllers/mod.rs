@@ -10,7 +10,8 @@
 //!    [`ControlLaw`], with the equations and the paper cited in its doc comments.
 //!    Its equations are written over `SimdRealField` (branches as lane masks, see
 //!    [`lanes`](crate::lanes)) and it packs `L` scalar controllers into one
-//!    (`ControlLaw::lanes`), so the batch engine runs it in SIMD lanes.
+//!    (`ControlLaw::lanes`), so the batch engine runs it in SIMD lanes. Its
+//!    [`Cast`] rounds each of its numbers to another precision (the `f32` Monte Carlo).
 //! 2. One line `<name>::<Type>,` in the `registry!` below. That line declares the module
 //!    and adds the law to [`AnyController`], which the closed loop, Monte Carlo, the Python
 //!    bindings and the benches all dispatch through.
@@ -25,6 +26,7 @@ use nalgebra::{Matrix3, Matrix4, RealField, SimdRealField, Vector3, Vector4};
 
 use crate::error::ParamError;
 use crate::inertia::Inertia;
+use crate::precision::Cast;
 use crate::tracking::TrackingError;
 
 #[macro_use]
@@ -262,7 +264,9 @@ pub enum Value<T: RealField + Copy> {
 /// assert!((bigger.inertia().lambda_max() - 7.8).abs() < 1e-12);
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
-pub trait ControlLaw<T: RealField + Copy>: Controller<T> + Clone + PartialEq + Debug {
+pub trait ControlLaw<T: RealField + Copy>:
+    Controller<T> + Clone + PartialEq + Debug + Cast
+{
     /// The name in the registry and in the API (`"gsmc"`).
     const NAME: &'static str;
     /// A label for plots and tables (`"GSMC (eq:CtrlS1)"`).

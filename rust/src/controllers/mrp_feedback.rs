@@ -28,6 +28,7 @@ use crate::lanes::{field, clamp, gather, gather_matrix};
 use crate::inertia::{Inertia, check_gain};
 use crate::s3::vec_part;
 use crate::tracking::TrackingError;
+use crate::precision::{Cast, round};
 
 /// The MRP feedback law with its model `M̂`, `K > 0`, `P` (3×3 SPD), an optional integral gain
 /// `K_i > 0` with an optional limit, the shadow-set sign and the integral state.
@@ -350,6 +351,23 @@ impl<T: RealField + Copy> ControlLaw<T> for MrpFeedback<T> {
             }
             ("integral" | "t_prev", _) => Err(ParamError::new("state", Rule::WrongKind)),
             _ => self.sign.set_state(name, value),
+        }
+    }
+}
+
+impl<T: RealField + Copy> Cast for MrpFeedback<T> {
+    type In<U: RealField + Copy> = MrpFeedback<U>;
+
+    fn cast<U: RealField + Copy>(&self) -> MrpFeedback<U> {
+        MrpFeedback {
+            inertia: self.inertia.cast(),
+            k: round(self.k),
+            p: self.p.map(round),
+            ki: self.ki.map(round),
+            integral_limit: self.integral_limit.map(round),
+            sign: self.sign.cast(),
+            integral: self.integral.map(round),
+            t_prev: self.t_prev.map(round),
         }
     }
 }

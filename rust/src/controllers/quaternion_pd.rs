@@ -18,6 +18,7 @@ use crate::lanes::{field, gather, gather_matrix};
 use crate::inertia::{Inertia, check_gain};
 use crate::s3::vec_part;
 use crate::tracking::TrackingError;
+use crate::precision::{Cast, round};
 
 /// The quaternion PD law with its model `M̂`, `k_p > 0` and `k_d` (3×3 SPD).
 ///
@@ -180,5 +181,17 @@ impl<T: RealField + Copy> ControlLaw<T> for QuaternionPd<T> {
     fn visit_params(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
         visit("k_p", Value::Scalar(self.k_p));
         visit("k_d", Value::Matrix3(self.k_d));
+    }
+}
+
+impl<T: RealField + Copy> Cast for QuaternionPd<T> {
+    type In<U: RealField + Copy> = QuaternionPd<U>;
+
+    fn cast<U: RealField + Copy>(&self) -> QuaternionPd<U> {
+        QuaternionPd {
+            inertia: self.inertia.cast(),
+            k_p: round(self.k_p),
+            k_d: self.k_d.map(round),
+        }
     }
 }

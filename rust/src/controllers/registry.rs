@@ -212,6 +212,17 @@ macro_rules! registry {
             }
         }
 
+        impl<T: RealField + Copy> Cast for AnyController<T> {
+            type In<U: RealField + Copy> = AnyController<U>;
+
+            /// The same law, its gains, model and state rounded to `U`.
+            fn cast<U: RealField + Copy>(&self) -> AnyController<U> {
+                match self {
+                    $( Self::$law(c) => AnyController::$law(c.cast()), )+
+                }
+            }
+        }
+
         impl<T: RealField + Copy> Controller<T> for AnyController<T> {
             #[inline]
             fn command(

@@ -14,6 +14,7 @@ use super::Value;
 
 use crate::error::{ParamError, Rule, in_open_unit_interval};
 use crate::lanes::gather;
+use crate::precision::{Cast, round};
 
 /// Which of the two antipodal quaternions `±1̄` (the same attitude) a law drives `q_e` to.
 ///
@@ -335,6 +336,18 @@ impl<T: RealField + Copy> Sign<T> {
             ("h", Value::Scalar(h)) => self.set_h(h),
             ("h", _) => Err(ParamError::new("h", Rule::WrongKind)),
             _ => Err(ParamError::new("state", Rule::Unknown)),
+        }
+    }
+}
+
+impl<T: RealField + Copy> Cast for Sign<T> {
+    type In<U: RealField + Copy> = Sign<U>;
+
+    fn cast<U: RealField + Copy>(&self) -> Sign<U> {
+        Sign {
+            mode: self.mode,
+            delta: round(self.delta),
+            h: round(self.h),
         }
     }
 }

@@ -11,9 +11,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use super::args::{noise_pair, options, profile};
 use super::controllers::compiled_law;
 use super::convert::{Count, Real, bad, inertia, quat, real_opt, value_error, vec3};
-use crate::batch::{Engine, Isa};
+use crate::batch::{Engine, Isa, Lanes};
 use crate::monte_carlo::{Draw, Metrics, Outcome, Spread, Study};
 use crate::parallel::run_batch;
+use crate::precision::Cast;
 
 fn draw(obj: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Draw<f64>> {
     match obj {
@@ -110,18 +111,44 @@ pub fn isa_arg(isa: Option<&Bound<'_, PyAny>>) -> PyResult<Isa> {
     })
 }
 
-/// The batch engine of the `lanes` and `isa` arguments (`None` or `"auto"`: the default).
-fn engine(lanes: Option<&Bound<'_, PyAny>>, isa: Option<&Bound<'_, PyAny>>) -> PyResult<Engine> {
+/// The batch engine of `T` for the `lanes` and `isa` arguments (`None` or `"auto"`: the
+/// default); `precision` names `T` in the error.
+fn engine<T: Lanes>(
+    lanes: Option<&Bound<'_, PyAny>>,
+    isa: Option<&Bound<'_, PyAny>>,
+    precision: &str,
+) -> PyResult<Engine> {
     let isa = isa_arg(isa)?;
     if is_auto(lanes) {
-        return Ok(Engine::auto_on::<f64>(isa));
+        return Ok(Engine::auto_on::<T>(isa));
     }
     let width = lanes
         .filter(|o| !o.is_instance_of::<pyo3::types::PyBool>())
         .and_then(|o| o.extract::<usize>().ok());
     width
-        .and_then(|w| Engine::new::<f64>(w, isa).ok())
-        .ok_or_else(|| bad("lanes", "must be 'auto' or one of 1, 2, 4, 8 (float64)"))
+        .and_then(|w| Engine::new::<T>(w, isa).ok())
+        .ok_or_else(|| {
+            let widths = T::lane_names(isa)[1..].join(", ");
+            bad(
+                "lanes",
+                format!(
+                    "must be 'auto' or one of {widths} (precision '{precision}', isa '{}')",
+                    isa.name()
+                ),
+            )
+        })
+}
+
+/// Whether the `precision` argument asks for `f32` (`None`: `"f64"`).
+fn single(precision: Option<&Bound<'_, PyAny>>) -> PyResult<bool> {
+    let Some(p) = precision else {
+        return Ok(false);
+    };
+    match p.extract::<String>().as_deref() {
+        Ok("f64") => Ok(false),
+        Ok("f32") => Ok(true),
+        _ => Err(bad("precision", "must be 'f64' or 'f32'")),
+    }
 }
 
 type Metric = (&'static str, fn(&Metrics<f64>) -> f64);
@@ -188,11 +215,12 @@ fn outcomes_dict<'py>(py: Python<'py>, outcomes: &[Outcome<f64>]) -> PyResult<Bo
     controller, *, start, stop, threads=None, inertia, inertia_spread=Real::of(0.0), q0=None,
     omega0=None, omega0_max=Real::of(0.0), q_d0=None, omega_d, omega_d_amplitude=None,
     omega_d_frequency=Real::of(0.0), noise=None, seed=Count::of(0), tau_max=None,
-    disturbance=None, t_final=Real::of(100.0), dt=Real::of(1e-3), lanes=None, isa=None
+    disturbance=None, t_final=Real::of(100.0), dt=Real::of(1e-3), lanes=None, isa=None,
+    precision=None
 ), text_signature = "(controller, *, start, stop, threads=None, inertia, \
     inertia_spread=0.0, q0=None, omega0=None, omega0_max=0.0, q_d0=None, omega_d, \
     omega_d_amplitude=None, omega_d_frequency=0.0, noise=None, seed=0, tau_max=None, \
-    disturbance=None, t_final=100.0, dt=0.001, lanes='auto', isa='auto')")]
+    disturbance=None, t_final=100.0, dt=0.001, lanes='auto', isa='auto', precision='f64')")]
 #[allow(clippy::too_many_arguments)]
 fn monte_carlo<'py>(
     py: Python<'py>,
@@ -217,8 +245,14 @@ fn monte_carlo<'py>(
     dt: Real,
     lanes: Option<&Bound<'py, PyAny>>,
     isa: Option<&Bound<'py, PyAny>>,
+    precision: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let engine = engine(lanes, isa)?;
+    let single = single(precision)?;
+    let engine = if single {
+        engine::<f32>(lanes, isa, "f32")?
+    } else {
+        engine::<f64>(lanes, isa, "f64")?
+    };
     let (start, stop) = (start.get("start")?, stop.get("stop")?);
     let threads = threads.map(|n| n.get("threads")).transpose()?;
     let seed = seed.get("seed")?;
@@ -274,8 +308,15 @@ fn monte_carlo<'py>(
         )?,
         seed,
     );
+    // f32: the same study with every number rounded (`Cast`), reported back in f64 (exact).
     let outcomes = interruptible(py, |halt| {
-        run_batch(&study, start, stop, threads, engine, halt)
+        if single {
+            let study = study.cast::<f32>();
+            run_batch(&study, start, stop, threads, engine, halt)
+                .map(|o| o.iter().map(Cast::cast).collect())
+        } else {
+            run_batch(&study, start, stop, threads, engine, halt)
+        }
     })?
     .map_err(|e| PyRuntimeError::new_err(format!("could not start the thread pool: {e}")))?;
     outcomes_dict(py, &outcomes)
