@@ -158,14 +158,20 @@ fn cast_rounds_every_number_of_the_law() {
         single.visit_params(&mut |n, v| b.push((n, v)));
         law.visit_state(&mut |n, v| a.push((n, rounded(v))));
         single.visit_state(&mut |n, v| b.push((n, v)));
-        assert_eq!(a, b, "{name}");
+        // By `Debug` text: the MRP law's `t_prev` is NaN before its first command.
+        assert_eq!(format!("{a:?}"), format!("{b:?}"), "{name}");
         assert_eq!(
             single.inertia().matrix(),
             &law.inertia().matrix().map(|x| x as f32),
             "{name}"
         );
-        assert_eq!(single.cast::<f64>().cast::<f32>(), single, "{name}");
-        assert_eq!(law.cast::<f64>(), law, "{name}");
+        let again: AnyController<f32> = single.cast::<f64>().cast();
+        assert_eq!(format!("{again:?}"), format!("{single:?}"), "{name}");
+        assert_eq!(
+            format!("{:?}", law.cast::<f64>()),
+            format!("{law:?}"),
+            "{name}"
+        );
     }
 }
 
