@@ -5,7 +5,8 @@
 //! A second argument `w` runs only width `w` on the baseline (for `perf record`; `0` for
 //! every width), a third (`f64` or `f32`) only that precision.
 //!
-//! `cargo run --release --example mc_probe [law] [w] [f64|f32]`
+//! `cargo run --release --features f32-lanes --example mc_probe [law] [w] [f64|f32]` (without
+//! the feature, f32 has only the scalar path).
 
 use std::time::Instant;
 

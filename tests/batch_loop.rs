@@ -10,7 +10,7 @@
 //! noise from its own stream. Outcomes compare by their `Debug` text, which is the shortest
 //! round-trip form of every float, so equal text means equal bits (NaN aside; none occurs).
 
-use geosmc::batch::{Batch, Engine, Isa, Lanes, Start, simulate};
+use geosmc::batch::{Batch, Isa, Start, simulate};
 use geosmc::closed_loop::run;
 use geosmc::controllers::MrpFeedback;
 use geosmc::monte_carlo::{Draw, Spread, Study};
@@ -248,9 +248,13 @@ fn simulate_equals_scalar_runs() {
 
 /// The `f32` engine (what `monte_carlo(precision="f32")` runs): the `f64` study rounded to
 /// `f32` ([`Cast`]) at every `f32` width of each available instruction set, each outcome equal
-/// to the scalar `f32` run of its index, bit for bit.
+/// to the scalar `f32` run of its index, bit for bit. Built with the feature `f32-lanes`
+/// (`cargo test --features f32-lanes --test batch_loop`; `tests/test_batch.py` checks the
+/// same from the extension, which has it).
 #[test]
+#[cfg(feature = "f32-lanes")]
 fn f32_engine_equals_the_scalar_runs_of_the_cast_study() {
+    use geosmc::batch::{Engine, Lanes};
     for (name, c) in controllers::<f64>() {
         for (which, options) in option_sets::<f64>() {
             let study = study(c, options).cast::<f32>();

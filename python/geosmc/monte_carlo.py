@@ -260,7 +260,8 @@ def monte_carlo(
         lanes: how many runs advance side by side in SIMD lanes (the batch engine):
             ``"auto"`` (one register per value: float64 4 with AVX2, else 2; float32 8 with
             AVX2, else 4), 1 (one run at a time, the scalar path), or a width: 2, 4 or 8 in
-            float64, 4, 8 or 16 in float32.
+            float64; in float32 4 on the baseline, 8 or 16 on AVX2 (only the fastest widths
+            are built; another is a ``ValueError``).
             Every run's metrics are the same bits at any width and instruction set.
         isa: the instruction set of the lanes: ``"auto"`` (AVX2 + FMA if the CPU has them,
             else the build's baseline), ``"baseline"`` (SSE2 on x86-64) or ``"avx2"``; one the

@@ -2,8 +2,8 @@
 //! in SIMD lanes, with the lane width and the instruction set chosen at run time.
 //!
 //! The loop is the one generic [`Study::run_lanes`]; this module only instantiates it.
-//! - **Widths**: `f64` in 2, 4 or 8 lanes, `f32` in 4 (baseline) or 8 and 16 (AVX2); simba's
-//!   `AutoSimd` arrays.
+//! - **Widths**: `f64` in 2, 4 or 8 lanes, `f32` in 4 (baseline) or 8 and 16 (AVX2, with the
+//!   feature `f32-lanes`, which the Python extension has); simba's `AutoSimd` arrays.
 //!   Width 1 is the scalar [`Study::run_until`]. An `f32` study is an `f64` one rounded
 //!   ([`Cast`](crate::precision::Cast)); [`simulate`] batches `f64` only (`f32` starts run
 //!   one at a time): each width and instruction set is one more copy of the whole inlined
@@ -25,7 +25,9 @@
 #![allow(unsafe_code)]
 
 use nalgebra::{RealField, SimdRealField, Vector3, Vector4};
-use simba::simd::{AutoF32x4, AutoF32x8, AutoF32x16, AutoF64x2, AutoF64x4, AutoF64x8};
+#[cfg(feature = "f32-lanes")]
+use simba::simd::{AutoF32x4, AutoF32x8, AutoF32x16};
+use simba::simd::{AutoF64x2, AutoF64x4, AutoF64x8};
 
 use crate::closed_loop::{Lanes as PerLane, Options, Recorder, RunResult, run_lanes};
 use crate::controllers::{AnyController, ControlLaw, LawVisitor};
@@ -116,7 +118,9 @@ impl Isa {
 /// ```
 /// use geosmc::batch::{Isa, Lanes};
 /// assert_eq!(f64::widths(Isa::Baseline), [2, 4, 8]);
-/// assert_eq!(f32::widths(Isa::Avx2), [8, 16]);
+/// // f32: 4 on the baseline, 8 and 16 on AVX2, with the feature `f32-lanes`.
+/// let f32_widths: &[usize] = if cfg!(feature = "f32-lanes") { &[8, 16] } else { &[] };
+/// assert_eq!(f32::widths(Isa::Avx2), f32_widths);
 /// ```
 pub trait Lanes: RealField + Copy {
     /// The widths it runs on `isa`, besides 1.
@@ -380,9 +384,14 @@ impl Lanes for f64 {
 /// 1000 × 100 s, benches/README.md): 4 lanes on the baseline (one xmm register per value;
 /// 8 and 16 were slower there), 8 and 16 on AVX2. Every (width, instruction set) is one
 /// more copy of the loop per law, and the `f32` copies at every width would have added
-/// 2.4 MB to the extension and minutes to each release build.
+/// 2.4 MB to the extension and minutes to each release build. Even these three are built
+/// only with the feature `f32-lanes` (the Python extension has it); without it `f32` has
+/// no widths besides 1.
 impl Lanes for f32 {
     fn widths(isa: Isa) -> &'static [usize] {
+        if !cfg!(feature = "f32-lanes") {
+            return &[];
+        }
         match isa {
             Isa::Baseline => &[4],
             Isa::Avx2 => &[8, 16],
@@ -390,14 +399,21 @@ impl Lanes for f32 {
     }
 
     fn lane_names(isa: Isa) -> &'static [&'static str] {
+        if !cfg!(feature = "f32-lanes") {
+            return &["auto", "1"];
+        }
         match isa {
             Isa::Baseline => &["auto", "1", "4"],
             Isa::Avx2 => &["auto", "1", "8", "16"],
         }
     }
 
-    /// 8 lanes on AVX2 (one ymm register per value), 4 on the baseline (one xmm).
+    /// 8 lanes on AVX2 (one ymm register per value), 4 on the baseline (one xmm); 1 without
+    /// the feature `f32-lanes`.
     fn auto_width(isa: Isa) -> usize {
+        if !cfg!(feature = "f32-lanes") {
+            return 1;
+        }
         match isa {
             Isa::Avx2 => 8,
             Isa::Baseline => 4,
@@ -413,10 +429,16 @@ impl Lanes for f32 {
         out: &mut [Outcome<f32>],
     ) -> bool {
         match (isa, width) {
+            #[cfg(feature = "f32-lanes")]
             (Isa::Baseline, 4) => run_on::<AutoF32x4, f32>(study, isa, indices, halt, out),
+            #[cfg(feature = "f32-lanes")]
             (Isa::Avx2, 8) => run_on::<AutoF32x8, f32>(study, isa, indices, halt, out),
+            #[cfg(feature = "f32-lanes")]
             (Isa::Avx2, 16) => run_on::<AutoF32x16, f32>(study, isa, indices, halt, out),
-            _ => false,
+            _ => {
+                let _ = (study, isa, indices, halt, out);
+                false
+            }
         }
     }
 
