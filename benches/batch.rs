@@ -7,7 +7,7 @@
 //! - `lanesL`: simba's `AutoSimd` arrays compiled for the build's baseline (SSE2 on x86-64);
 //! - `lanesL_avx2`, `lanesL_avx512`: the same generic code inside a `#[target_feature]`
 //!   function chosen at run time (`is_x86_feature_detected!`), without FMA, so the lanes
-//!   stay bit-identical to the scalar runs (tests/batch.rs).
+//!   stay bit-identical to the scalar runs (tests/rust/batch.rs).
 //!
 //! Then the whole engine (`batch_monte_carlo/gsmc`): the closed loop with the Monte Carlo
 //! metrics, per lane-step, at every width and instruction set, in f64 and f32.

@@ -4,7 +4,7 @@
 #   scripts/aarch64.sh
 #
 # Cross-builds the core for aarch64-unknown-linux-gnu and runs its batch-equality tests
-# (tests/batch_loop.rs: every lane of every law equals its scalar run, bit for bit, f64 and
+# (tests/rust/batch_loop.rs: every lane of every law equals its scalar run, bit for bit, f64 and
 # f32 at every width) under qemu-user. On aarch64 the engine's only instruction set is the
 # baseline, NEON; nothing is timed (emulation says nothing about speed). Installs what it
 # needs: the rustup target, and Debian's gcc-aarch64-linux-gnu (the linker) and qemu-user.
@@ -30,5 +30,5 @@ fi
 
 export CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_LINKER=aarch64-linux-gnu-gcc
 export CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_RUNNER="qemu-aarch64 -L /usr/aarch64-linux-gnu"
-cargo test --quiet --target $target --test batch_loop
+cargo test --quiet --target $target --test integration batch_loop::
 echo "aarch64: every lane equals its scalar run, bit for bit (NEON, under qemu-user)"

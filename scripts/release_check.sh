@@ -4,6 +4,14 @@
 # (scripts/check_dist.py); the sdist built from source; then the wheel installed in a fresh
 # venv with no Rust on PATH and the Python tests run against it on CPython 3.10 (the abi3
 # floor) and 3.13 (the newest). Run from an activated venv (.ci/run does).
+#
+# The wheel is the release build that .ci/run's `pip install` made with the same maturin
+# arguments, so cargo finds every crate compiled and maturin only links and packages it.
+# The sdist is built from source with the `dev` profile (no optimization, no debug info): the
+# same code, compiled from what the sdist holds alone, into a wheel that installs and runs a
+# closed loop. What that proves: the sdist has every source, manifest and lock file that a
+# build needs, and its PEP 517 build produces a working extension; the optimized code itself
+# is the wheel's, tested above and below.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dist=$(mktemp -d)
@@ -11,8 +19,19 @@ pip install -q ziglang auditwheel "maturin>=1.9.4,<2"
 maturin build --release --zig --compatibility manylinux2014 --out "$dist"
 maturin sdist --out "$dist"
 python scripts/check_dist.py "$dist"
-echo "-- the sdist builds"
-pip wheel -q --no-deps --no-build-isolation -w "$(mktemp -d)" "$dist"/geosmc-*.tar.gz
+echo "-- the sdist builds from source (dev profile) and its wheel runs a closed loop"
+sdist_wheels=$(mktemp -d)
+CARGO_PROFILE_DEV_DEBUG=0 MATURIN_PEP517_ARGS="--profile dev" \
+    pip wheel -q --no-deps --no-build-isolation -w "$sdist_wheels" "$dist"/geosmc-*.tar.gz
+smoke=$(mktemp -d)
+python -m venv "$smoke"
+"$smoke/bin/python" -m pip install -q "$sdist_wheels"/geosmc-*.whl
+"$smoke/bin/python" -c '
+import geosmc
+r = geosmc.simulate("gsmc", t_final=1.0)
+assert r.q_err[-1] < r.q_err[0], "the closed loop does not converge"
+print("sdist wheel: a closed loop ran, q_err", r.q_err[0], "->", r.q_err[-1])
+'
 wheel=$(ls "$dist"/*.whl)
 for version in 3.10 3.13; do
     python=$(ls -d "$HOME"/.pyenv/versions/"$version".*/bin/python | sort -V | tail -1)

@@ -1,7 +1,7 @@
 """The controller contract, parametrized over every compiled law of the registry (with its
 Table 1 gains) and the GSMC's sign modes (``helpers.LAW_CASES``). A new law of the registry
 is checked here without any edit. The Rust side of the contract (no allocation in a step,
-f32 against f64, the same properties in the core) is ``tests/contract.rs``, ``alloc.rs`` and
+f32 against f64, the same properties in the core) is ``tests/rust/contract.rs``, ``alloc.rs`` and
 ``f32.rs``.
 
 - on the reference (q = q_d, ω = ω_d) the torque is the feed-forward alone;

@@ -369,7 +369,7 @@ def test_hat_reference_is_cross_product():
 
 # ------------------------------------------------------------------------ the group-axiom suite
 # One suite over every group of the package (S³ under the Hamilton product, TS³ under eq:GPct
-# for several λ), as tests/group_axioms.rs does for the core: a new group gets every axiom by
+# for several λ), as tests/rust/group_axioms.rs does for the core: a new group gets every axiom by
 # adding a line to GROUPS.
 
 

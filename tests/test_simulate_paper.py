@@ -25,7 +25,7 @@ def test_thm1_ideal_gsmc_converges(paper_runs):
 @pytest.mark.parametrize("scenario", ["uncertain_plus", "uncertain_minus"])
 def test_uncertain_inertia_both_converge(paper_runs, controller, scenario):
     """thm1 assumes M̂ = M; with M̂ = 1.3 M or 0.7 M the mismatched feed-forward (eq:Tff with
-    M̂) leaves a residual ball (~8e-4 at 100 s, see tests/closed_loop.rs): three orders below
+    M̂) leaves a residual ball (~8e-4 at 100 s, see tests/rust/closed_loop.rs): three orders below
     the start (√2) and no longer growing."""
     r = paper_runs[controller, scenario]
     assert r.q_err[-1] < 1.5e-3

@@ -1,5 +1,5 @@
 """The field's standard laws through geosmc.simulate, each showing what distinguishes it (the
-Lyapunov and small-angle claims are checked in the core, tests/standard_laws.rs):
+Lyapunov and small-angle claims are checked in the core, tests/rust/standard_laws.rs):
 
 - the quaternion PD unwinds from q0,e < 0, the hybrid, SO(3) and MRP laws do not;
 - Lee's SO(3) law stays at a 180° error at rest (its undesired equilibrium);

@@ -259,9 +259,9 @@ def monte_carlo(
             :attr:`MonteCarloResult.failed` counts them.
         lanes: how many runs advance side by side in SIMD lanes (the batch engine):
             ``"auto"`` (one register per value: float64 4 with AVX2, else 2; float32 8 with
-            AVX2, else 4), 1 (one run at a time, the scalar path), or a width: 2, 4 or 8 in
-            float64; in float32 4 on the baseline, 8 or 16 on AVX2 (only the fastest widths
-            are built; another is a ``ValueError``).
+            AVX2, else 4), 1 (one run at a time, the scalar path), or the width ``"auto"``
+            picks, given explicitly (only that width is built per precision and instruction
+            set; another is a ``ValueError`` that names the built ones).
             Every run's metrics are the same bits at any width and instruction set.
         isa: the instruction set of the lanes: ``"auto"`` (AVX2 + FMA if the CPU has them,
             else the build's baseline), ``"baseline"`` (SSE2 on x86-64) or ``"avx2"``; one the

@@ -1,13 +1,18 @@
 //! The batch engine's entry point (feature `std`): runs of a Monte Carlo [`Study`] side by side
 //! in SIMD lanes, with the lane width and the instruction set chosen at run time.
 //!
-//! The loop is the one generic [`Study::run_lanes`]; this module only instantiates it.
-//! - **Widths**: `f64` in 2, 4 or 8 lanes, `f32` in 4 (baseline) or 8 and 16 (AVX2, with the
-//!   feature `f32-lanes`, which the Python extension has); simba's `AutoSimd` arrays.
+//! The loop is the one generic closed loop (`closed_loop::run_lanes`, driven by the crate's
+//! `Study::run_lanes`); this module only instantiates it, **once per (width, instruction set,
+//! precision)**. The law is not a parameter of the copy: the controller is the registry's
+//! [`AnyLanes`] enum, and the law is chosen inside the loop by one predictable `match` per
+//! call, as the scalar loop does with [`AnyController`]. A new law adds an arm to each copy, not
+//! a copy.
+//! - **Widths**: only those `lanes="auto"` picks, the fastest measured on each instruction set
+//!   (benches/README.md, "Build and CI times" and "Batched lanes"): `f64` × 2 on the baseline
+//!   and × 4 on AVX2, `f32` × 4 on the baseline and × 8 on AVX2; simba's `AutoSimd` arrays.
 //!   Width 1 is the scalar [`Study::run_until`]. An `f32` study is an `f64` one rounded
 //!   ([`Cast`](crate::precision::Cast)); [`simulate`] batches `f64` only (`f32` starts run
-//!   one at a time): each width and instruction set is one more copy of the whole inlined
-//!   loop per law, in size and in build time.
+//!   one at a time).
 //! - **Instruction sets** (x86-64): the build's baseline (SSE2 for a portable wheel), and the
 //!   same code compiled for AVX2 + FMA (`#[target_feature]`), called only when
 //!   `is_x86_feature_detected!` finds them. AVX-512 is not dispatched to: on the benchmark
@@ -19,18 +24,16 @@
 //! - **No FMA contraction.** Enabling the `fma` feature lets LLVM use FMA instructions where
 //!   the source asks for them (`mul_add`); Rust never fuses a separate multiply and add, so
 //!   each lane stays equal to its scalar run bit for bit on every instruction set
-//!   (`tests/batch_loop.rs` checks the baseline lanes of every law, `tests/test_batch.py` the
+//!   (`tests/rust/batch_loop.rs` checks the baseline lanes of every law, `tests/test_batch.py` the
 //!   AVX2 path from Python). A contracted variant is not offered.
 
 #![allow(unsafe_code)]
 
 use nalgebra::{RealField, SimdRealField, Vector3, Vector4};
-#[cfg(feature = "f32-lanes")]
-use simba::simd::{AutoF32x4, AutoF32x8, AutoF32x16};
-use simba::simd::{AutoF64x2, AutoF64x4, AutoF64x8};
+use simba::simd::{AutoF32x4, AutoF32x8, AutoF64x2, AutoF64x4};
 
 use crate::closed_loop::{Lanes as PerLane, Options, Recorder, RunResult, run_lanes};
-use crate::controllers::{AnyController, ControlLaw, LawVisitor};
+use crate::controllers::{AnyController, AnyLanes};
 use crate::error::{ParamError, Rule};
 use crate::inertia::Inertia;
 use crate::lanes::{MAX_LANES, gather_matrix};
@@ -117,10 +120,8 @@ impl Isa {
 /// # Examples
 /// ```
 /// use geosmc::batch::{Isa, Lanes};
-/// assert_eq!(f64::widths(Isa::Baseline), [2, 4, 8]);
-/// // f32: 4 on the baseline, 8 and 16 on AVX2, with the feature `f32-lanes`.
-/// let f32_widths: &[usize] = if cfg!(feature = "f32-lanes") { &[8, 16] } else { &[] };
-/// assert_eq!(f32::widths(Isa::Avx2), f32_widths);
+/// assert_eq!(f64::widths(Isa::Baseline), [2]);
+/// assert_eq!(f32::widths(Isa::Avx2), [8]);
 /// ```
 pub trait Lanes: RealField + Copy {
     /// The widths it runs on `isa`, besides 1.
@@ -160,11 +161,16 @@ pub trait Lanes: RealField + Copy {
     }
 }
 
-/// `Study::run_lanes::<W>` compiled for `$features`, to be called only where the CPU has them.
+/// `Study::run_lanes::<W>` in a function of its own (one copy of the loop per width, and the
+/// copies compile in parallel codegen units), compiled for the build's baseline or, with
+/// `$features`, for those features (to be called only where the CPU has them).
 macro_rules! compiled_for {
-    ($name:ident, $features:literal) => {
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = $features)]
+    ($name:ident $(, $features:literal)?) => {
+        $(
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = $features)]
+        )?
+        #[inline(never)]
         fn $name<W: SimdRealField<Element = T> + Copy, T: RealField + Copy>(
             study: &Study<T>,
             indices: &[u64],
@@ -175,30 +181,55 @@ macro_rules! compiled_for {
         }
     };
 }
+compiled_for!(run_baseline);
 compiled_for!(run_avx2, "avx2,fma");
 
-fn run_on<W: SimdRealField<Element = T> + Copy, T: RealField + Copy>(
-    study: &Study<T>,
-    isa: Isa,
-    indices: &[u64],
-    halt: &(dyn Fn() -> bool + Sync),
-    out: &mut [Outcome<T>],
-) -> bool {
-    if !isa.available() {
-        return false;
-    }
-    match isa {
-        Isa::Baseline => study.run_lanes::<W>(indices, halt, out),
-        // SAFETY: `available()` has just found the features these functions are compiled for.
-        #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { run_avx2::<W, T>(study, indices, halt, out) },
-        #[cfg(not(target_arch = "x86_64"))]
-        _ => false,
-    }
+/// The widths built for a precision, per instruction set, and the dispatch to them: the one
+/// table that says which copies of the loop exist (each row is one copy, benches/README.md
+/// says why each is kept).
+macro_rules! lane_table {
+    ($T:ty, baseline: [$($bw:literal => $BW:ty),*], avx2: [$($aw:literal => $AW:ty),*]) => {
+        fn widths(isa: Isa) -> &'static [usize] {
+            match isa {
+                Isa::Baseline => &[$($bw),*],
+                Isa::Avx2 => &[$($aw),*],
+            }
+        }
+
+        fn lane_names(isa: Isa) -> &'static [&'static str] {
+            match isa {
+                Isa::Baseline => &["auto", "1", $(stringify!($bw)),*],
+                Isa::Avx2 => &["auto", "1", $(stringify!($aw)),*],
+            }
+        }
+
+        fn run_lanes(
+            study: &Study<$T>,
+            width: usize,
+            isa: Isa,
+            indices: &[u64],
+            halt: &(dyn Fn() -> bool + Sync),
+            out: &mut [Outcome<$T>],
+        ) -> bool {
+            if !isa.available() {
+                return false;
+            }
+            match (isa, width) {
+                $( (Isa::Baseline, $bw) => run_baseline::<$BW, $T>(study, indices, halt, out), )*
+                $(
+                    // SAFETY: `available()` has just found the features it is compiled for.
+                    #[cfg(target_arch = "x86_64")]
+                    (Isa::Avx2, $aw) => unsafe { run_avx2::<$AW, $T>(study, indices, halt, out) },
+                )*
+                _ => false,
+            }
+        }
+    };
 }
 
 /// The closed loops of `starts` in the lanes of `W`, padded with copies of the last start
-/// (their samples and outcomes are dropped).
+/// (their samples and outcomes are dropped). One call of the loop, with or without noise, and
+/// the law chosen inside it ([`AnyLanes`]).
 #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
 fn simulate_in<W: SimdRealField<Element = T> + Copy, T: RealField + Copy, R: Recorder<T>>(
     run: &Batch<'_, T>,
@@ -222,91 +253,36 @@ fn simulate_in<W: SimdRealField<Element = T> + Copy, T: RealField + Copy, R: Rec
     if noise[..n].iter().any(|g| g.is_some() != noisy) {
         return false;
     }
-    let Some(n0) = noise[0].clone() else {
-        return simulate_with::<W, T, R>(run, starts, &mut references, &mut [], recorders, results);
+    let mut generators: Option<[Noise; MAX_LANES]> = noise[0]
+        .clone()
+        .map(|n0| core::array::from_fn(|lane| noise[lane].take().unwrap_or_else(|| n0.clone())));
+    let noise: &mut [Noise] = match generators.as_mut() {
+        Some(g) => &mut g[..n],
+        None => &mut [],
     };
-    let mut noise: [Noise; MAX_LANES] =
-        core::array::from_fn(|lane| noise[lane].take().unwrap_or_else(|| n0.clone()));
-    simulate_with::<W, T, R>(
-        run,
-        starts,
-        &mut references,
-        &mut noise[..n],
-        recorders,
-        results,
-    )
-}
-
-#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
-fn simulate_with<W: SimdRealField<Element = T> + Copy, T: RealField + Copy, R: Recorder<T>>(
-    run: &Batch<'_, T>,
-    starts: &[Start<T>],
-    references: &mut [Reference<T>; MAX_LANES],
-    noise: &mut [Noise],
-    recorders: &mut [R],
-    results: &mut [RunResult<T>],
-) -> bool {
-    let (n, count) = (W::LANES, starts.len());
-    let Some(last) = starts.last() else {
-        return false;
-    };
-    let pick = |lane: usize| starts.get(lane).unwrap_or(last);
     let bodies = [run.body; MAX_LANES];
     let Some(body) = Inertia::<W>::from_lanes(&bodies[..n]) else {
         return false;
     };
-    let mut lane_results: [RunResult<T>; MAX_LANES] = [Ok((last.q0, last.omega0)); MAX_LANES];
-    let visitor = Simulation::<W, T, R> {
-        plant: RigidBody::new(body),
-        q0: gather_matrix(|lane| pick(lane).q0),
-        omega0: gather_matrix(|lane| pick(lane).omega0),
-        options: run.options,
-        lanes: PerLane {
-            references: &mut references[..n],
-            noise,
-            recorders,
-            results: &mut lane_results[..n],
-        },
+    let laws = [*run.controller; MAX_LANES];
+    let Some(mut controller) = AnyLanes::<W>::from_lanes(&laws[..n]) else {
+        return false;
     };
-    let mut controller = *run.controller;
-    if !controller.visit(visitor) {
+    let mut lane_results: [RunResult<T>; MAX_LANES] = [Ok((last.q0, last.omega0)); MAX_LANES];
+    let lanes = PerLane {
+        references: &mut references[..n],
+        noise,
+        recorders,
+        results: &mut lane_results[..n],
+    };
+    let q0: Vector4<W> = gather_matrix(|lane| pick(lane).q0);
+    let omega0: Vector3<W> = gather_matrix(|lane| pick(lane).omega0);
+    let plant = RigidBody::new(body);
+    if run_lanes(&plant, &mut controller, &q0, &omega0, run.options, lanes).is_err() {
         return false;
     }
     results.copy_from_slice(&lane_results[..count]);
     true
-}
-
-/// The lanes of one [`simulate`] batch, handed to the controller's law so that the loop is
-/// compiled for that law alone.
-struct Simulation<'a, W: SimdRealField<Element = T> + Copy, T: RealField + Copy, R> {
-    plant: RigidBody<W>,
-    q0: Vector4<W>,
-    omega0: Vector3<W>,
-    options: &'a Options<T>,
-    lanes: PerLane<'a, T, &'a mut [R]>,
-}
-
-impl<W: SimdRealField<Element = T> + Copy, T: RealField + Copy, R: Recorder<T>> LawVisitor<T>
-    for Simulation<'_, W, T, R>
-{
-    type Output = bool;
-
-    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
-    fn visit<L: ControlLaw<T>>(self, law: &mut L) -> bool {
-        let laws: [L; MAX_LANES] = core::array::from_fn(|_| law.clone());
-        let Some(mut lanes) = L::lanes::<W>(&laws[..W::LANES]) else {
-            return false;
-        };
-        run_lanes(
-            &self.plant,
-            &mut lanes,
-            &self.q0,
-            &self.omega0,
-            self.options,
-            self.lanes,
-        )
-        .is_ok()
-    }
 }
 
 /// [`simulate_in`] compiled for AVX2 + FMA, to be called only where the CPU has them.
@@ -322,16 +298,11 @@ fn simulate_avx2<W: SimdRealField<Element = T> + Copy, T: RealField + Copy, R: R
 }
 
 impl Lanes for f64 {
-    fn widths(_isa: Isa) -> &'static [usize] {
-        &[2, 4, 8]
-    }
+    lane_table!(f64, baseline: [2 => AutoF64x2], avx2: [4 => AutoF64x4]);
 
-    fn lane_names(_isa: Isa) -> &'static [&'static str] {
-        &["auto", "1", "2", "4", "8"]
-    }
-
-    /// 4 lanes on AVX2 (one ymm register per value), 2 on the baseline: on the benchmark
-    /// machine the wider batches were slower, their values spill to the stack.
+    /// 4 lanes on AVX2 (one ymm register per value), 2 on the baseline (one xmm): the wider
+    /// batches were slower (benches/README.md), their values spill to the stack, so they are
+    /// not built.
     fn auto_width(isa: Isa) -> usize {
         match isa {
             Isa::Avx2 => 4,
@@ -339,24 +310,8 @@ impl Lanes for f64 {
         }
     }
 
-    fn run_lanes(
-        study: &Study<f64>,
-        width: usize,
-        isa: Isa,
-        indices: &[u64],
-        halt: &(dyn Fn() -> bool + Sync),
-        out: &mut [Outcome<f64>],
-    ) -> bool {
-        match width {
-            2 => run_on::<AutoF64x2, f64>(study, isa, indices, halt, out),
-            4 => run_on::<AutoF64x4, f64>(study, isa, indices, halt, out),
-            8 => run_on::<AutoF64x8, f64>(study, isa, indices, halt, out),
-            _ => false,
-        }
-    }
-
-    /// Only the default widths (2 on the baseline, 4 on AVX2): each is one more copy of the
-    /// loop per law, with the recorder of the samples.
+    /// The default widths (2 on the baseline, 4 on AVX2): one copy of the loop each, per
+    /// recorder type.
     fn simulate_lanes<R: Recorder<f64>>(
         isa: Isa,
         run: &Batch<'_, f64>,
@@ -380,65 +335,17 @@ impl Lanes for f64 {
     }
 }
 
-/// `f32` is built only at the widths that were fastest on each instruction set (Monte Carlo
-/// 1000 × 100 s, benches/README.md): 4 lanes on the baseline (one xmm register per value;
-/// 8 and 16 were slower there), 8 and 16 on AVX2. Every (width, instruction set) is one
-/// more copy of the loop per law, and the `f32` copies at every width would have added
-/// 2.4 MB to the extension and minutes to each release build. Even these three are built
-/// only with the feature `f32-lanes` (the Python extension has it); without it `f32` has
-/// no widths besides 1.
+/// `f32` in one register per value: 4 lanes on the baseline (xmm), 8 on AVX2 (ymm). × 16 on
+/// AVX2 tied × 8 and × 8 and × 16 on the baseline were slower (benches/README.md), so they
+/// are not built.
 impl Lanes for f32 {
-    fn widths(isa: Isa) -> &'static [usize] {
-        if !cfg!(feature = "f32-lanes") {
-            return &[];
-        }
-        match isa {
-            Isa::Baseline => &[4],
-            Isa::Avx2 => &[8, 16],
-        }
-    }
+    lane_table!(f32, baseline: [4 => AutoF32x4], avx2: [8 => AutoF32x8]);
 
-    fn lane_names(isa: Isa) -> &'static [&'static str] {
-        if !cfg!(feature = "f32-lanes") {
-            return &["auto", "1"];
-        }
-        match isa {
-            Isa::Baseline => &["auto", "1", "4"],
-            Isa::Avx2 => &["auto", "1", "8", "16"],
-        }
-    }
-
-    /// 8 lanes on AVX2 (one ymm register per value), 4 on the baseline (one xmm); 1 without
-    /// the feature `f32-lanes`.
+    /// 8 lanes on AVX2 (one ymm register per value), 4 on the baseline (one xmm).
     fn auto_width(isa: Isa) -> usize {
-        if !cfg!(feature = "f32-lanes") {
-            return 1;
-        }
         match isa {
             Isa::Avx2 => 8,
             Isa::Baseline => 4,
-        }
-    }
-
-    fn run_lanes(
-        study: &Study<f32>,
-        width: usize,
-        isa: Isa,
-        indices: &[u64],
-        halt: &(dyn Fn() -> bool + Sync),
-        out: &mut [Outcome<f32>],
-    ) -> bool {
-        match (isa, width) {
-            #[cfg(feature = "f32-lanes")]
-            (Isa::Baseline, 4) => run_on::<AutoF32x4, f32>(study, isa, indices, halt, out),
-            #[cfg(feature = "f32-lanes")]
-            (Isa::Avx2, 8) => run_on::<AutoF32x8, f32>(study, isa, indices, halt, out),
-            #[cfg(feature = "f32-lanes")]
-            (Isa::Avx2, 16) => run_on::<AutoF32x16, f32>(study, isa, indices, halt, out),
-            _ => {
-                let _ = (study, isa, indices, halt, out);
-                false
-            }
         }
     }
 
@@ -617,12 +524,12 @@ impl Engine {
     ///
     /// # Errors
     /// `isa` must be available on this CPU, and `lanes` 1 or one of `T`'s widths on it
-    /// ([`Lanes::widths`]: `f64` 2, 4, 8; `f32` 4 on the baseline, 8 and 16 on AVX2).
+    /// ([`Lanes::widths`]: `f64` 2 on the baseline, 4 on AVX2; `f32` 4 and 8).
     ///
     /// # Examples
     /// ```
     /// use geosmc::batch::{Engine, Isa};
-    /// assert!(Engine::new::<f64>(4, Isa::Baseline).is_ok());
+    /// assert!(Engine::new::<f64>(2, Isa::Baseline).is_ok());
     /// assert_eq!(Engine::new::<f64>(16, Isa::Baseline).unwrap_err().param, "lanes");
     /// ```
     pub fn new<T: Lanes>(width: usize, isa: Isa) -> Result<Self, ParamError> {

@@ -206,38 +206,3 @@ pub fn cross<T: SimdRealField + Copy>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3
         a[0] * b[1] - a[1] * b[0],
     )
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use nalgebra::{Matrix3, Matrix4, Matrix4x3, Vector4};
-
-    /// The same bits as nalgebra's products, on awkward values (the order of the sums).
-    #[test]
-    fn bits_equal_nalgebra() {
-        let mut x = 0.123_456_789_f64;
-        let mut next = || {
-            x = (x * 3.7 + 0.31).fract();
-            (x - 0.5) * 1e3_f64.powf(x - 0.5)
-        };
-        for _ in 0..1000 {
-            let m3 = Matrix3::from_fn(|_, _| next());
-            let m4 = Matrix4::from_fn(|_, _| next());
-            let (a, b) = (
-                Vector3::from_fn(|_, _| next()),
-                Vector3::from_fn(|_, _| next()),
-            );
-            let v4 = Vector4::from_fn(|_, _| next());
-            let m43 = Matrix4x3::from_fn(|_, _| next());
-            assert_eq!(mat_vec(&m3, &a), m3 * a);
-            assert_eq!(mat_vec(&m4, &v4), m4 * v4);
-            assert_eq!(tr_mat_vec(&m43, &v4), m43.transpose() * v4);
-            assert_eq!(dot(&v4, &m4.column(0).into_owned()), v4.dot(&m4.column(0)));
-            assert_eq!(cross(&a, &b), a.cross(&b));
-            assert_eq!(dot(&a, &b), a.dot(&b));
-            assert_eq!((norm(&a), norm(&v4)), (a.norm(), v4.norm()));
-            assert_eq!(mat_mat(&m3, &m3.transpose()), m3 * m3.transpose());
-            assert_eq!(transpose(&m43), m43.transpose());
-        }
-    }
-}

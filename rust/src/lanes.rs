@@ -9,14 +9,14 @@
 
 use nalgebra::{SMatrix, SVector, Scalar, SimdRealField, SimdValue};
 
-/// The widest batch the engine runs (`f32 × 16`); fixed-size per-lane storage uses it.
+/// The widest batch the engine runs (`f32 × 8`); fixed-size per-lane storage uses it.
 ///
 /// # Examples
 /// ```
 /// use nalgebra::SimdValue;
-/// assert_eq!(geosmc::lanes::MAX_LANES, simba::simd::AutoF32x16::LANES);
+/// assert_eq!(geosmc::lanes::MAX_LANES, simba::simd::AutoF32x8::LANES);
 /// ```
-pub const MAX_LANES: usize = 16;
+pub const MAX_LANES: usize = 8;
 
 /// Lane `lane` of a vector of lanes.
 ///

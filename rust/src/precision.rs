@@ -42,21 +42,3 @@ pub fn round<T: RealField + Copy, U: RealField + Copy>(x: T) -> U {
     // `to_subset` is `Some` for every value of `f32` and `f64` (NaN included).
     U::from_subset(&x.to_subset().unwrap_or(f64::NAN))
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use nalgebra::Matrix3;
-
-    #[test]
-    fn rounding_is_to_nearest_and_keeps_special_values() {
-        assert_eq!(round::<f64, f32>(1.0 + 1e-12), 1.0);
-        assert!(round::<f64, f32>(f64::NAN).is_nan());
-        assert_eq!(round::<f64, f32>(f64::INFINITY), f32::INFINITY);
-        assert_eq!(round::<f64, f32>(1e300), f32::INFINITY);
-        let m = Matrix3::new(1.0, 0.1, 0.2, 0.1, 2.0, 0.3, 0.2, 0.3, 3.0);
-        let m32 = m.map(round::<f64, f32>);
-        assert_eq!(m32, m.map(|x| x as f32));
-        assert_eq!(m32.map(round::<f32, f64>).map(round::<f64, f32>), m32);
-    }
-}

@@ -332,24 +332,3 @@ pub fn log<T: RealField + Copy>(q: &Vector4<T>) -> Vector3<T> {
     // The axis first: v/n has entries ≤ 1 even for a subnormal n, where 2π/n would overflow.
     (v / n) * (two * n.atan2(q0))
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn q_is_left_and_w_right_multiplication() {
-        let a = Vector4::new(0.3, -0.1, 0.7, 0.2);
-        let b = Vector4::new(-0.5, 0.4, 0.1, 0.9);
-        assert!((qmat(&a) * b - qmul(&a, &b)).norm() < 1e-15);
-        assert!((wmat(&b) * a - qmul(&a, &b)).norm() < 1e-15);
-    }
-
-    #[test]
-    fn exp_small_angle_branch_is_continuous() {
-        let t = Vector3::new(1e-4, -2e-4, 0.5e-4);
-        let t2 = t * (1.0 + 1e-9);
-        let (a, b) = (exp(&t), exp(&t2));
-        assert!((a - b).norm() < 1e-12);
-    }
-}

@@ -2,7 +2,7 @@
 //! any values (NaN, infinities, zeros, huge and tiny numbers, NULL), never panics, never
 //! writes an output it refused, and a torque it accepts is finite.
 
-#[path = "../../../tests/common/mod.rs"]
+#[path = "../../../tests/rust/common/mod.rs"]
 mod common;
 
 use core::ptr::{null, null_mut};

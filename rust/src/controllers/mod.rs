@@ -17,7 +17,7 @@
 //!    bindings and the benches all dispatch through.
 //! 3. Its Python class (a constructor in `rust/src/python/controllers.rs`) and its stub.
 //! 4. Its C constructors (`embedded/capi/src/controller.rs`) and the regenerated header.
-//! 5. Its tests. The contract suites (`tests/contract.rs`, `tests/test_contract.py`) already
+//! 5. Its tests. The contract suites (`tests/rust/contract.rs`, `tests/test_contract.py`) already
 //!    run over every name of the registry.
 
 use core::fmt::Debug;

@@ -212,6 +212,86 @@ macro_rules! registry {
             }
         }
 
+        /// Every law of the registry at a SIMD width `W` (the batch engine's lanes): the
+        /// controllers of `W::LANES` runs of one law side by side. The batch engine compiles
+        /// its loop once per width and instruction set with this enum as the controller,
+        /// and the law is chosen inside the loop by a `match` per call, as
+        /// [`AnyController`] does for the scalar loop; a new law adds its arm here and no
+        /// copy of the loop.
+        ///
+        /// # Examples
+        /// ```
+        /// use geosmc::controllers::AnyLanes;
+        /// use geosmc::{AnyController, Controller, Desired, Inertia};
+        /// use nalgebra::{SimdValue, Vector3, Vector4};
+        /// use simba::simd::AutoF64x2;
+        /// let m_hat = Inertia::new(nalgebra::Matrix3::identity() * 6.0)?;
+        /// let mut pd = AnyController::table1("quaternion_pd", m_hat).unwrap();
+        /// let mut lanes = AnyLanes::<AutoF64x2>::from_lanes(&[pd, pd]).unwrap();
+        /// // Two runs: lane 1 a quarter turn about x from the reference, lane 0 on it.
+        /// let (c, s) = (0.5_f64.sqrt(), 0.5_f64.sqrt());
+        /// let q = Vector4::new(AutoF64x2::new(1.0, c), AutoF64x2::new(0.0, s), AutoF64x2::splat(0.0), AutoF64x2::splat(0.0));
+        /// let one = Vector4::new(1.0, 0.0, 0.0, 0.0);
+        /// let d = Desired::new(one.map(AutoF64x2::splat), Vector3::zeros(), Vector3::zeros(), AutoF64x2::splat(0.0));
+        /// let tau = lanes.command(&q, &Vector3::zeros(), &d).tau;
+        /// let alone = pd.command(&Vector4::new(c, s, 0.0, 0.0), &Vector3::zeros(), &Desired::new(one, Vector3::zeros(), Vector3::zeros(), 0.0)).tau;
+        /// assert_eq!((tau[0].extract(0), tau[0].extract(1)), (0.0, alone[0])); // lane 1 is that run, to the bit
+        /// # Ok::<(), geosmc::ParamError>(())
+        /// ```
+        #[derive(Clone, Copy, Debug)]
+        pub enum AnyLanes<W: SimdRealField + Copy> {
+            $( $(#[$doc])* $law($law<W>), )+
+        }
+
+        impl<W: SimdRealField + Copy> AnyLanes<W>
+        where
+            W::Element: RealField + Copy,
+        {
+            /// `W::LANES` controllers side by side, lane `i` holding `lanes[i]`. `None` unless
+            /// there is one per lane, all of one law, and they share what the law does not
+            /// hold per lane ([`ControlLaw::lanes`]).
+            ///
+            /// # Examples
+            /// ```
+            /// use geosmc::controllers::AnyLanes;
+            /// use geosmc::{AnyController, Inertia};
+            /// use simba::simd::AutoF64x2;
+            /// let m_hat = Inertia::new(nalgebra::Matrix3::identity() * 6.0)?;
+            /// let (g, pd) = (AnyController::table1("gsmc", m_hat).unwrap(), AnyController::table1("quaternion_pd", m_hat).unwrap());
+            /// assert!(AnyLanes::<AutoF64x2>::from_lanes(&[g, g]).is_some());
+            /// assert!(AnyLanes::<AutoF64x2>::from_lanes(&[g, pd]).is_none()); // one law per batch
+            /// assert!(AnyLanes::<AutoF64x2>::from_lanes(&[g]).is_none()); // one per lane
+            /// # Ok::<(), geosmc::ParamError>(())
+            /// ```
+            #[must_use]
+            pub fn from_lanes(lanes: &[AnyController<W::Element>]) -> Option<Self> {
+                let n = lanes.len();
+                if n != W::LANES || n > crate::lanes::MAX_LANES {
+                    return None;
+                }
+                match lanes.first()? {
+                    $(
+                        AnyController::$law(first) => {
+                            let mut laws = [*first; crate::lanes::MAX_LANES];
+                            for (slot, c) in laws.iter_mut().zip(lanes) {
+                                let AnyController::$law(l) = c else {
+                                    return None;
+                                };
+                                *slot = *l;
+                            }
+                            <$law<W::Element> as ControlLaw<W::Element>>::lanes::<W>(&laws[..n])
+                                .map(Self::$law)
+                        }
+                    )+
+                }
+            }
+        }
+
+        dispatch_controller!(
+            #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+            AnyLanes<W: SimdRealField>, $($law),+
+        );
+
         impl<T: RealField + Copy> Cast for AnyController<T> {
             type In<U: RealField + Copy> = AnyController<U>;
 
@@ -223,26 +303,34 @@ macro_rules! registry {
             }
         }
 
-        impl<T: RealField + Copy> Controller<T> for AnyController<T> {
-            #[inline]
+        dispatch_controller!(#[inline] AnyController<T: RealField>, $($law),+);
+    };
+}
+
+/// [`Controller`](super::Controller) for a registry enum: each call goes to the law of the
+/// variant (`#[$inline]` on the per-sample calls).
+macro_rules! dispatch_controller {
+    (#[$inline:meta] $enum:ident<$t:ident: $bound:ident>, $($law:ident),+) => {
+        impl<$t: $bound + Copy> Controller<$t> for $enum<$t> {
+            #[$inline]
             fn command(
                 &mut self,
-                q: &Vector4<T>,
-                omega: &Vector3<T>,
-                desired: &Desired<T>,
-            ) -> Command<T> {
+                q: &Vector4<$t>,
+                omega: &Vector3<$t>,
+                desired: &Desired<$t>,
+            ) -> Command<$t> {
                 match self {
                     $( Self::$law(c) => c.command(q, omega, desired), )+
                 }
             }
 
-            #[inline]
+            #[$inline]
             fn diagnostics(
                 &self,
-                q: &Vector4<T>,
-                omega: &Vector3<T>,
-                desired: &Desired<T>,
-            ) -> Diagnostics<T> {
+                q: &Vector4<$t>,
+                omega: &Vector3<$t>,
+                desired: &Desired<$t>,
+            ) -> Diagnostics<$t> {
                 match self {
                     $( Self::$law(c) => c.diagnostics(q, omega, desired), )+
                 }

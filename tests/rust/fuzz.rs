@@ -3,7 +3,7 @@
 //! constructors return `Err`, computations return values (possibly non-finite), and the
 //! closed loop returns `SimulationError` when its state becomes non-finite.
 
-mod common;
+use crate::common;
 
 use geosmc::closed_loop::{Options, Recorder, Sample, run};
 use geosmc::*;

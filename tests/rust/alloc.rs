@@ -7,7 +7,7 @@
 //! allocator counts only on a thread that has switched counting on ([`count`]), in a
 //! thread-local counter: each measurement sees exactly the allocations of its own closure.
 
-mod common;
+use crate::common;
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

@@ -1,7 +1,7 @@
 //! Trajectory tests of §4–§5: lem5, lem6, thm1, Remark 1 (corrected), the two plant forms in
 //! closed loop, and seeded noise.
 
-mod common;
+use crate::common;
 
 use geosmc::closed_loop::{Options, Recorder, Sample, run};
 use geosmc::plant::{euler_dynamics, kinematics, pack};

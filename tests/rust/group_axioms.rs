@@ -9,7 +9,7 @@
 //! to ≲ 16 ε · scale; two nested products double it; `k = 128` covers both with margin,
 //! while a wrong sign or term in a law gives an error of order `scale`.
 
-mod common;
+use crate::common;
 
 use std::fmt::Debug;
 

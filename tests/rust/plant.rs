@@ -5,7 +5,7 @@
 //! These are deterministic runs (no proptest): each is a long trajectory whose cost is the
 //! number of steps, not the number of cases.
 
-mod common;
+use crate::common;
 
 use common::{EPS, paper_inertia, paper_m};
 use geosmc::lagrange::{Lagrangian, body_rate};

@@ -10,7 +10,7 @@
 //! noise from its own stream. Outcomes compare by their `Debug` text, which is the shortest
 //! round-trip form of every float, so equal text means equal bits (NaN aside; none occurs).
 
-use geosmc::batch::{Batch, Isa, Start, simulate};
+use geosmc::batch::{Batch, Engine, Isa, Lanes, Start, simulate};
 use geosmc::closed_loop::run;
 use geosmc::controllers::MrpFeedback;
 use geosmc::monte_carlo::{Draw, Spread, Study};
@@ -19,8 +19,7 @@ use geosmc::{
     AnyController, ControlLaw, Gsmc, Inertia, Noise, NoiseLevel, Options, Profile, Recorder,
     Reference, RigidBody, Sample, SignMode,
 };
-use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4, convert};
-use simba::simd::{AutoF32x4, AutoF32x8, AutoF32x16, AutoF64x2, AutoF64x4, AutoF64x8};
+use nalgebra::{Matrix3, RealField, Vector3, Vector4, convert};
 
 fn m<T: RealField + Copy>() -> Inertia<T> {
     let m = Matrix3::new(
@@ -82,86 +81,57 @@ fn option_sets<T: RealField + Copy>() -> Vec<(&'static str, Options<T>)> {
     ]
 }
 
-fn lanes_equal_scalar<W>(runs: u64)
-where
-    W: SimdRealField + Copy,
-    W::Element: RealField + Copy,
-{
-    let n = W::LANES as u64;
-    for (name, c) in controllers::<W::Element>() {
-        for (which, options) in option_sets::<W::Element>() {
+/// Every width of `T` on every instruction set this CPU has: the engine's outcomes equal the
+/// scalar runs of their indices, for every controller and option set. The loop is compiled in
+/// the library, once per (width, instruction set, precision), and only run from here.
+fn lanes_equal_scalar<T: Lanes>(runs: u64) {
+    for (name, c) in controllers::<T>() {
+        for (which, options) in option_sets::<T>() {
             let study = study(c, options);
+            let scalar: Vec<_> = (0..runs).map(|i| study.run(i)).collect();
             let mut sides = [0_usize; 2];
-            for start in (0..runs).step_by(W::LANES) {
-                let indices: Vec<u64> = (start..start + n).collect();
-                let mut out: Vec<_> = indices.iter().map(|_| study.run(0)).collect();
-                assert!(
-                    study.run_lanes::<W>(&indices, &|| false, &mut out),
-                    "{name}"
-                );
-                for (lane, &i) in indices.iter().enumerate() {
-                    let scalar = study.run(i);
-                    assert_eq!(
-                        format!("{:?}", out[lane]),
-                        format!("{scalar:?}"),
-                        "{name}, {which}, {} lanes, lane {lane} (run {i})",
-                        W::LANES
-                    );
-                    // q0,e = (q_d* ⊗ q)₀ = q_d · q at t = 0.
-                    let q0e_negative = scalar.spec.q0.dot(&scalar.spec.q_d0) < nalgebra::zero();
-                    sides[usize::from(q0e_negative)] += 1;
-                }
+            for s in &scalar {
+                // q0,e = (q_d* ⊗ q)₀ = q_d · q at t = 0.
+                let q0e_negative = s.spec.q0.dot(&s.spec.q_d0) < nalgebra::zero();
+                sides[usize::from(q0e_negative)] += 1;
             }
             assert!(
                 sides[0] > 0 && sides[1] > 0,
                 "lanes on both sides of q0,e = 0"
             );
+            for isa in [Isa::Baseline, Isa::Avx2]
+                .into_iter()
+                .filter(|i| i.available())
+            {
+                for &width in T::widths(isa) {
+                    let engine = Engine::new::<T>(width, isa).unwrap();
+                    let out = engine.run(&study, 0..runs, &|| false);
+                    for (i, o) in out.iter().enumerate() {
+                        assert_eq!(
+                            format!("{o:?}"),
+                            format!("{:?}", scalar[i]),
+                            "{name}, {which}, {width} lanes on {}, run {i}",
+                            isa.name()
+                        );
+                    }
+                }
+            }
         }
     }
 }
 
+/// `f64` at every width (19 runs: a partial last batch at every width).
 #[test]
-fn f64_two_lanes() {
-    lanes_equal_scalar::<AutoF64x2>(8);
+fn f64_lanes_equal_the_scalar_runs() {
+    lanes_equal_scalar::<f64>(19);
 }
 
+/// `f32` at every width (the feature `f32-lanes`; without it `f32` has no widths and this
+/// checks the scalar path only): the `f64` study rounded to `f32` is what
+/// `monte_carlo(precision="f32")` runs.
 #[test]
-fn f64_four_lanes() {
-    lanes_equal_scalar::<AutoF64x4>(8);
-}
-
-#[test]
-fn f64_eight_lanes() {
-    lanes_equal_scalar::<AutoF64x8>(16);
-}
-
-#[test]
-fn f32_four_and_eight_lanes() {
-    lanes_equal_scalar::<AutoF32x4>(8);
-    lanes_equal_scalar::<AutoF32x8>(8);
-}
-
-#[test]
-fn f32_sixteen_lanes() {
-    lanes_equal_scalar::<AutoF32x16>(16);
-}
-
-/// The wrong number of indices or outcomes is refused and leaves `out` untouched.
-#[test]
-fn wrong_lane_counts_are_refused() {
-    let study = study::<f64>(
-        AnyController::table1("gsmc", m()).unwrap(),
-        option_sets()[0].1,
-    );
-    let before = study.run(0);
-    let mut out = vec![before; 3];
-    assert!(!study.run_lanes::<AutoF64x4>(&[1, 2, 3], &|| false, &mut out));
-    assert!(!study.run_lanes::<AutoF64x2>(&[1, 2], &|| false, &mut out));
-    assert!(!study.run_lanes::<AutoF64x2>(&[], &|| false, &mut out[..2]));
-    assert!(
-        out.iter()
-            .all(|o| format!("{o:?}") == format!("{before:?}"))
-    );
+fn f32_lanes_equal_the_scalar_runs() {
+    lanes_equal_scalar::<f32>(19);
 }
 
 /// Every sample's state, torque, errors and sliding variable, in order.
@@ -240,40 +210,6 @@ fn simulate_equals_scalar_runs() {
                         format!("{:?}", alone.0),
                         "{what}"
                     );
-                }
-            }
-        }
-    }
-}
-
-/// The `f32` engine (what `monte_carlo(precision="f32")` runs): the `f64` study rounded to
-/// `f32` ([`Cast`]) at every `f32` width of each available instruction set, each outcome equal
-/// to the scalar `f32` run of its index, bit for bit. Built with the feature `f32-lanes`
-/// (`cargo test --features f32-lanes --test batch_loop`; `tests/test_batch.py` checks the
-/// same from the extension, which has it).
-#[test]
-#[cfg(feature = "f32-lanes")]
-fn f32_engine_equals_the_scalar_runs_of_the_cast_study() {
-    use geosmc::batch::{Engine, Lanes};
-    for (name, c) in controllers::<f64>() {
-        for (which, options) in option_sets::<f64>() {
-            let study = study(c, options).cast::<f32>();
-            let scalar: Vec<String> = (0..19).map(|i| format!("{:?}", study.run(i))).collect();
-            for isa in [Isa::Baseline, Isa::Avx2]
-                .into_iter()
-                .filter(|i| i.available())
-            {
-                for &width in f32::widths(isa) {
-                    let engine = Engine::new::<f32>(width, isa).unwrap();
-                    let out = engine.run(&study, 0..19, &|| false);
-                    for (i, o) in out.iter().enumerate() {
-                        assert_eq!(
-                            format!("{o:?}"),
-                            scalar[i],
-                            "{name}, {which}, f32 × {width} on {}, run {i}",
-                            isa.name()
-                        );
-                    }
                 }
             }
         }

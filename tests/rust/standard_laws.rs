@@ -7,7 +7,7 @@
 //! in continuous time then decreases at every step up to the integration error, which for
 //! RK4 at this step is far below the 1e-9 slack allowed (measured below 1e-12).
 
-mod common;
+use crate::common;
 
 use common::{EPS, unit_quat, vec3};
 use geosmc::closed_loop::{Options, Recorder, Sample, run};

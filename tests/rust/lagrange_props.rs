@@ -8,7 +8,7 @@
 //! Thm 3.5), and c = 64–256 covers the term counts of the 4×4 products; an error in a formula
 //! gives a discrepancy of order `scale`.
 
-mod common;
+use crate::common;
 
 use common::{EPS, any_body, any_inertia_and_m0, max_abs, quat_and_tangent, unit_quat, vec3, vec4};
 use geosmc::Lagrangian;

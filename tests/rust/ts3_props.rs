@@ -9,7 +9,7 @@
 //! tolerance `128 ε · scale` covers both with margin; a wrong sign or term in eq:GPct
 //! would give an error of order `scale`.
 
-mod common;
+use crate::common;
 
 use common::{EPS, max_abs, quat_and_tangent, unit_quat};
 use geosmc::s3::qmul;

@@ -9,7 +9,7 @@
 //! constant (16–64) that covers the term counts; an implementation error (a sign, a swapped
 //! index) gives an error of order `scale` itself, i.e. `1/ε ≈ 10¹⁶` times larger.
 
-mod common;
+use crate::common;
 
 use common::{EPS, max_abs, project_tangent, unit_quat, vec3, vec4};
 use geosmc::s3::{

@@ -5,7 +5,7 @@
 //! Tolerances: products of unit-size matrices round at a few ε per entry; Shepperd's method
 //! divides by a square root ≥ ½ and loses at most a few ε more; 64 ε covers both.
 
-mod common;
+use crate::common;
 
 use common::{EPS, max_abs, unit_quat, vec3};
 use geosmc::s3::{qmul, vec_part};

@@ -5,7 +5,7 @@
 //! rad/s²; τ entries in [−2, 2] N m; M either eq:M or random SPD with eigenvalues in
 //! [1, 10]; m0 ∈ [λmin(M), λmax(M)].
 
-mod common;
+use crate::common;
 
 use common::{EPS, any_inertia_and_m0, max_abs, unit_quat, vec3};
 use geosmc::lagrange::Lagrangian;

@@ -3,7 +3,7 @@
 //! arguments bit for bit. Lanes differ in inertia, state and torque; one lane is far from
 //! unit norm (the careful renormalization path) while the others take the fast one.
 
-mod common;
+use crate::common;
 
 use geosmc::{Inertia, RigidBody};
 use nalgebra::{SimdRealField, SimdValue, Vector3, Vector4};

@@ -1,6 +1,6 @@
 //! Shared proptest strategies and helpers for the integration tests.
 //!
-//! Every test file includes this module with `mod common;`; each uses only part of it, hence
+//! Every test module uses it (`use crate::common;`); each uses only part of it, hence
 //! the `dead_code` allowance.
 #![allow(dead_code)]
 

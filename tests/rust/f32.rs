@@ -8,7 +8,7 @@
 //! measured worst case is ~2e-5 (printed with `--nocapture`); a law with a wrong f32 path
 //! (a constant rounded to zero, an overflow) misses by orders of magnitude.
 
-mod common;
+use crate::common;
 
 use geosmc::closed_loop::{Options, Recorder, Sample, run};
 use geosmc::s3::identity;
@@ -60,7 +60,7 @@ where
 }
 
 /// Checks `|q_err_f32 − q_err_f64| ≤ 1e-4` at every sample; prints the largest difference
-/// and where it is (`cargo test --test f32 -- --nocapture`).
+/// and where it is (`cargo test --test integration f32:: -- --nocapture`).
 fn agree(name: &str, single: &[(f64, f64)], double: &[(f64, f64)]) {
     assert_eq!(single.len(), STEPS / EVERY + 1);
     assert_eq!(single.len(), double.len());

@@ -4,7 +4,7 @@
 //! f32 parts of the contract are in `alloc.rs` and `f32.rs`, the Python parts in
 //! `tests/test_contract.py`.
 
-mod common;
+use crate::common;
 
 use common::{EPS, unit_quat, vec3};
 use geosmc::closed_loop::{Options, Recorder, Sample, run};
