@@ -19,10 +19,10 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use geosmc::batch::{Engine, Isa, Lanes};
 use geosmc::monte_carlo::{Draw, Spread, Study};
 use geosmc::precision::Cast;
 use geosmc::{AnyController, Inertia, Options, Profile, RigidBody};
+use geosmc_batch::{Engine, Isa, Lanes};
 use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4, convert};
 use simba::simd::{AutoF32x8, AutoF32x16, AutoF64x4, AutoF64x8};
 

@@ -10,10 +10,10 @@
 
 use std::time::Instant;
 
-use geosmc::batch::{Engine, Isa, Lanes};
 use geosmc::monte_carlo::{Draw, Spread, Study};
 use geosmc::precision::Cast;
 use geosmc::{AnyController, Inertia, Options, Profile};
+use geosmc_batch::{Engine, Isa, Lanes};
 use nalgebra::{Matrix3, Vector3, Vector4};
 
 const RUNS: u64 = 32;

@@ -5,9 +5,9 @@
 # venv with no Rust on PATH and the Python tests run against it on CPython 3.10 (the abi3
 # floor) and 3.13 (the newest). Run from an activated venv (.ci/run does).
 #
-# The wheel is the release build that .ci/run's `pip install` made with the same maturin
-# arguments, so cargo finds every crate compiled and maturin only links and packages it.
-# The sdist is built from source with the `dev` profile (no optimization, no debug info): the
+# The wheel is built with the `dist` profile (one codegen unit, thin LTO: 15-27 % faster Monte
+# Carlo than `release`, benches/README.md, "Build and CI times"); `pip install .` from source
+# uses `release`, which builds in about half the time. The sdist is built from source with the `dev` profile (no optimization, no debug info): the
 # same code, compiled from what the sdist holds alone, into a wheel that installs and runs a
 # closed loop. What that proves: the sdist has every source, manifest and lock file that a
 # build needs, and its PEP 517 build produces a working extension; the optimized code itself
@@ -16,7 +16,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 dist=$(mktemp -d)
 pip install -q ziglang auditwheel "maturin>=1.9.4,<2"
-maturin build --release --zig --compatibility manylinux2014 --out "$dist"
+maturin build --profile dist --zig --compatibility manylinux2014 --out "$dist"
 maturin sdist --out "$dist"
 python scripts/check_dist.py "$dist"
 echo "-- the sdist builds from source (dev profile) and its wheel runs a closed loop"

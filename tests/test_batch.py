@@ -14,7 +14,7 @@ from geosmc.simulation import CONTROLLERS
 
 STUDY = dict(t_final=2.0, inertia_spread=0.3, omega0_max=0.2, progress=False, seed=5)
 
-# The widths built (rust/src/batch.rs, `lane_table!`): one per precision and instruction set,
+# The widths built (rust/batch/src/lib.rs, `lane_table!`): one per precision and instruction set,
 # the one `lanes="auto"` picks.
 WIDTHS = {("f64", "baseline"): 2, ("f64", "avx2"): 4, ("f32", "baseline"): 4, ("f32", "avx2"): 8}
 

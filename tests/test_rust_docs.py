@@ -1,5 +1,5 @@
-"""The Rust API stands on its own: every public item of the core (``rust/src``, outside the
-Python bindings) has a doc comment with an example (a doctest, run by ``cargo test``), and
+"""The Rust API stands on its own: every public item of the core (``rust/src``) and of the batch
+engine (``rust/batch/src``) has a doc comment with an example (a doctest, run by ``cargo test``), and
 every function that returns a ``Result`` says when it fails (``# Errors``; clippy's
 ``missing_errors_doc`` checks the same in ``.ci/run``).
 """
@@ -11,16 +11,16 @@ from pathlib import Path
 
 import pytest
 
-SRC = Path(__file__).resolve().parents[1] / "rust" / "src"
+RUST = Path(__file__).resolve().parents[1] / "rust"
+# The bindings (rust/python) are documented for Python (tests/test_stubs.py).
+SOURCES = (RUST / "src", RUST / "batch" / "src")
 ITEM = re.compile(r"^\s*pub (?:const )?(fn|struct|enum|trait|const|type) (\w+)")
 
 
 def public_items() -> list[tuple[str, int, str, str, list[str]]]:
-    """(file, line, kind, name, doc lines) of every `pub` item of the core."""
+    """(file, line, kind, name, doc lines) of every `pub` item of the core and the engine."""
     out = []
-    for path in sorted(SRC.rglob("*.rs")):
-        if "python" in path.relative_to(SRC).parts:
-            continue  # the bindings are documented for Python (tests/test_stubs.py)
+    for path in sorted(p for src in SOURCES for p in src.rglob("*.rs")):
         lines = path.read_text().splitlines()
         for i, line in enumerate(lines):
             m = ITEM.match(line)
@@ -32,7 +32,7 @@ def public_items() -> list[tuple[str, int, str, str, list[str]]]:
                 if lines[j].strip().startswith("///"):
                     doc.insert(0, lines[j].strip()[3:])
                 j -= 1
-            out.append((str(path.relative_to(SRC)), i + 1, m.group(1), m.group(2), doc))
+            out.append((str(path.relative_to(RUST)), i + 1, m.group(1), m.group(2), doc))
     return out
 
 
@@ -62,7 +62,7 @@ def test_every_public_item_has_a_doctest(path, line, kind, name, doc):
     ids=[f"{p}:{name}" for p, _, k, name, _ in ITEMS if k == "fn"],
 )
 def test_every_fallible_function_documents_its_errors(path, line, kind, name, doc):
-    source = (SRC / path).read_text().splitlines()
+    source = (RUST / path).read_text().splitlines()
     signature = " ".join(source[line - 1 : line + 6])
     head = signature.split("{")[0]
     if "-> Result<" in head:

@@ -153,7 +153,7 @@ def test_to_dict():
 
 
 def test_the_record_has_the_cores_columns():
-    """The columns are written once in the core (rust/src/python/record.rs); the result
+    """The columns are written once in the core (rust/python/src/record.rs); the result
     declares the same names in the same order."""
     assert SimulationResult.columns() == tuple(geosmc._core.RECORD_COLUMNS)
 

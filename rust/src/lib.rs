@@ -23,8 +23,11 @@
 //! | [`precision`] | the same values in another floating-point precision (rounded to nearest) |
 //! | [`fixed`] | small fixed-size products written out, so that SIMD code inlines them |
 //! | [`error`] | the one error type: a named parameter and the rule it broke |
-//! | [`batch`] | the batch engine's entry: lane width and instruction set chosen at run time (feature `std`) |
-//! | `parallel` | the parallel map over runs (feature `parallel`, rayon) |
+//!
+//! Beside the core (other crates of the workspace): `geosmc_batch` (rust/batch), the batch
+//! engine that runs these loops in SIMD lanes with the lane width and instruction set chosen at
+//! run time, on a rayon pool; `geosmc_python` (rust/python), the Python extension
+//! `geosmc._core`; and the C API (embedded/capi).
 //!
 //! # Example: the paper's Table 1 run
 //! ```
@@ -54,14 +57,12 @@
 //! inertial coordinates. The core is `no_std` without the default `std` feature, never
 //! allocates, never panics, and is generic over the scalar (`f64` or `f32`).
 #![cfg_attr(not(feature = "std"), no_std)]
-// `unsafe` is denied everywhere but in `batch`, which calls the functions compiled for the
-// instruction sets it has detected.
-#![deny(unsafe_code)]
+// No `unsafe` in the core (the batch engine's crate calls the functions it compiles for the
+// instruction sets it detects).
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![warn(clippy::missing_errors_doc)]
 
-#[cfg(feature = "std")]
-pub mod batch;
 pub mod closed_loop;
 pub mod controllers;
 pub mod error;
@@ -71,8 +72,6 @@ pub mod lagrange;
 pub mod lanes;
 pub mod monte_carlo;
 pub mod noise;
-#[cfg(feature = "parallel")]
-pub mod parallel;
 pub mod plant;
 pub mod precision;
 pub mod reference;
@@ -81,9 +80,6 @@ pub mod s3;
 pub mod so3;
 pub mod tracking;
 pub mod ts3;
-
-#[cfg(feature = "python")]
-mod python;
 
 pub use closed_loop::{Options, Recorder, Sample, SimulationError};
 pub use controllers::sign::SignMode;

@@ -21,7 +21,6 @@ use crate::precision::{Cast, round};
 use crate::reference::{Profile, Reference};
 use crate::s3::{identity, normalize, unit};
 
-#[cfg(feature = "std")]
 mod lanes;
 
 /// How a run's start (or reference start) quaternion is chosen.
@@ -705,9 +704,23 @@ impl<T: RealField + Copy> Study<T> {
     }
 
     /// A placeholder for run `index` before it has run: its parameters, and a run that
-    /// stopped before its first step (the batch engine's padding, feature `std`).
-    #[cfg(feature = "std")]
-    pub(crate) fn pending(&self, index: u64) -> Outcome<T> {
+    /// stopped before its first step (the batch engine's padding).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::monte_carlo::{Draw, Spread, Study};
+    /// use geosmc::{AnyController, Inertia, Options, Profile};
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let m = Inertia::new(Matrix3::identity() * 6.0)?;
+    /// let study = Study::new(m, AnyController::table1("gsmc", m).unwrap(),
+    ///     Spread::new(Draw::Uniform, Draw::Uniform)?, Profile::constant(Vector3::zeros())?,
+    ///     Options::new(1e-2, 10)?, 0);
+    /// let (later, now) = (study.pending(3), study.run(3));
+    /// assert_eq!((later.spec, later.metrics.unwrap_err().step), (now.spec, 0));
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn pending(&self, index: u64) -> Outcome<T> {
         Outcome {
             index,
             spec: self

@@ -10,7 +10,6 @@
 //! noise from its own stream. Outcomes compare by their `Debug` text, which is the shortest
 //! round-trip form of every float, so equal text means equal bits (NaN aside; none occurs).
 
-use geosmc::batch::{Batch, Engine, Isa, Lanes, Start, simulate};
 use geosmc::closed_loop::run;
 use geosmc::controllers::MrpFeedback;
 use geosmc::monte_carlo::{Draw, Spread, Study};
@@ -19,6 +18,7 @@ use geosmc::{
     AnyController, ControlLaw, Gsmc, Inertia, Noise, NoiseLevel, Options, Profile, Recorder,
     Reference, RigidBody, Sample, SignMode,
 };
+use geosmc_batch::{Batch, Engine, Isa, Lanes, Start, simulate};
 use nalgebra::{Matrix3, RealField, Vector3, Vector4, convert};
 
 fn m<T: RealField + Copy>() -> Inertia<T> {

@@ -1,7 +1,7 @@
-//! A Monte Carlo [`Study`] in SIMD lanes (feature `std`, for the batch engine): runs side by
+//! A Monte Carlo [`Study`] in SIMD lanes, for the batch engine (`geosmc_batch`): runs side by
 //! side, each lane equal to its scalar run to the bit, and the metrics recorded at the batch's
-//! width. The batch engine (`crate::batch::Engine`) is the only caller, so the loop is compiled
-//! once per (width, instruction set, precision), in this crate.
+//! width. Generic here and compiled nowhere in the core: the batch engine instantiates it
+//! once per (width, instruction set, precision), and is its only caller.
 
 use nalgebra::{RealField, SimdBool, SimdRealField, Vector3, Vector4, convert};
 
@@ -153,8 +153,26 @@ impl<T: RealField + Copy> Study<T> {
     /// start that is refused); run those
     /// indices one by one then.
     ///
+    /// # Examples
+    /// ```
+    /// use geosmc::monte_carlo::{Draw, Spread, Study};
+    /// use geosmc::{AnyController, Inertia, Options, Profile};
+    /// use nalgebra::{Matrix3, Vector3};
+    /// use simba::simd::AutoF64x2;
+    /// let m = Inertia::new(Matrix3::identity() * 6.0)?;
+    /// let spread = Spread::new(Draw::Uniform, Draw::Uniform)?.with_inertia_spread(0.1)?;
+    /// let options = Options::from_duration(2.0, 1e-2)?;
+    /// let study = Study::new(m, AnyController::table1("gsmc", m).unwrap(), spread,
+    ///     Profile::constant(Vector3::new(0.0, 0.0, 0.1))?, options, 7);
+    /// let mut out = [study.run(0), study.run(0)];
+    /// assert!(study.run_lanes::<AutoF64x2>(&[4, 5], &|| false, &mut out));
+    /// assert_eq!((out[0], out[1]), (study.run(4), study.run(5)));
+    /// assert!(!study.run_lanes::<AutoF64x2>(&[4], &|| false, &mut out[..1])); // one index per lane
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    ///
     #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
-    pub(crate) fn run_lanes<W>(
+    pub fn run_lanes<W>(
         &self,
         indices: &[u64],
         halt: &(dyn Fn() -> bool + Sync),

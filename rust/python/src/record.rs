@@ -9,7 +9,7 @@ use pyo3::exceptions::{PyMemoryError, PyRuntimeError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::closed_loop::{Recorder, Sample};
+use geosmc::closed_loop::{Recorder, Sample};
 
 /// One column: its values row by row (NaN where absent) and whether any row had a value.
 struct Column {

@@ -4,8 +4,8 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
 use super::convert::{Real, bad, element, matrix, out_mat, out_vec, quat, value_error, vec3, vec4};
-use crate::ts3::{Ts3, Ts3Element};
-use crate::{s3, so3};
+use geosmc::ts3::{Ts3, Ts3Element};
+use geosmc::{s3, so3};
 
 type Arr1<'py> = Bound<'py, PyArray1<f64>>;
 type Arr2<'py> = Bound<'py, PyArray2<f64>>;

@@ -1,17 +1,21 @@
-//! The batch engine's entry point (feature `std`): runs of a Monte Carlo [`Study`] side by side
-//! in SIMD lanes, with the lane width and the instruction set chosen at run time.
+//! # geosmc-batch — the batch engine
 //!
-//! The loop is the one generic closed loop (`closed_loop::run_lanes`, driven by the crate's
-//! `Study::run_lanes`); this module only instantiates it, **once per (width, instruction set,
+//! Runs of a Monte Carlo [`Study`] (and closed loops from given starts, [`simulate`]) side by
+//! side in SIMD lanes, with the lane width and the instruction set chosen at run time, and
+//! the parallel map over them ([`parallel`], rayon). The equations are the core's (`geosmc`),
+//! written once over `SimdRealField`; this crate compiles them for the lanes.
+//!
+//! The loop is the core's one generic closed loop (`closed_loop::run_lanes`, driven by
+//! `Study::run_lanes`); this crate only instantiates it, **once per (width, instruction set,
 //! precision)**. The law is not a parameter of the copy: the controller is the registry's
-//! [`AnyLanes`] enum, and the law is chosen inside the loop by one predictable `match` per
-//! call, as the scalar loop does with [`AnyController`]. A new law adds an arm to each copy, not
+//! [`AnyLanes`](geosmc::controllers::AnyLanes) enum, and the law is chosen inside the loop by one predictable `match` per
+//! call, as the scalar loop does with [`AnyController`](geosmc::AnyController). A new law adds an arm to each copy, not
 //! a copy.
 //! - **Widths**: only those `lanes="auto"` picks, the fastest measured on each instruction set
 //!   (benches/README.md, "Build and CI times" and "Batched lanes"): `f64` × 2 on the baseline
 //!   and × 4 on AVX2, `f32` × 4 on the baseline and × 8 on AVX2; simba's `AutoSimd` arrays.
 //!   Width 1 is the scalar [`Study::run_until`]. An `f32` study is an `f64` one rounded
-//!   ([`Cast`](crate::precision::Cast)); [`simulate`] batches `f64` only (`f32` starts run
+//!   ([`Cast`](geosmc::precision::Cast)); [`simulate`] batches `f64` only (`f32` starts run
 //!   one at a time).
 //! - **Instruction sets** (x86-64): the build's baseline (SSE2 for a portable wheel), and the
 //!   same code compiled for AVX2 + FMA (`#[target_feature]`), called only when
@@ -24,29 +28,35 @@
 //! - **No FMA contraction.** Enabling the `fma` feature lets LLVM use FMA instructions where
 //!   the source asks for them (`mul_add`); Rust never fuses a separate multiply and add, so
 //!   each lane stays equal to its scalar run bit for bit on every instruction set
-//!   (`tests/rust/batch_loop.rs` checks the baseline lanes of every law, `tests/test_batch.py` the
-//!   AVX2 path from Python). A contracted variant is not offered.
+//!   (`tests/rust/batch_loop.rs` checks every width and instruction set this CPU has, for
+//!   every law; `tests/test_batch.py` the same from Python). A contracted variant is not
+//!   offered.
 
+// The functions compiled for AVX2 are called only after the CPU was found to have it.
 #![allow(unsafe_code)]
+#![warn(missing_docs)]
+#![warn(clippy::missing_errors_doc)]
+
+pub mod parallel;
 
 use nalgebra::{RealField, SimdRealField, Vector3, Vector4};
 use simba::simd::{AutoF32x4, AutoF32x8, AutoF64x2, AutoF64x4};
 
-use crate::closed_loop::{Lanes as PerLane, Options, Recorder, RunResult, run_lanes};
-use crate::controllers::{AnyController, AnyLanes};
-use crate::error::{ParamError, Rule};
-use crate::inertia::Inertia;
-use crate::lanes::{MAX_LANES, gather_matrix};
-use crate::monte_carlo::{Outcome, Study};
-use crate::noise::Noise;
-use crate::plant::RigidBody;
-use crate::reference::Reference;
+use geosmc::closed_loop::{Lanes as PerLane, Options, Recorder, RunResult, run_lanes};
+use geosmc::controllers::{AnyController, AnyLanes};
+use geosmc::error::{ParamError, Rule};
+use geosmc::inertia::Inertia;
+use geosmc::lanes::{MAX_LANES, gather_matrix};
+use geosmc::monte_carlo::{Outcome, Study};
+use geosmc::noise::Noise;
+use geosmc::plant::RigidBody;
+use geosmc::reference::Reference;
 
 /// The instruction sets the engine can run on.
 ///
 /// # Examples
 /// ```
-/// use geosmc::batch::Isa;
+/// use geosmc_batch::Isa;
 /// assert!(Isa::Baseline.available());
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -62,7 +72,7 @@ impl Isa {
     ///
     /// # Examples
     /// ```
-    /// use geosmc::batch::Isa;
+    /// use geosmc_batch::Isa;
     /// assert_eq!(Isa::NAMES, [Isa::Baseline.name(), Isa::Avx2.name()]);
     /// ```
     pub const NAMES: &'static [&'static str] = &["baseline", "avx2"];
@@ -71,7 +81,7 @@ impl Isa {
     ///
     /// # Examples
     /// ```
-    /// assert_eq!(geosmc::batch::Isa::Avx2.name(), "avx2");
+    /// assert_eq!(geosmc_batch::Isa::Avx2.name(), "avx2");
     /// ```
     #[must_use]
     pub const fn name(self) -> &'static str {
@@ -85,7 +95,7 @@ impl Isa {
     ///
     /// # Examples
     /// ```
-    /// assert!(geosmc::batch::Isa::Baseline.available());
+    /// assert!(geosmc_batch::Isa::Baseline.available());
     /// ```
     #[must_use]
     pub fn available(self) -> bool {
@@ -103,7 +113,7 @@ impl Isa {
     ///
     /// # Examples
     /// ```
-    /// assert!(geosmc::batch::Isa::best().available());
+    /// assert!(geosmc_batch::Isa::best().available());
     /// ```
     #[must_use]
     pub fn best() -> Self {
@@ -119,7 +129,7 @@ impl Isa {
 ///
 /// # Examples
 /// ```
-/// use geosmc::batch::{Isa, Lanes};
+/// use geosmc_batch::{Isa, Lanes};
 /// assert_eq!(f64::widths(Isa::Baseline), [2]);
 /// assert_eq!(f32::widths(Isa::Avx2), [8]);
 /// ```
@@ -371,7 +381,7 @@ impl Lanes for f32 {
 ///
 /// # Examples
 /// ```
-/// use geosmc::batch::Batch;
+/// use geosmc_batch::Batch;
 /// use geosmc::{AnyController, Inertia, Options};
 /// let m = Inertia::new(nalgebra::Matrix3::identity() * 6.0)?;
 /// let c = AnyController::table1("gsmc", m).unwrap();
@@ -395,7 +405,7 @@ pub struct Batch<'a, T: RealField + Copy> {
 ///
 /// # Examples
 /// ```
-/// use geosmc::batch::Start;
+/// use geosmc_batch::Start;
 /// use geosmc::{Profile, Reference};
 /// use nalgebra::{Vector3, Vector4};
 /// let reference = Reference::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Profile::constant(Vector3::zeros())?)?;
@@ -426,7 +436,7 @@ pub struct Start<T: RealField + Copy> {
 ///
 /// # Examples
 /// ```
-/// use geosmc::batch::{simulate, Batch, Isa, Start};
+/// use geosmc_batch::{simulate, Batch, Isa, Start};
 /// use geosmc::closed_loop::run;
 /// use geosmc::monte_carlo::MetricsRecorder;
 /// use geosmc::{AnyController, Inertia, Options, Profile, Reference, RigidBody};
@@ -508,7 +518,7 @@ pub fn simulate<T: Lanes, R: Recorder<T>>(
 ///
 /// # Examples
 /// ```
-/// use geosmc::batch::{Engine, Isa};
+/// use geosmc_batch::{Engine, Isa};
 /// let e = Engine::new::<f64>(2, Isa::Baseline)?;
 /// assert_eq!((e.width(), e.isa()), (2, Isa::Baseline));
 /// # Ok::<(), geosmc::ParamError>(())
@@ -528,7 +538,7 @@ impl Engine {
     ///
     /// # Examples
     /// ```
-    /// use geosmc::batch::{Engine, Isa};
+    /// use geosmc_batch::{Engine, Isa};
     /// assert!(Engine::new::<f64>(2, Isa::Baseline).is_ok());
     /// assert_eq!(Engine::new::<f64>(16, Isa::Baseline).unwrap_err().param, "lanes");
     /// ```
@@ -547,7 +557,7 @@ impl Engine {
     ///
     /// # Examples
     /// ```
-    /// use geosmc::batch::{Engine, Lanes};
+    /// use geosmc_batch::{Engine, Lanes};
     /// let e = Engine::auto::<f64>();
     /// assert_eq!(e.width(), f64::auto_width(e.isa()));
     /// ```
@@ -560,7 +570,7 @@ impl Engine {
     ///
     /// # Examples
     /// ```
-    /// use geosmc::batch::{Engine, Isa};
+    /// use geosmc_batch::{Engine, Isa};
     /// assert_eq!(Engine::auto_on::<f64>(Isa::Baseline).width(), 2);
     /// ```
     #[must_use]
@@ -576,7 +586,7 @@ impl Engine {
     ///
     /// # Examples
     /// ```
-    /// use geosmc::batch::{Engine, Isa};
+    /// use geosmc_batch::{Engine, Isa};
     /// assert_eq!(Engine::auto::<f64>().with_isa(Isa::Baseline).isa(), Isa::Baseline);
     /// ```
     #[must_use]
@@ -588,7 +598,7 @@ impl Engine {
     ///
     /// # Examples
     /// ```
-    /// use geosmc::batch::{Engine, Isa};
+    /// use geosmc_batch::{Engine, Isa};
     /// assert_eq!(Engine::new::<f64>(1, Isa::Baseline)?.width(), 1);
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
@@ -601,7 +611,7 @@ impl Engine {
     ///
     /// # Examples
     /// ```
-    /// use geosmc::batch::{Engine, Isa};
+    /// use geosmc_batch::{Engine, Isa};
     /// assert!(Engine::auto::<f64>().isa().available());
     /// ```
     #[must_use]
@@ -615,7 +625,7 @@ impl Engine {
     ///
     /// # Examples
     /// ```
-    /// use geosmc::batch::Engine;
+    /// use geosmc_batch::Engine;
     /// use geosmc::monte_carlo::{Draw, Spread, Study};
     /// use geosmc::{AnyController, Inertia, Options, Profile};
     /// use nalgebra::{Matrix3, Vector3};

@@ -15,10 +15,10 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBool, PyFloat, PyInt};
 
-use crate::error::ParamError;
-use crate::inertia::{Inertia, check_gain};
-use crate::s3::unit;
-use crate::ts3::tangent_part;
+use geosmc::error::ParamError;
+use geosmc::inertia::{Inertia, check_gain};
+use geosmc::s3::unit;
+use geosmc::ts3::tangent_part;
 
 /// What was wrong with a scalar argument, kept until its name is known.
 #[derive(Clone, Debug)]

@@ -25,13 +25,13 @@ use super::convert::{
     Real, Text, bad, gain, gain_or, inertia, out_mat, out_vec, quat, real_opt, value_error, vec3,
     vec4,
 };
-use crate::controllers::sign::SignMode;
-use crate::controllers::{
+use geosmc::controllers::sign::SignMode;
+use geosmc::controllers::{
     AnyController, Command, ControlLaw, Controller, Desired, Diagnostics, EuclideanSmc,
     GeometricSo3, Gsmc, HybridQuaternion, MrpFeedback, QuaternionPd, Value,
 };
-use crate::inertia::Inertia;
-use crate::lagrange::Lagrangian;
+use geosmc::inertia::Inertia;
+use geosmc::lagrange::Lagrangian;
 
 type Arr1<'py> = Bound<'py, PyArray1<f64>>;
 
@@ -76,7 +76,7 @@ fn desired(
             .map(|w| vec3(w, "omega_d_dot"))
             .transpose()?
             .unwrap_or_default(),
-        crate::error::finite(t, "t").map_err(value_error)?,
+        geosmc::error::finite(t, "t").map_err(value_error)?,
     ))
 }
 

@@ -1,5 +1,5 @@
 //! The PyO3 bindings (`geosmc._core`), behind the `python` feature. This layer only converts
-//! arguments, turns the core's [`ParamError`](crate::ParamError)s into `ValueError`s and
+//! arguments, turns the core's [`ParamError`](geosmc::ParamError)s into `ValueError`s and
 //! releases the GIL for long work; every number is computed, and every rule checked, by the
 //! core.
 //!

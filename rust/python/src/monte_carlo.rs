@@ -11,10 +11,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use super::args::{noise_pair, options, profile};
 use super::controllers::compiled_law;
 use super::convert::{Count, Real, bad, inertia, quat, real_opt, value_error, vec3};
-use crate::batch::{Engine, Isa, Lanes};
-use crate::monte_carlo::{Draw, Metrics, Outcome, Spread, Study};
-use crate::parallel::run_batch;
-use crate::precision::Cast;
+use geosmc::monte_carlo::{Draw, Metrics, Outcome, Spread, Study};
+use geosmc::precision::Cast;
+use geosmc_batch::parallel::run_batch;
+use geosmc_batch::{Engine, Isa, Lanes};
 
 fn draw(obj: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Draw<f64>> {
     match obj {

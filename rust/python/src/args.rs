@@ -6,13 +6,13 @@ use numpy::PyArray2;
 use pyo3::prelude::*;
 
 use super::convert::{Real, bad, inertia, out_mat, real_opt, value_error, vec3};
-use crate::closed_loop::Options;
-use crate::error::Rule;
-use crate::inertia::Inertia;
-use crate::lagrange::Lagrangian;
-use crate::noise::NoiseLevel;
-use crate::plant::{LagrangeBody, Plant, RigidBody};
-use crate::reference::Profile;
+use geosmc::closed_loop::Options;
+use geosmc::error::Rule;
+use geosmc::inertia::Inertia;
+use geosmc::lagrange::Lagrangian;
+use geosmc::noise::NoiseLevel;
+use geosmc::plant::{LagrangeBody, Plant, RigidBody};
+use geosmc::reference::Profile;
 
 /// The most bytes the record of one call (`simulate`, `simulate_batch`) may take: 2 GiB.
 pub const MAX_RECORD_BYTES: usize = 2 << 30;

@@ -14,13 +14,13 @@ use super::controllers::{Callback, compiled_law};
 use super::convert::{Count, Real, Text, bad, inertia, quat, real_opt, value_error, vec3};
 use super::monte_carlo::{MAX_THREADS, interruptible, isa_arg};
 use super::record::{self, Columns};
-use crate::batch::{Batch, Start};
-use crate::closed_loop::{
+use geosmc::closed_loop::{
     self, Failure, Recorder, RunResult, Sample, SimulationError as CoreError,
 };
-use crate::noise::Noise;
-use crate::parallel;
-use crate::reference::Reference;
+use geosmc::noise::Noise;
+use geosmc::reference::Reference;
+use geosmc_batch::parallel;
+use geosmc_batch::{Batch, Start};
 
 create_exception!(
     geosmc,

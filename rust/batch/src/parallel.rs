@@ -1,24 +1,25 @@
-//! The parallel map over the runs of a [`Study`] (feature `parallel`): rayon, a pool of the
+//! The parallel map over the runs of a [`Study`]: rayon, a pool of the
 //! requested size, results in run order. Each run depends only on `(seed, index)`, so the
 //! output is identical for any thread count or split of the index range.
 
 use rayon::prelude::*;
 
-use crate::batch::{self, Batch, Engine, Isa, Lanes, Start};
-use crate::closed_loop::{Recorder, RunResult};
-use crate::error::ParamError;
-use crate::monte_carlo::{Outcome, Study};
+use crate::{self as batch, Batch, Engine, Isa, Lanes, Start};
+use geosmc::closed_loop::{Recorder, RunResult};
+use geosmc::error::ParamError;
+use geosmc::monte_carlo::{Outcome, Study};
 
 /// Runs `study` for the indices `start..stop` on `threads` threads (`None`: all cores), in
 /// batches of `engine`'s lanes; once `halt()` says so, the runs in flight stop within 1024 steps and the rest at their
-/// first ([`Failure::Stopped`](crate::closed_loop::Failure::Stopped)).
+/// first ([`Failure::Stopped`](geosmc::closed_loop::Failure::Stopped)).
 ///
 /// # Errors
 /// The thread pool could not be built.
 ///
 /// # Examples
 /// ```
-/// use geosmc::{batch::{Engine, Isa}, monte_carlo::{Draw, Spread, Study}, parallel::run_batch, AnyController, Inertia, Options, Profile};
+/// use geosmc::{monte_carlo::{Draw, Spread, Study}, AnyController, Inertia, Options, Profile};
+/// use geosmc_batch::{parallel::run_batch, Engine, Isa};
 /// use nalgebra::{Matrix3, Vector3};
 /// let m = Inertia::new(Matrix3::identity() * 6.0)?;
 /// let study = Study::new(m, AnyController::table1("gsmc", m).unwrap(),
@@ -60,18 +61,18 @@ where
     }))
 }
 
-/// [`batch::simulate`] on `threads` threads (`None`: all cores), one task per batch of lanes:
+/// [`batch::simulate`](crate::simulate) on `threads` threads (`None`: all cores), one task per batch of lanes:
 /// the same results, in run order, for any thread count. Where the thread pool cannot be
 /// built, the runs go on the calling thread.
 ///
 /// # Errors
-/// As [`batch::simulate`]: one recorder per start, a noise generator exactly with noise.
+/// As [`batch::simulate`](crate::simulate): one recorder per start, a noise generator exactly with noise.
 ///
 /// # Examples
 /// ```
-/// use geosmc::batch::{simulate, Batch, Isa, Start};
+/// use geosmc_batch::{simulate, Batch, Isa, Start};
 /// use geosmc::monte_carlo::MetricsRecorder;
-/// use geosmc::parallel::simulate_batch;
+/// use geosmc_batch::parallel::simulate_batch;
 /// use geosmc::{AnyController, Inertia, Options, Profile, Reference};
 /// use nalgebra::{Matrix3, Vector3, Vector4};
 /// let m = Inertia::new(Matrix3::identity() * 6.0)?;

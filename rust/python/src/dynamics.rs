@@ -6,13 +6,13 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
 use super::convert::{Real, inertia, out_mat, out_vec, quat, value_error, vec3, vec4};
-use crate::error::positive;
-use crate::lagrange::Lagrangian;
-use crate::lagrange::tau_bar;
-use crate::plant::{euler_dynamics, kinematics};
-use crate::tracking::TrackingError as CoreError;
-use crate::ts3::Ts3;
-use crate::{lagrange, plant, tracking};
+use geosmc::error::positive;
+use geosmc::lagrange::Lagrangian;
+use geosmc::lagrange::tau_bar;
+use geosmc::plant::{euler_dynamics, kinematics};
+use geosmc::tracking::TrackingError as CoreError;
+use geosmc::ts3::Ts3;
+use geosmc::{lagrange, plant, tracking};
 
 type Arr1<'py> = Bound<'py, PyArray1<f64>>;
 type Arr2<'py> = Bound<'py, PyArray2<f64>>;
