@@ -1,6 +1,6 @@
 """The Rust API stands on its own: every public item of the core (``rust/src``) and of the batch
-engine (``rust/batch/src``) has a doc comment with an example (a doctest, run by ``cargo test``), and
-every function that returns a ``Result`` says when it fails (``# Errors``; clippy's
+engine (``rust/batch/src``) has a doc comment with an example (a doctest, run by ``cargo
+test``), and every function that returns a ``Result`` says when it fails (``# Errors``; clippy's
 ``missing_errors_doc`` checks the same in ``.ci/run``).
 """
 
