@@ -12,8 +12,7 @@
 //! Then the whole engine (`batch_monte_carlo/gsmc`): the closed loop with the Monte Carlo
 //! metrics, per lane-step, at every width and instruction set, in f64 and f32.
 //!
-//! `cargo bench --bench batch --features f32-lanes` (without the feature, f32 has only the
-//! scalar path).
+//! `cargo bench --bench batch`.
 
 use std::hint::black_box;
 use std::time::Duration;

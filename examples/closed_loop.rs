@@ -3,9 +3,9 @@
 //! the final state. Made for counting instructions per step:
 //!
 //! ```text
-//! cargo build --release --example closed_loop
-//! valgrind --tool=callgrind target/release/examples/closed_loop 1000
-//! valgrind --tool=callgrind target/release/examples/closed_loop 101000
+//! cargo build --profile dist --example closed_loop
+//! valgrind --tool=callgrind target/dist/examples/closed_loop 1000
+//! valgrind --tool=callgrind target/dist/examples/closed_loop 101000
 //! ```
 //! (difference of the two totals) / 100000 = instructions per closed-loop step.
 

@@ -5,8 +5,8 @@
 //! A second argument `w` runs only width `w` on the baseline (for `perf record`; `0` for
 //! every width), a third (`f64` or `f32`) only that precision.
 //!
-//! `cargo run --release --features f32-lanes --example mc_probe [law] [w] [f64|f32]` (without
-//! the feature, f32 has only the scalar path).
+//! `cargo run --profile dist --example mc_probe [law] [w] [f64|f32]` (the wheel's code
+//! generation; `--release` is the faster build of `pip install .`).
 
 use std::time::Instant;
 
@@ -47,14 +47,8 @@ fn main() {
     let profile = Profile::constant(Vector3::new(0.0, 0.0, 0.1)).expect("finite");
     let options = Options::new(1e-3, STEPS as usize).expect("dt > 0");
     let study = Study::new(m, controller, spread, profile, options, 0);
-    let configs = [
-        (1, Isa::Baseline),
-        (2, Isa::Baseline),
-        (4, Isa::Baseline),
-        (8, Isa::Baseline),
-        (4, Isa::Avx2),
-        (8, Isa::Avx2),
-    ];
+    // The scalar path and every width built (one per instruction set, `lane_table!`).
+    let configs = [(1, Isa::Baseline), (2, Isa::Baseline), (4, Isa::Avx2)];
     for (w, isa) in configs {
         if only.is_some_and(|o| o != w || isa != Isa::Baseline) || f32_only {
             continue;
@@ -67,14 +61,7 @@ fn main() {
     }
     // The same study with every number rounded to f32 (`Cast`), at f32's widths.
     let study32 = study.cast::<f32>();
-    let configs32 = [
-        (1, Isa::Baseline),
-        (4, Isa::Baseline),
-        (8, Isa::Baseline),
-        (16, Isa::Baseline),
-        (8, Isa::Avx2),
-        (16, Isa::Avx2),
-    ];
+    let configs32 = [(1, Isa::Baseline), (4, Isa::Baseline), (8, Isa::Avx2)];
     for (w, isa) in configs32 {
         if only.is_some_and(|o| o != w || isa != Isa::Baseline) || f64_only {
             continue;

@@ -1,9 +1,9 @@
 //! Instruction counts of the pieces of a closed-loop step, for profiling with callgrind:
 //!
 //! ```text
-//! cargo build --release --example pieces
-//! valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/examples/pieces gsmc 1000
-//! valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/examples/pieces gsmc 11000
+//! cargo build --profile dist --example pieces
+//! valgrind --tool=callgrind --callgrind-out-file=/dev/null target/dist/examples/pieces gsmc 1000
+//! valgrind --tool=callgrind --callgrind-out-file=/dev/null target/dist/examples/pieces gsmc 11000
 //! ```
 //! (difference of the totals) / 10000 = instructions per call. Pieces: any registry name
 //! (`gsmc`, `euclidean_smc`, …: one command of that law through the registry), `err` (one

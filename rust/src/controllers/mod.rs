@@ -14,8 +14,10 @@
 //!    [`Cast`] rounds each of its numbers to another precision (the `f32` Monte Carlo).
 //! 2. One line `<name>::<Type>,` in the `registry!` below. That line declares the module
 //!    and adds the law to [`AnyController`], which the closed loop, Monte Carlo, the Python
-//!    bindings and the benches all dispatch through.
-//! 3. Its Python class (a constructor in `rust/src/python/controllers.rs`) and its stub.
+//!    bindings and the benches all dispatch through, and to [`AnyLanes`], the registry at a
+//!    SIMD width, through which the batch engine's one loop per (width, instruction set,
+//!    precision) runs it.
+//! 3. Its Python class (a constructor in `rust/python/src/controllers.rs`) and its stub.
 //! 4. Its C constructors (`embedded/capi/src/controller.rs`) and the regenerated header.
 //! 5. Its tests. The contract suites (`tests/rust/contract.rs`, `tests/test_contract.py`) already
 //!    run over every name of the registry.
