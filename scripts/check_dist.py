@@ -26,12 +26,20 @@ WHEEL = re.compile(
 LICENSES = ("LICENSE-MIT", "LICENSE-APACHE")
 PACKAGE = ("__init__.py", "__main__.py", "_core.pyi", "py.typed", "benchmark.py", "simulation.py")
 #: The most bytes the stripped extension may take. It catches a build that is not stripped or
-#: not optimized (several times larger), not the batch engine's deliberate copies of the loop:
-#: one per law, lane width, instruction set and precision (``nm -S``: 165–630 kB each in
-#: f64, 2.5 MB of the 3.6 MB the extension had before f32; the three f32 copies took it to
-#: 4.73 MB; benches/README.md, "Batched lanes").
-MAX_EXTENSION_BYTES = 5_500_000
-SDIST = ("Cargo.toml", "Cargo.lock", "pyproject.toml", "README.md", "rust/src/lib.rs")
+#: not optimized (several times larger), or copies of the batched loop that multiply again: the
+#: engine has one per lane width, instruction set and precision (four for Monte Carlo, two for
+#: ``simulate_batch``), and the extension is 1.6 MB with them (4.73 MB when there was one per
+#: law as well; benches/README.md, "Build and CI times").
+MAX_EXTENSION_BYTES = 2_500_000
+SDIST = (
+    "Cargo.toml",
+    "Cargo.lock",
+    "pyproject.toml",
+    "README.md",
+    "rust/src/lib.rs",
+    "rust/batch/Cargo.toml",
+    "rust/python/Cargo.toml",
+)
 
 
 def check_wheel(path: Path) -> list[str]:
