@@ -8,9 +8,9 @@
 //! The loop is the core's one generic closed loop (`closed_loop::run_lanes`, driven by
 //! `Study::run_lanes`); this crate only instantiates it, **once per (width, instruction set,
 //! precision)**. The law is not a parameter of the copy: the controller is the registry's
-//! [`AnyLanes`](geosmc::controllers::AnyLanes) enum, and the law is chosen inside the loop by one predictable `match` per
-//! call, as the scalar loop does with [`AnyController`](geosmc::AnyController). A new law adds an arm to each copy, not
-//! a copy.
+//! [`AnyLanes`] enum, and the law is chosen inside the loop by one predictable `match` per
+//! call, as the scalar loop does with [`AnyController`]. A new law adds an arm to each copy,
+//! not a copy.
 //! - **Widths**: only those `lanes="auto"` picks, the fastest measured on each instruction set
 //!   (benches/README.md, "Build and CI times" and "Batched lanes"): `f64` × 2 on the baseline
 //!   and × 4 on AVX2, `f32` × 4 on the baseline and × 8 on AVX2; simba's `AutoSimd` arrays.
