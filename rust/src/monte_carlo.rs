@@ -2,7 +2,7 @@
 //! per-run metrics gathered without storing the trajectory.
 //!
 //! Everything here is `no_std` and allocation-free; the parallel map over runs lives in
-//! `parallel` (feature `parallel`). A run's parameters and noise depend only on the seed and
+//! the batch engine (`geosmc_batch::parallel`). A run's parameters and noise depend only on the seed and
 //! its index, so results are identical whatever the thread count or chunking. A study runs
 //! any law of the registry: each run rebuilds the nominal controller with that run's model
 //! `M̂` ([`AnyController::with_inertia`]).

@@ -126,8 +126,7 @@ fn f64_lanes_equal_the_scalar_runs() {
     lanes_equal_scalar::<f64>(19);
 }
 
-/// `f32` at every width (the feature `f32-lanes`; without it `f32` has no widths and this
-/// checks the scalar path only): the `f64` study rounded to `f32` is what
+/// `f32` at every width: the `f64` study rounded to `f32` is what
 /// `monte_carlo(precision="f32")` runs.
 #[test]
 fn f32_lanes_equal_the_scalar_runs() {
