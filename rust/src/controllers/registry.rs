@@ -1,6 +1,7 @@
 //! The controller registry: one line per law (in `controllers/mod.rs`) generates the module
-//! declaration, the re-export, a variant of [`AnyController`](super::AnyController) and its
-//! dispatch. The closed loop, Monte Carlo, the bindings and the benches all use that one enum,
+//! declaration, the re-export, a variant of [`AnyController`](super::AnyController) and of
+//! [`AnyLanes`](super::AnyLanes) (the same registry at a SIMD width, for the batch engine),
+//! and their dispatch. The closed loop, Monte Carlo, the bindings and the benches all use that one enum,
 //! so a new law needs no edit anywhere else in the core.
 
 /// `registry! { /// doc \n module::Type, … }` — see the module documentation.
