@@ -51,14 +51,15 @@ class Damper:
 
 def test_a_python_subclass_runs_in_simulate_and_converges():
     pd = PD(PAPER_M)
-    r = simulate(pd, "ideal", t_final=100.0, record_every=100)
+    # Sampled at 100 Hz: 10⁴ calls into Python rather than 10⁵ at the default 1 kHz.
+    r = simulate(pd, "ideal", t_final=100.0, dt=1e-2, record_every=10)
     assert r.controller == "PD"
     assert r.s is None and r.s_measured is None and r.h is None  # no sliding variable
     assert (
         min(r.q_err[-1], np.linalg.norm(lie.qmul(lie.qinv(r.q_d[-1]), r.q[-1]) + [1, 0, 0, 0]))
         < 1e-2
     )
-    assert pd.calls == 100_001 and pd.resets == 1  # one call per sample; reset first
+    assert pd.calls == 10_001 and pd.resets == 1  # one call per sample; reset first
 
 
 def test_a_python_loop_reproduces_simulate_of_a_python_controller_bit_for_bit():

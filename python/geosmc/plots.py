@@ -281,13 +281,14 @@ def _unwinding_gif(
     """Each controller's body (a box and its axes, in the inertial frame R(q)) beside the
     desired frame R(q_d) (dashed), from the unwinding start; one frame every
     ``t_final / frames`` seconds."""
-    from matplotlib.animation import FuncAnimation, PillowWriter
+    from PIL import Image
 
     from geosmc import lie
 
     cols = min(4, len(names))
     rows = -(-len(names) // cols)
-    fig = plt.figure(figsize=(3.2 * cols, 3.4 * rows))
+    # The GIF's resolution is the figure's: each frame is drawn once, at this dpi.
+    fig = plt.figure(figsize=(3.2 * cols, 3.4 * rows), dpi=70)
     t = runs[names[0]].t
     index = np.linspace(0, t.size - 1, frames).round().astype(int)
     edges = _box_edges()
@@ -306,10 +307,8 @@ def _unwinding_gif(
     stamp = fig.suptitle("")
     angles = {id(r): angle_deg(r) for r, *_ in artists}
 
-    def draw(frame: int) -> list[Any]:
-        k = index[frame]
+    def draw(k: int) -> Image.Image:
         stamp.set_text(f"unwinding start (q0,e = −0.9): t = {t[k]:.1f} s")
-        changed = [stamp]
         for r, box, body, desired, text in artists:
             rot, rot_d = lie.rotation(r.q[k]), lie.rotation(r.q_d[k])
             for line, edge in zip(box, edges, strict=True):
@@ -320,11 +319,14 @@ def _unwinding_gif(
                     end = m[:, j] * scale
                     line.set_data_3d([0, end[0]], [0, end[1]], [0, end[2]])
             text.set_text(f"error {angles[id(r)][k]:5.1f}°")
-            changed += [*box, *body, *desired, text]
-        return changed
+        # One render per frame (matplotlib's FuncAnimation with PillowWriter renders twice).
+        fig.canvas.draw()
+        size = fig.canvas.get_width_height()
+        return Image.frombuffer("RGBA", size, fig.canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
 
-    anim = FuncAnimation(fig, draw, frames=frames, blit=False)
-    path = out / "bench_unwinding.gif"
-    anim.save(path, writer=PillowWriter(fps=10), dpi=70)
+    images = [draw(k).convert("RGB") for k in index]
     plt.close(fig)
+    path = out / "bench_unwinding.gif"
+    # 10 frames per second, looping, as matplotlib's PillowWriter writes them.
+    images[0].save(path, save_all=True, append_images=images[1:], duration=100, loop=0)
     return path
