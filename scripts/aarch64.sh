@@ -30,5 +30,5 @@ fi
 
 export CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_LINKER=aarch64-linux-gnu-gcc
 export CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_RUNNER="qemu-aarch64 -L /usr/aarch64-linux-gnu"
-cargo test --quiet --target $target --test integration batch_loop::
+cargo test --quiet --target $target -p geosmc-batch --test batch_loop
 echo "aarch64: every lane equals its scalar run, bit for bit (NEON, under qemu-user)"

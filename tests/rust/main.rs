@@ -5,7 +5,6 @@ mod common;
 
 mod alloc;
 mod batch;
-mod batch_loop;
 mod closed_loop;
 mod contract;
 mod f32;
