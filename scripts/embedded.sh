@@ -19,9 +19,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
-out=$root/embedded/target/report
-mkdir -p "$out"
 mode=${1:-run}
+# The report's folder; `--host` (the pytest run) writes into a folder of its own, so that it can
+# run beside a full run without touching its report.
+if [ "$mode" = --host ]; then out=$(mktemp -d); else out=$root/embedded/target/report; fi
+mkdir -p "$out"
 
 # The firmware's run lengths: the full Table 1 run (100 s) in f32; 10 s in f64, which is
 # soft-float on the M4F and ~20x slower under QEMU. Samples every 2 s, and the last.
@@ -53,13 +55,15 @@ cflags_common="-std=c99 -O2 -Wall -Wextra -Werror -I$root/include -I$root/embedd
 
 # 1. The host: the C API against the Rust core.
 # The static library and the checks are separate cargo invocations: the checks link std, and
-# built together cargo would unify their features with the library's.
-(cd embedded && cargo build --quiet --release -p geosmc-capi-check --bin table1_reference)
+# built together cargo would unify their features with the library's. The reference run is
+# built with the test profile, so that the Rust fuzz below reuses its dependencies (its
+# samples are the same bits at any optimization level: Rust contracts no float operation).
+(cd embedded && cargo build --quiet --profile test -p geosmc-capi-check --bin table1_reference)
 (cd embedded && cargo build --quiet --release -p geosmc-capi --lib)
 gcc $cflags_common embedded/host/test_capi.c embedded/c/table1.c \
     embedded/target/release/libgeosmc_c.a -lm -Wl,--gc-sections -o "$out/test_capi"
 "$out/test_capi" $steps_f32 $steps_f64 $every > "$out/host.txt"
-embedded/target/release/table1_reference $steps_f32 $steps_f64 $every > "$out/rust.txt"
+embedded/target/debug/table1_reference $steps_f32 $steps_f64 $every > "$out/rust.txt"
 if ! cmp -s "$out/host.txt" "$out/rust.txt"; then
     diff "$out/rust.txt" "$out/host.txt" | head -5 >&2
     echo "host C API: the C loop's samples differ from closed_loop::run" >&2
