@@ -84,6 +84,7 @@ def test_the_table_has_every_cell_and_metric(small):
     assert small["meta"]["simulation_seconds"] > 0
 
 
+@pytest.mark.slow
 def test_a_run_is_deterministic_for_a_seed(small):
     again = bm.benchmark(None, controllers=PAIR, runs=4, seed=3, plots=False, progress=False)
     assert again["tables"] == small["tables"]
@@ -153,6 +154,7 @@ def test_markdown_has_a_table_and_verdicts_per_scenario(small):
             assert len(widths) == 1, block
 
 
+@pytest.mark.slow
 def test_files_figures_and_animation(tmp_path):
     from PIL import Image
 
@@ -206,6 +208,7 @@ def test_cli_rejects_an_unknown_controller(capsys):
     assert "controllers: must be distinct names" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_the_readme_tables_are_what_this_code_computes():
     """The README's single-run tables (seed 0) are the output of this code, not a copy that
     can drift: every cell is recomputed here (the random starts' table needs the full 200

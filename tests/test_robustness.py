@@ -93,6 +93,7 @@ def test_constant_disturbance_gives_a_bounded_steady_error(controller):
     assert np.linalg.norm(r.omega, axis=1).max() < 0.2
 
 
+@pytest.mark.slow
 def test_long_run_keeps_unit_norm_and_flat_memory():
     # 10⁷ steps (10⁴ s at 1 ms) with every 10⁴-th sample recorded: 1001 rows.
     before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
