@@ -57,6 +57,8 @@ pub enum Rule {
     WrongKind,
     /// A name that must be one of a fixed set of choices is not.
     NotOneOf(&'static [&'static str]),
+    /// A parameter given without the one it refines (`integral_limit` without `Ki`).
+    OnlyWith(&'static str),
     /// A matrix that must be a rotation (orthogonal, det +1) is not.
     NotARotation,
     /// An inertia whose principal moments no rigid body has: the largest exceeds the sum of
@@ -117,6 +119,7 @@ impl fmt::Display for Rule {
                 "must be a whole number of steps of dt = {dt} (to 1e-9 relative): round it, \
                  or choose dt that divides it"
             ),
+            Self::OnlyWith(other) => write!(f, "applies only with {other}"),
             Self::NotOneOf(choices) => {
                 f.write_str("must be one of ")?;
                 for (i, c) in choices.iter().enumerate() {

@@ -135,6 +135,51 @@ fn params_and_state_describe_the_law() {
     }
 }
 
+/// A law's parameters are described once ([`ControlLaw::PARAMS`]) and every API builds the
+/// law from them ([`AnyController::from_params`]): the reported parameters are the described
+/// ones, in order; building from them gives the same law (the Python pickle and
+/// `with_inertia`); building from nothing gives the Table 1 law; a name that is not a
+/// parameter is refused.
+#[test]
+fn from_params_rebuilds_every_law_from_its_described_parameters() {
+    use geosmc::controllers::params::{Args, Kind};
+    let m = common::paper_inertia();
+    for (name, law) in common::every_law(m) {
+        let info = AnyController::<f64>::LAWS
+            .iter()
+            .find(|l| l.name == law.name())
+            .expect("every law is described");
+        assert_eq!(info.label, law.label(), "{name}");
+        let mut given = Vec::new();
+        law.visit_params(&mut |n, v| given.push((n, Some(v))));
+        let described: Vec<_> = info.params.iter().map(|p| p.name).collect();
+        let reported: Vec<_> = given.iter().map(|(n, _)| *n).collect();
+        let mut in_order = described.iter().filter(|n| reported.contains(n));
+        assert!(
+            reported.iter().all(|n| in_order.next() == Some(n)),
+            "{name}: reported {reported:?}, described {described:?}"
+        );
+        // An absent optional parameter (MRP's `Ki`) is the only one a law may leave out.
+        for p in info.params.iter().filter(|p| !reported.contains(&p.name)) {
+            assert_eq!(p.kind, Kind::Optional, "{name}: {} is not reported", p.name);
+        }
+        let rebuilt = AnyController::from_params(info.name, m, &Args::new(&given));
+        assert_eq!(
+            rebuilt,
+            Some(Ok(law)),
+            "{name}: rebuilt from its parameters"
+        );
+        if !name.contains('/') {
+            let default = AnyController::from_params(info.name, m, &Args::none());
+            assert_eq!(default, Some(Ok(law)), "{name}: no parameter is Table 1");
+        }
+        let typo = [("no_such_gain", Some(Value::Scalar(1.0)))];
+        let refused = AnyController::from_params(info.name, m, &Args::new(&typo)).unwrap();
+        assert_eq!(refused.unwrap_err().rule, Rule::Unknown, "{name}");
+    }
+    assert!(AnyController::from_params("pid", m, &Args::none()).is_none());
+}
+
 /// Every law casts to f32 by rounding each of its numbers: the name and the mode are kept,
 /// each parameter and state value is the f64 one rounded, the model too, and casting to f64
 /// and back changes nothing (f64 holds every f32).

@@ -61,11 +61,14 @@ pub enum GeosmcStatus {
     /// Per-lane arguments of a batch without one entry per lane (the core's batch engine;
     /// no C function returns it).
     NotOnePerLane = 29,
+    /// A parameter given without the one it refines (an integral limit without integral
+    /// action).
+    OnlyWith = 30,
 }
 
 impl GeosmcStatus {
     /// Every status, for the lookup from a C `int`.
-    const ALL: [Self; 25] = [
+    const ALL: [Self; 26] = [
         Self::Ok,
         Self::NullPointer,
         Self::NotInitialized,
@@ -91,6 +94,7 @@ impl GeosmcStatus {
         Self::InverseOverflows,
         Self::NotAMultipleOfDt,
         Self::NotOnePerLane,
+        Self::OnlyWith,
     ];
 }
 
@@ -117,6 +121,7 @@ impl From<Rule> for GeosmcStatus {
             Rule::InverseOverflows => Self::InverseOverflows,
             Rule::NotAMultipleOfDt { .. } => Self::NotAMultipleOfDt,
             Rule::NotOnePerLane { .. } => Self::NotOnePerLane,
+            Rule::OnlyWith(_) => Self::OnlyWith,
         }
     }
 }
@@ -244,6 +249,7 @@ impl GeosmcStatus {
         Self::InverseOverflows => c"is so small that its inverse overflows",
         Self::NotAMultipleOfDt => c"must be a whole number of steps dt",
         Self::NotOnePerLane => c"must hold one entry per lane",
+        Self::OnlyWith => c"applies only with another parameter",
         }
     }
 }

@@ -12,6 +12,7 @@
 
 use nalgebra::{Matrix4, RealField, SimdRealField, Vector3, Vector4, convert};
 
+use super::params::{Args, Kind, Param};
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value};
 use crate::error::ParamError;
 use crate::fixed::mat_vec;
@@ -214,6 +215,41 @@ impl<T: SimdRealField + Copy> Controller<T> for EuclideanSmc<T> {
 impl<T: RealField + Copy> ControlLaw<T> for EuclideanSmc<T> {
     const NAME: &'static str = "euclidean_smc";
     const LABEL: &'static str = "Euclidean SMC (eq:s0, reconstruction)";
+    const CLASS: &'static str = "EuclideanSMC";
+    const SUMMARY: &'static str = "The Euclidean sliding-mode baseline, a RECONSTRUCTION of \
+        \"controller (37)\" of Espindola & Tang's four-DOF paper (not available): \
+        s0 = q̇ − q̇_d + Λ(q − q_d) (eq:s0), τ̄ = D q̈_r + C q̇_r − K_s s0, τ = 2 Jᵀ(q) τ̄.";
+    const PARAMS: &'static [Param] = &[
+        Param {
+            name: "m0",
+            kind: Kind::Real,
+            default: "None",
+            doc: "the model's m0, in [λmin(M̂), λmax(M̂)] (lem2); default Table 1's 6, clamped \
+                  into the range",
+        },
+        Param {
+            name: "lam",
+            kind: Kind::Gain4,
+            default: "None",
+            doc: "Λ, symmetric positive definite (a scalar k is k·I4); default Table 1's 0.1·I4",
+        },
+        Param {
+            name: "k_s",
+            kind: Kind::Gain4,
+            default: "None",
+            doc: "K_s, symmetric positive definite (a scalar k is k·I4); default Table 1's 3·I4",
+        },
+    ];
+
+    fn from_params(inertia: Inertia<T>, args: &Args<'_, T>) -> Result<Self, ParamError> {
+        let d = Self::table1(inertia);
+        let model = match args.real("m0")? {
+            Some(m0) => Lagrangian::new(inertia, m0)?,
+            None => d.model,
+        };
+        let (lam, k_s) = (args.matrix4("lam")?, args.matrix4("k_s")?);
+        Self::new(model, lam.unwrap_or(d.lambda), k_s.unwrap_or(d.k_s))
+    }
 
     /// Table 1: `m0 = 6` (clamped into `[λmin(M̂), λmax(M̂)]`), `Λ = 0.1 I4`, `K_s = 3 I4`.
     fn table1(inertia: Inertia<T>) -> Self {

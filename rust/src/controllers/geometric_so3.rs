@@ -12,6 +12,7 @@
 use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4};
 
 use super::feedforward::feed_forward;
+use super::params::{Args, Kind, Param};
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value, matched};
 use crate::error::{ParamError, positive};
 use crate::fixed::{mat_vec, transpose};
@@ -150,6 +151,32 @@ impl<T: SimdRealField + Copy> Controller<T> for GeometricSo3<T> {
 impl<T: RealField + Copy> ControlLaw<T> for GeometricSo3<T> {
     const NAME: &'static str = "geometric_so3";
     const LABEL: &'static str = "Geometric SO(3) (Lee 2011)";
+    const CLASS: &'static str = "GeometricSO3";
+    const SUMMARY: &'static str = "Geometric tracking on SO(3) (Lee, ACC 2011): \
+        e_R = ½(R_dᵀR − RᵀR_d)^∨, e_Ω = ω − RᵀR_d ω_d, \
+        τ = −k_R e_R − k_Ω e_Ω + ω × M̂ω − M̂(ω^ RᵀR_d ω_d − RᵀR_d ω̇_d). No unwinding, but an \
+        undesired equilibrium at every 180° error (e_R = 0 there).";
+    const PARAMS: &'static [Param] = &[
+        Param {
+            name: "k_R",
+            kind: Kind::Real,
+            default: "None",
+            doc: "k_R > 0; default matched to Table 1's GSMC, λK = 0.3",
+        },
+        Param {
+            name: "k_Omega",
+            kind: Kind::Gain3,
+            default: "None",
+            doc: "k_Ω, symmetric positive definite (a scalar k is k·I3); default matched to \
+                  Table 1's GSMC, K I3 + λ M̂",
+        },
+    ];
+
+    fn from_params(inertia: Inertia<T>, args: &Args<'_, T>) -> Result<Self, ParamError> {
+        let d = Self::table1(inertia);
+        let (k_r, k_omega) = (args.real("k_R")?, args.matrix3("k_Omega")?);
+        Self::new(inertia, k_r.unwrap_or(d.k_r), k_omega.unwrap_or(d.k_omega))
+    }
 
     /// Matched to Table 1's GSMC ([`matched`]): `k_R = λK = 0.3`, `k_Ω = K I3 + λ M̂`.
     fn table1(inertia: Inertia<T>) -> Self {

@@ -12,6 +12,7 @@
 use nalgebra::{Matrix4, RealField, SimdRealField, Vector3, Vector4, convert};
 
 use super::sign::{Sign, SignMode};
+use super::params::{Args, Kind, Param};
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value};
 use crate::error::{ParamError, positive};
 use crate::fixed::mat_vec;
@@ -291,6 +292,58 @@ impl<T: SimdRealField + Copy> Controller<T> for Gsmc<T> {
 impl<T: RealField + Copy> ControlLaw<T> for Gsmc<T> {
     const NAME: &'static str = "gsmc";
     const LABEL: &'static str = "GSMC (eq:CtrlS1)";
+    const CLASS: &'static str = "GSMC";
+    const SUMMARY: &'static str = "The geometric sliding-mode controller (GSMC), eq:s1 and \
+        eq:CtrlS1, with eq:Tff for the applied torque.";
+    const PARAMS: &'static [Param] = &[
+        Param {
+            name: "m0",
+            kind: Kind::Real,
+            default: "None",
+            doc: "the model's m0, in [λmin(M̂), λmax(M̂)] (lem2); default Table 1's 6, clamped \
+                  into the range",
+        },
+        Param {
+            name: "lam",
+            kind: Kind::Real,
+            default: "0.1",
+            doc: "λ > 0 (Table 1's 0.1)",
+        },
+        Param {
+            name: "k_r",
+            kind: Kind::Gain4,
+            default: "None",
+            doc: "K_r, symmetric positive definite (a scalar k is k·I4); default Table 1's 3·I4",
+        },
+        Param {
+            name: "sign_mode",
+            kind: Kind::Choice(SignMode::NAMES),
+            default: "'none'",
+            doc: "'none' (the paper's law, target +1̄), 'memoryless' (Remark 1 corrected: \
+                  h = sign(q0,e)) or 'hysteresis' (h flips only when h·q0,e < −hysteresis)",
+        },
+        Param {
+            name: "hysteresis",
+            kind: Kind::Real,
+            default: "0.1",
+            doc: "the hysteresis width δ, in (0, 1)",
+        },
+    ];
+
+    fn from_params(inertia: Inertia<T>, args: &Args<'_, T>) -> Result<Self, ParamError> {
+        let d = Self::table1(inertia);
+        let model = match args.real("m0")? {
+            Some(m0) => Lagrangian::new(inertia, m0)?,
+            None => d.model,
+        };
+        let mode = match args.text("sign_mode")? {
+            Some(name) => SignMode::from_name(name)?,
+            None => d.sign.mode(),
+        };
+        let (lam, k_r) = (args.real("lam")?, args.matrix4("k_r")?);
+        Self::new(model, lam.unwrap_or(d.lambda), k_r.unwrap_or(d.k_r))?
+            .with_sign_mode(mode, args.real("hysteresis")?.unwrap_or(d.sign.delta()))
+    }
 
     /// Table 1: `m0 = 6` (clamped into `[λmin(M̂), λmax(M̂)]`), `λ = 0.1`, `K_r = 3 I4`, the
     /// paper's sign (`None`) with δ = 0.1.

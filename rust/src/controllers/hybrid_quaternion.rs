@@ -13,6 +13,7 @@ use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4};
 use super::feedforward::feed_forward;
 use super::quaternion_pd::QuaternionPd;
 use super::sign::{Sign, SignMode};
+use super::params::{Args, Kind, Param};
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value};
 use crate::error::ParamError;
 use crate::inertia::Inertia;
@@ -148,6 +149,39 @@ impl<T: SimdRealField + Copy> Controller<T> for HybridQuaternion<T> {
 impl<T: RealField + Copy> ControlLaw<T> for HybridQuaternion<T> {
     const NAME: &'static str = "hybrid_quaternion";
     const LABEL: &'static str = "Hybrid quaternion (Mayhew, Sanfelice & Teel 2011)";
+    const CLASS: &'static str = "HybridQuaternion";
+    const SUMMARY: &'static str = "Hysteretic hybrid quaternion feedback (Mayhew, Sanfelice & \
+        Teel, IEEE TAC 56(11), 2011): τ = −k_p h q⃗_e − k_d ω_e + FF, with h starting at +1 \
+        and flipping when h q0,e < −delta (the GSMC's hysteresis rule). No unwinding, no \
+        chattering under noise smaller than delta.";
+    const PARAMS: &'static [Param] = &[
+        Param {
+            name: "k_p",
+            kind: Kind::Real,
+            default: "None",
+            doc: "k_p > 0; default matched to Table 1's GSMC, 2λK = 0.6",
+        },
+        Param {
+            name: "k_d",
+            kind: Kind::Gain3,
+            default: "None",
+            doc: "k_d, symmetric positive definite (a scalar k is k·I3); default matched to \
+                  Table 1's GSMC, K I3 + λ M̂",
+        },
+        Param {
+            name: "delta",
+            kind: Kind::Real,
+            default: "0.1",
+            doc: "the hysteresis width δ, in (0, 1)",
+        },
+    ];
+
+    fn from_params(inertia: Inertia<T>, args: &Args<'_, T>) -> Result<Self, ParamError> {
+        let d = Self::table1(inertia);
+        let (k_p, k_d) = (args.real("k_p")?, args.matrix3("k_d")?);
+        let delta = args.real("delta")?.unwrap_or(d.sign.delta());
+        Self::new(inertia, k_p.unwrap_or(d.pd.k_p()), k_d.unwrap_or(*d.pd.k_d()), delta)
+    }
 
     /// The PD law's matched gains ([`matched`](super::matched)) and δ = 0.1, the GSMC's
     /// default hysteresis.

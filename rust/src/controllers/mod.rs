@@ -12,14 +12,16 @@
 //!    [`lanes`](crate::lanes)) and it packs `L` scalar controllers into one
 //!    (`ControlLaw::lanes`), so the batch engine runs it in SIMD lanes. Its
 //!    [`Cast`] rounds each of its numbers to another precision (the `f32` Monte Carlo).
+//!    Its [`ControlLaw::PARAMS`] and [`ControlLaw::from_params`] are its parameters, written
+//!    once (names, kinds, defaults, checks, docs): the Python class and the C constructors
+//!    are generated from them (`python scripts/generate_laws.py`, then
+//!    `scripts/embedded.sh --header`; tests fail while either is stale).
 //! 2. One line `<name>::<Type>,` in the `registry!` below. That line declares the module
 //!    and adds the law to [`AnyController`], which the closed loop, Monte Carlo, the Python
 //!    bindings and the benches all dispatch through, and to [`AnyLanes`], the registry at a
 //!    SIMD width, through which the batch engine's one loop per (width, instruction set,
 //!    precision) runs it.
-//! 3. Its Python class (a constructor in `rust/python/src/controllers.rs`) and its stub.
-//! 4. Its C constructors (`embedded/capi/src/controller.rs`) and the regenerated header.
-//! 5. Its tests. The contract suites (`tests/rust/contract.rs`, `tests/test_contract.py`) already
+//! 3. Its tests. The contract suites (`tests/rust/contract.rs`, `tests/test_contract.py`) already
 //!    run over every name of the registry.
 
 use core::fmt::Debug;
@@ -30,11 +32,13 @@ use crate::error::ParamError;
 use crate::inertia::Inertia;
 use crate::precision::Cast;
 use crate::tracking::TrackingError;
+use params::{Args, LawInfo, Param};
 
 #[macro_use]
 mod registry;
 pub mod feedforward;
 pub mod matched;
+pub mod params;
 pub mod sign;
 
 registry! {
@@ -273,6 +277,21 @@ pub trait ControlLaw<T: RealField + Copy>:
     const NAME: &'static str;
     /// A label for plots and tables (`"GSMC (eq:CtrlS1)"`).
     const LABEL: &'static str;
+    /// The class name in Python (`"GSMC"`).
+    const CLASS: &'static str;
+    /// What the law is and computes, with its source: the first paragraph of its generated
+    /// Python class and C constructors.
+    const SUMMARY: &'static str;
+    /// Its constructor parameters after the model, in constructor order: what the
+    /// generated Python class and C constructors take ([`params`]).
+    const PARAMS: &'static [Param];
+
+    /// The law with model `inertia` and the parameters `args` (each of [`ControlLaw::PARAMS`]
+    /// at most once; an absent one takes its default). Every API builds a law with this.
+    ///
+    /// # Errors
+    /// A parameter that breaks its rule, or of the wrong kind.
+    fn from_params(inertia: Inertia<T>, args: &Args<'_, T>) -> Result<Self, ParamError>;
 
     /// The law with model `inertia` and the gains its name stands for (the paper's Table 1).
     fn table1(inertia: Inertia<T>) -> Self;

@@ -21,6 +21,7 @@ use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4};
 
 use super::feedforward::feed_forward;
 use super::sign::{Sign, SignMode};
+use super::params::{Args, Kind, Param};
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value, matched};
 use crate::error::{ParamError, Rule, finite, finite_all, positive};
 use crate::fixed::{cross, mat_vec};
@@ -285,6 +286,54 @@ impl<T: SimdRealField + Copy> Controller<T> for MrpFeedback<T> {
 impl<T: RealField + Copy> ControlLaw<T> for MrpFeedback<T> {
     const NAME: &'static str = "mrp_feedback";
     const LABEL: &'static str = "MRP feedback (Schaub & Junkins; Basilisk mrpFeedback)";
+    const CLASS: &'static str = "MRPFeedback";
+    const SUMMARY: &'static str = "MRP feedback (Schaub & Junkins, Analytical Mechanics of \
+        Space Systems, AIAA, 4th ed. 2018, ch. 8; the law of Basilisk's mrpFeedback, without \
+        reaction wheels): σ = q⃗_e/(1 + q0,e) after the shadow switch, \
+        τ = −Kσ − P(ω_e + Ki z) + (v + Ki z) × (M̂ω) − M̂(ω × v − R_eᵀ ω̇_d), with \
+        z = K∫σ dt + M̂ ω_e when integral action is on. The integral advances by the time \
+        between calls (the torque call's t; simulate passes the sample time).";
+    const PARAMS: &'static [Param] = &[
+        Param {
+            name: "K",
+            kind: Kind::Real,
+            default: "None",
+            doc: "K > 0; default matched to Table 1's GSMC, 4λK = 1.2",
+        },
+        Param {
+            name: "P",
+            kind: Kind::Gain3,
+            default: "None",
+            doc: "P, symmetric positive definite (a scalar k is k·I3); default matched to \
+                  Table 1's GSMC, K I3 + λ M̂",
+        },
+        Param {
+            name: "Ki",
+            kind: Kind::Optional,
+            default: "None",
+            doc: "Ki > 0 turns integral action on; absent (C: 0), none",
+        },
+        Param {
+            name: "integral_limit",
+            kind: Kind::Optional,
+            default: "None",
+            doc: "the limit of K∫σ dt per axis, > 0, with Ki only; absent (C: 0), none",
+        },
+    ];
+
+    fn from_params(inertia: Inertia<T>, args: &Args<'_, T>) -> Result<Self, ParamError> {
+        let d = Self::table1(inertia);
+        let (k, p) = (args.real("K")?, args.matrix3("P")?);
+        let law = Self::new(inertia, k.unwrap_or(d.k), p.unwrap_or(d.p))?;
+        match (args.real("Ki")?, args.real("integral_limit")?) {
+            (Some(ki), limit) => law.with_integral(ki, limit),
+            (None, Some(_)) => Err(ParamError::new(
+                "integral_limit",
+                Rule::OnlyWith("integral action (Ki)"),
+            )),
+            (None, None) => Ok(law),
+        }
+    }
 
     /// Matched to Table 1's GSMC ([`matched`]): `K = 4λK = 1.2`, `P = K I3 + λ M̂`, no
     /// integral action.

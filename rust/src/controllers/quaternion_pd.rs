@@ -11,6 +11,7 @@
 use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4};
 
 use super::feedforward::feed_forward;
+use super::params::{Args, Kind, Param};
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value, matched};
 use crate::error::{ParamError, positive};
 use crate::fixed::mat_vec;
@@ -154,6 +155,31 @@ impl<T: SimdRealField + Copy> Controller<T> for QuaternionPd<T> {
 impl<T: RealField + Copy> ControlLaw<T> for QuaternionPd<T> {
     const NAME: &'static str = "quaternion_pd";
     const LABEL: &'static str = "Quaternion PD (Wen & Kreutz-Delgado 1991)";
+    const CLASS: &'static str = "QuaternionPD";
+    const SUMMARY: &'static str = "Quaternion PD with the exact tracking feed-forward (Wen & \
+        Kreutz-Delgado, IEEE TAC 36(10), 1991): τ = −k_p q⃗_e − k_d ω_e + FF, \
+        FF = ω × M̂ω − M̂(ω × v) + M̂ R_eᵀ ω̇_d. It always drives q_e to +1̄, so it unwinds.";
+    const PARAMS: &'static [Param] = &[
+        Param {
+            name: "k_p",
+            kind: Kind::Real,
+            default: "None",
+            doc: "k_p > 0; default matched to Table 1's GSMC, 2λK = 0.6",
+        },
+        Param {
+            name: "k_d",
+            kind: Kind::Gain3,
+            default: "None",
+            doc: "k_d, symmetric positive definite (a scalar k is k·I3); default matched to \
+                  Table 1's GSMC, K I3 + λ M̂",
+        },
+    ];
+
+    fn from_params(inertia: Inertia<T>, args: &Args<'_, T>) -> Result<Self, ParamError> {
+        let d = Self::table1(inertia);
+        let (k_p, k_d) = (args.real("k_p")?, args.matrix3("k_d")?);
+        Self::new(inertia, k_p.unwrap_or(d.k_p), k_d.unwrap_or(d.k_d))
+    }
 
     /// Matched to Table 1's GSMC ([`matched`]): `k_p = 2λK = 0.6`, `k_d = K I3 + λ M̂`.
     fn table1(inertia: Inertia<T>) -> Self {

@@ -48,6 +48,62 @@ macro_rules! registry {
             pub const NAMES: &'static [&'static str] =
                 &[$( <$law<f64> as ControlLaw<f64>>::NAME ),+];
 
+            /// What each law of the registry is and takes, in registry order: what the
+            /// Python classes and the C constructors are generated from.
+            ///
+            /// # Examples
+            /// ```
+            /// let gsmc = &geosmc::AnyController::<f64>::LAWS[0];
+            /// assert_eq!((gsmc.name, gsmc.class), ("gsmc", "GSMC"));
+            /// assert_eq!(gsmc.params[0].name, "m0");
+            /// ```
+            pub const LAWS: &'static [LawInfo] = &[$(
+                LawInfo {
+                    name: <$law<f64> as ControlLaw<f64>>::NAME,
+                    class: <$law<f64> as ControlLaw<f64>>::CLASS,
+                    label: <$law<f64> as ControlLaw<f64>>::LABEL,
+                    summary: <$law<f64> as ControlLaw<f64>>::SUMMARY,
+                    params: <$law<f64> as ControlLaw<f64>>::PARAMS,
+                }
+            ),+];
+
+            /// The law `name` with model `inertia` and the parameters `args`
+            /// ([`ControlLaw::from_params`]); `None` for a name that is not in the registry.
+            ///
+            /// # Errors
+            /// A name of `args` that is not a parameter of the law, or a value it refuses.
+            ///
+            /// # Examples
+            /// ```
+            /// use geosmc::controllers::params::Args;
+            /// use geosmc::{AnyController, Inertia, Value};
+            /// let m_hat = Inertia::new(nalgebra::Matrix3::identity() * 6.0)?;
+            /// let given = [("lam", Some(Value::Scalar(0.2)))];
+            /// let c = AnyController::from_params("gsmc", m_hat, &Args::new(&given)).unwrap()?;
+            /// let mut lam = None;
+            /// c.visit_params(&mut |n, v| if n == "lam" { lam = Some(v) });
+            /// assert_eq!(lam, Some(Value::Scalar(0.2)));
+            /// let typo = [("lambda", Some(Value::Scalar(0.2)))];
+            /// let e = AnyController::from_params("gsmc", m_hat, &Args::new(&typo)).unwrap().unwrap_err();
+            /// assert_eq!(e.to_string(), "lambda: is not known to this controller");
+            /// # Ok::<(), geosmc::ParamError>(())
+            /// ```
+            pub fn from_params(
+                name: &str,
+                inertia: Inertia<T>,
+                args: &Args<'_, T>,
+            ) -> Option<Result<Self, ParamError>> {
+                $(
+                    if name == <$law<T> as ControlLaw<T>>::NAME {
+                        let params = <$law<T> as ControlLaw<T>>::PARAMS;
+                        return Some(args.check(params).and_then(|()| {
+                            <$law<T> as ControlLaw<T>>::from_params(inertia, args).map(Self::$law)
+                        }));
+                    }
+                )+
+                None
+            }
+
             /// The law `name` with model `inertia` and the gains its name stands for; `None`
             /// for a name that is not in the registry.
             ///
