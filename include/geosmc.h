@@ -64,6 +64,9 @@ typedef enum {
   // Per-lane arguments of a batch without one entry per lane (the core's batch engine;
   // no C function returns it).
   GEOSMC_STATUS_NOT_ONE_PER_LANE = 29,
+  // A parameter given without the one it refines (an integral limit without integral
+  // action).
+  GEOSMC_STATUS_ONLY_WITH = 30,
 } GeosmcStatus;
 
 // The sign rule of Remark 1 (`geosmc.SignMode`): the value passed as `sign_mode`.
@@ -209,148 +212,6 @@ GeosmcStatus geosmc_table1_init_f64(GeosmcControllerF64 *out,
                                     const double *inertia,
                                     GeosmcError *err);
 
-// eq:CtrlS1 — the GSMC: model `inertia[9]` and `m0` (in `[λmin, λmax]`, lem2), `lam > 0`,
-// `k_r[16]` symmetric positive definite, `sign_mode` a `GeosmcSignMode` and
-// `hysteresis` δ in (0, 1).
-//
-// # Safety
-// `out`, `err` `NULL` or caller-owned; arrays `NULL` or of the sizes named.
-GeosmcStatus geosmc_gsmc_init_f32(GeosmcControllerF32 *out,
-                                  const float *inertia,
-                                  float m0,
-                                  float lam,
-                                  const float *k_r,
-                                  int32_t sign_mode,
-                                  float hysteresis,
-                                  GeosmcError *err);
-
-// As [`geosmc_gsmc_init_f32`], in double precision.
-//
-// # Safety
-// As [`geosmc_gsmc_init_f32`].
-GeosmcStatus geosmc_gsmc_init_f64(GeosmcControllerF64 *out,
-                                  const double *inertia,
-                                  double m0,
-                                  double lam,
-                                  const double *k_r,
-                                  int32_t sign_mode,
-                                  double hysteresis,
-                                  GeosmcError *err);
-
-// eq:s0 — the Euclidean baseline: model `inertia[9]` and `m0`, `lam[16]` and `k_s[16]`
-// symmetric positive definite.
-//
-// # Safety
-// As [`geosmc_gsmc_init_f32`].
-GeosmcStatus geosmc_euclidean_smc_init_f32(GeosmcControllerF32 *out,
-                                           const float *inertia,
-                                           float m0,
-                                           const float *lam,
-                                           const float *k_s,
-                                           GeosmcError *err);
-
-// As [`geosmc_euclidean_smc_init_f32`], in double precision.
-//
-// # Safety
-// As [`geosmc_gsmc_init_f32`].
-GeosmcStatus geosmc_euclidean_smc_init_f64(GeosmcControllerF64 *out,
-                                           const double *inertia,
-                                           double m0,
-                                           const double *lam,
-                                           const double *k_s,
-                                           GeosmcError *err);
-
-// Quaternion PD (Wen & Kreutz-Delgado): model `inertia[9]`, `k_p > 0`, `k_d[9]` symmetric
-// positive definite.
-//
-// # Safety
-// As [`geosmc_gsmc_init_f32`].
-GeosmcStatus geosmc_quaternion_pd_init_f32(GeosmcControllerF32 *out,
-                                           const float *inertia,
-                                           float k_p,
-                                           const float *k_d,
-                                           GeosmcError *err);
-
-// As [`geosmc_quaternion_pd_init_f32`], in double precision.
-//
-// # Safety
-// As [`geosmc_gsmc_init_f32`].
-GeosmcStatus geosmc_quaternion_pd_init_f64(GeosmcControllerF64 *out,
-                                           const double *inertia,
-                                           double k_p,
-                                           const double *k_d,
-                                           GeosmcError *err);
-
-// Hybrid quaternion feedback (Mayhew, Sanfelice & Teel): model `inertia[9]`, `k_p > 0`,
-// `k_d[9]` symmetric positive definite, `hysteresis` δ in (0, 1).
-//
-// # Safety
-// As [`geosmc_gsmc_init_f32`].
-GeosmcStatus geosmc_hybrid_quaternion_init_f32(GeosmcControllerF32 *out,
-                                               const float *inertia,
-                                               float k_p,
-                                               const float *k_d,
-                                               float hysteresis,
-                                               GeosmcError *err);
-
-// As [`geosmc_hybrid_quaternion_init_f32`], in double precision.
-//
-// # Safety
-// As [`geosmc_gsmc_init_f32`].
-GeosmcStatus geosmc_hybrid_quaternion_init_f64(GeosmcControllerF64 *out,
-                                               const double *inertia,
-                                               double k_p,
-                                               const double *k_d,
-                                               double hysteresis,
-                                               GeosmcError *err);
-
-// Geometric tracking on SO(3) (Lee): model `inertia[9]`, `k_r > 0`, `k_omega[9]`
-// symmetric positive definite.
-//
-// # Safety
-// As [`geosmc_gsmc_init_f32`].
-GeosmcStatus geosmc_geometric_so3_init_f32(GeosmcControllerF32 *out,
-                                           const float *inertia,
-                                           float k_r,
-                                           const float *k_omega,
-                                           GeosmcError *err);
-
-// As [`geosmc_geometric_so3_init_f32`], in double precision.
-//
-// # Safety
-// As [`geosmc_gsmc_init_f32`].
-GeosmcStatus geosmc_geometric_so3_init_f64(GeosmcControllerF64 *out,
-                                           const double *inertia,
-                                           double k_r,
-                                           const double *k_omega,
-                                           GeosmcError *err);
-
-// MRP feedback (Schaub & Junkins; Basilisk's mrpFeedback): model `inertia[9]`, `k > 0`,
-// `p[9]` symmetric positive definite; integral gain `ki` (0: no integral action) and the
-// limit of `K ∫σ dt` per axis (0: no limit; ignored when `ki` is 0).
-//
-// # Safety
-// As [`geosmc_gsmc_init_f32`].
-GeosmcStatus geosmc_mrp_feedback_init_f32(GeosmcControllerF32 *out,
-                                          const float *inertia,
-                                          float k,
-                                          const float *p,
-                                          float ki,
-                                          float integral_limit,
-                                          GeosmcError *err);
-
-// As [`geosmc_mrp_feedback_init_f32`], in double precision.
-//
-// # Safety
-// As [`geosmc_gsmc_init_f32`].
-GeosmcStatus geosmc_mrp_feedback_init_f64(GeosmcControllerF64 *out,
-                                          const double *inertia,
-                                          double k,
-                                          const double *p,
-                                          double ki,
-                                          double integral_limit,
-                                          GeosmcError *err);
-
 // The torque `tau[3]` (N m) of controller `c` at the measured attitude `q[4]` and body rate
 // `omega[3]`, for the desired `q_d[4]`, `omega_d[3]`, `omega_d_dot[3]` at time `t` (s).
 // Updates the controller's state (its sign memory, its integral). Refuses non-finite
@@ -392,6 +253,210 @@ GeosmcStatus geosmc_controller_reset_f32(GeosmcControllerF32 *c);
 // # Safety
 // As [`geosmc_controller_reset_f32`].
 GeosmcStatus geosmc_controller_reset_f64(GeosmcControllerF64 *c);
+
+// The geometric sliding-mode controller (GSMC), eq:s1 and eq:CtrlS1, with eq:Tff for the
+// applied torque. In single precision.
+//
+// `inertia[9]` (row-major) is the model M̂ (symmetric positive definite); then every
+// parameter, each one required (a default named below is the Python API's;
+// `geosmc_table1_init_*` gives them all):
+// - `m0`: the model's m0, in [λmin(M̂), λmax(M̂)] (lem2); default Table 1's 6, clamped
+//   into the range.
+// - `lam`: λ > 0 (Table 1's 0.1).
+// - `k_r` (`[16]`, row-major): K_r, symmetric positive definite (a scalar k is k·I4);
+//   default Table 1's 3·I4.
+// - `sign_mode` (the index of the name: 0 `none`, 1 `memoryless`, 2 `hysteresis`): 'none'
+//   (the paper's law, target +1̄), 'memoryless' (Remark 1 corrected: h = sign(q0,e)) or
+//   'hysteresis' (h flips only when h·q0,e < −hysteresis).
+// - `hysteresis`: the hysteresis width δ, in (0, 1).
+//
+// # Safety
+// `out` and `err` are `NULL` or caller-owned; arrays are `NULL` or of the sizes named.
+GeosmcStatus geosmc_gsmc_init_f32(GeosmcControllerF32 *out,
+                                  const float *inertia,
+                                  float m0,
+                                  float lam,
+                                  const float *k_r,
+                                  int32_t sign_mode,
+                                  float hysteresis,
+                                  GeosmcError *err);
+
+// As [`geosmc_gsmc_init_f32`], in double precision.
+//
+// # Safety
+// As [`geosmc_gsmc_init_f32`].
+GeosmcStatus geosmc_gsmc_init_f64(GeosmcControllerF64 *out,
+                                  const double *inertia,
+                                  double m0,
+                                  double lam,
+                                  const double *k_r,
+                                  int32_t sign_mode,
+                                  double hysteresis,
+                                  GeosmcError *err);
+
+// The Euclidean sliding-mode baseline, a RECONSTRUCTION of "controller (37)" of Espindola
+// & Tang's four-DOF paper (not available): s0 = q̇ − q̇_d + Λ(q − q_d) (eq:s0), τ̄ = D
+// q̈_r + C q̇_r − K_s s0, τ = 2 Jᵀ(q) τ̄. In single precision.
+//
+// `inertia[9]` (row-major) is the model M̂ (symmetric positive definite); then every
+// parameter, each one required (a default named below is the Python API's;
+// `geosmc_table1_init_*` gives them all):
+// - `m0`: the model's m0, in [λmin(M̂), λmax(M̂)] (lem2); default Table 1's 6, clamped
+//   into the range.
+// - `lam` (`[16]`, row-major): Λ, symmetric positive definite (a scalar k is k·I4);
+//   default Table 1's 0.1·I4.
+// - `k_s` (`[16]`, row-major): K_s, symmetric positive definite (a scalar k is k·I4);
+//   default Table 1's 3·I4.
+//
+// # Safety
+// `out` and `err` are `NULL` or caller-owned; arrays are `NULL` or of the sizes named.
+GeosmcStatus geosmc_euclidean_smc_init_f32(GeosmcControllerF32 *out,
+                                           const float *inertia,
+                                           float m0,
+                                           const float *lam,
+                                           const float *k_s,
+                                           GeosmcError *err);
+
+// As [`geosmc_euclidean_smc_init_f32`], in double precision.
+//
+// # Safety
+// As [`geosmc_euclidean_smc_init_f32`].
+GeosmcStatus geosmc_euclidean_smc_init_f64(GeosmcControllerF64 *out,
+                                           const double *inertia,
+                                           double m0,
+                                           const double *lam,
+                                           const double *k_s,
+                                           GeosmcError *err);
+
+// Quaternion PD with the exact tracking feed-forward (Wen & Kreutz-Delgado, IEEE TAC
+// 36(10), 1991): τ = −k_p q⃗_e − k_d ω_e + FF, FF = ω × M̂ω − M̂(ω × v) + M̂ R_eᵀ ω̇_d. It
+// always drives q_e to +1̄, so it unwinds. In single precision.
+//
+// `inertia[9]` (row-major) is the model M̂ (symmetric positive definite); then every
+// parameter, each one required (a default named below is the Python API's;
+// `geosmc_table1_init_*` gives them all):
+// - `k_p`: k_p > 0; default matched to Table 1's GSMC, 2λK = 0.6.
+// - `k_d` (`[9]`, row-major): k_d, symmetric positive definite (a scalar k is k·I3);
+//   default matched to Table 1's GSMC, K I3 + λ M̂.
+//
+// # Safety
+// `out` and `err` are `NULL` or caller-owned; arrays are `NULL` or of the sizes named.
+GeosmcStatus geosmc_quaternion_pd_init_f32(GeosmcControllerF32 *out,
+                                           const float *inertia,
+                                           float k_p,
+                                           const float *k_d,
+                                           GeosmcError *err);
+
+// As [`geosmc_quaternion_pd_init_f32`], in double precision.
+//
+// # Safety
+// As [`geosmc_quaternion_pd_init_f32`].
+GeosmcStatus geosmc_quaternion_pd_init_f64(GeosmcControllerF64 *out,
+                                           const double *inertia,
+                                           double k_p,
+                                           const double *k_d,
+                                           GeosmcError *err);
+
+// Hysteretic hybrid quaternion feedback (Mayhew, Sanfelice & Teel, IEEE TAC 56(11), 2011):
+// τ = −k_p h q⃗_e − k_d ω_e + FF, with h starting at +1 and flipping when h q0,e < −delta
+// (the GSMC's hysteresis rule). No unwinding, no chattering under noise smaller than
+// delta. In single precision.
+//
+// `inertia[9]` (row-major) is the model M̂ (symmetric positive definite); then every
+// parameter, each one required (a default named below is the Python API's;
+// `geosmc_table1_init_*` gives them all):
+// - `k_p`: k_p > 0; default matched to Table 1's GSMC, 2λK = 0.6.
+// - `k_d` (`[9]`, row-major): k_d, symmetric positive definite (a scalar k is k·I3);
+//   default matched to Table 1's GSMC, K I3 + λ M̂.
+// - `delta`: the hysteresis width δ, in (0, 1).
+//
+// # Safety
+// `out` and `err` are `NULL` or caller-owned; arrays are `NULL` or of the sizes named.
+GeosmcStatus geosmc_hybrid_quaternion_init_f32(GeosmcControllerF32 *out,
+                                               const float *inertia,
+                                               float k_p,
+                                               const float *k_d,
+                                               float delta,
+                                               GeosmcError *err);
+
+// As [`geosmc_hybrid_quaternion_init_f32`], in double precision.
+//
+// # Safety
+// As [`geosmc_hybrid_quaternion_init_f32`].
+GeosmcStatus geosmc_hybrid_quaternion_init_f64(GeosmcControllerF64 *out,
+                                               const double *inertia,
+                                               double k_p,
+                                               const double *k_d,
+                                               double delta,
+                                               GeosmcError *err);
+
+// Geometric tracking on SO(3) (Lee, ACC 2011): e_R = ½(R_dᵀR − RᵀR_d)^∨, e_Ω = ω − RᵀR_d
+// ω_d, τ = −k_R e_R − k_Ω e_Ω + ω × M̂ω − M̂(ω^ RᵀR_d ω_d − RᵀR_d ω̇_d). No unwinding, but
+// an undesired equilibrium at every 180° error (e_R = 0 there). In single precision.
+//
+// `inertia[9]` (row-major) is the model M̂ (symmetric positive definite); then every
+// parameter, each one required (a default named below is the Python API's;
+// `geosmc_table1_init_*` gives them all):
+// - `k_r`: k_R > 0; default matched to Table 1's GSMC, λK = 0.3.
+// - `k_omega` (`[9]`, row-major): k_Ω, symmetric positive definite (a scalar k is k·I3);
+//   default matched to Table 1's GSMC, K I3 + λ M̂.
+//
+// # Safety
+// `out` and `err` are `NULL` or caller-owned; arrays are `NULL` or of the sizes named.
+GeosmcStatus geosmc_geometric_so3_init_f32(GeosmcControllerF32 *out,
+                                           const float *inertia,
+                                           float k_r,
+                                           const float *k_omega,
+                                           GeosmcError *err);
+
+// As [`geosmc_geometric_so3_init_f32`], in double precision.
+//
+// # Safety
+// As [`geosmc_geometric_so3_init_f32`].
+GeosmcStatus geosmc_geometric_so3_init_f64(GeosmcControllerF64 *out,
+                                           const double *inertia,
+                                           double k_r,
+                                           const double *k_omega,
+                                           GeosmcError *err);
+
+// MRP feedback (Schaub & Junkins, Analytical Mechanics of Space Systems, AIAA, 4th ed.
+// 2018, ch. 8; the law of Basilisk's mrpFeedback, without reaction wheels): σ = q⃗_e/(1 +
+// q0,e) after the shadow switch, τ = −Kσ − P(ω_e + Ki z) + (v + Ki z) × (M̂ω) − M̂(ω × v −
+// R_eᵀ ω̇_d), with z = K∫σ dt + M̂ ω_e when integral action is on. The integral advances
+// by the time between calls (the torque call's t; simulate passes the sample time). In
+// single precision.
+//
+// `inertia[9]` (row-major) is the model M̂ (symmetric positive definite); then every
+// parameter, each one required (a default named below is the Python API's;
+// `geosmc_table1_init_*` gives them all):
+// - `k`: K > 0; default matched to Table 1's GSMC, 4λK = 1.2.
+// - `p` (`[9]`, row-major): P, symmetric positive definite (a scalar k is k·I3); default
+//   matched to Table 1's GSMC, K I3 + λ M̂.
+// - `ki` (0: absent): Ki > 0 turns integral action on; absent (C: 0), none.
+// - `integral_limit` (0: absent): the limit of K∫σ dt per axis, > 0, with Ki only; absent
+//   (C: 0), none.
+//
+// # Safety
+// `out` and `err` are `NULL` or caller-owned; arrays are `NULL` or of the sizes named.
+GeosmcStatus geosmc_mrp_feedback_init_f32(GeosmcControllerF32 *out,
+                                          const float *inertia,
+                                          float k,
+                                          const float *p,
+                                          float ki,
+                                          float integral_limit,
+                                          GeosmcError *err);
+
+// As [`geosmc_mrp_feedback_init_f32`], in double precision.
+//
+// # Safety
+// As [`geosmc_mrp_feedback_init_f32`].
+GeosmcStatus geosmc_mrp_feedback_init_f64(GeosmcControllerF64 *out,
+                                          const double *inertia,
+                                          double k,
+                                          const double *p,
+                                          double ki,
+                                          double integral_limit,
+                                          GeosmcError *err);
 
 // The reference `q_d(t) = q_d0 ⊗ exp(ω_d t)` from `q_d0[4]` (normalized) with the constant
 // body rate `omega_d[3]` (rad/s), at `t = 0`.

@@ -24,7 +24,15 @@ WHEEL = re.compile(
     r"geosmc-(?P<version>[^-]+)-cp310-abi3-manylinux2014_x86_64\.manylinux_2_17_x86_64\.whl"
 )
 LICENSES = ("LICENSE-MIT", "LICENSE-APACHE")
-PACKAGE = ("__init__.py", "__main__.py", "_core.pyi", "py.typed", "benchmark.py", "simulation.py")
+PACKAGE = (
+    "__init__.py",
+    "__main__.py",
+    "_core.pyi",
+    "_laws.py",
+    "py.typed",
+    "benchmark.py",
+    "simulation.py",
+)
 #: The most bytes the stripped extension may take. It catches a build that is not stripped or
 #: not optimized (several times larger), or copies of the batched loop that multiply again: the
 #: engine has one per lane width, instruction set and precision (four for Monte Carlo, two for

@@ -125,6 +125,8 @@ def test_every_shared_controller_method_is_documented(member):
 
 def test_stubs_spell_the_option_strings_as_literals():
     stub = (Path(geosmc.__file__).parent / "_core.pyi").read_text()
-    assert 'Literal["none", "memoryless", "hysteresis"]' in stub
     assert 'Literal["euler", "lagrange"]' in stub
-    assert "sign_mode: _SignMode" in stub and "plant: _Plant" in stub
+    assert "plant: _Plant" in stub
+    # The laws' classes are generated (geosmc._laws), a choice spelled as its Literal.
+    laws = (Path(geosmc.__file__).parent / "_laws.py").read_text()
+    assert 'sign_mode: Literal["none", "memoryless", "hysteresis"]' in laws

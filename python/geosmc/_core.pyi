@@ -1,6 +1,6 @@
 # Type stubs of the compiled module geosmc._core (checked with mypy.stubtest in the tests).
 from collections.abc import Sequence
-from typing import Any, ClassVar, Literal, final
+from typing import Any, Literal, final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -12,12 +12,6 @@ __all__ = [
     "RECORD_COLUMNS",
     "RECORD_WIDTHS",
     "Controller",
-    "EuclideanSMC",
-    "GSMC",
-    "GeometricSO3",
-    "HybridQuaternion",
-    "MRPFeedback",
-    "QuaternionPD",
     "J",
     "L",
     "Q",
@@ -34,6 +28,7 @@ __all__ = [
     "generalized_torque",
     "halt_studies",
     "hat",
+    "laws",
     "inertia_matrix",
     "lagrange_qddot",
     "model_inertia",
@@ -132,9 +127,7 @@ class RigidBody:
     def step(self, q: ArrayLike, omega: ArrayLike, tau: ArrayLike, dt: float) -> _Pair: ...
 
 # controllers
-_SignMode = Literal["none", "memoryless", "hysteresis"]
 _Plant = Literal["euler", "lagrange"]
-_Gain = float | ArrayLike
 
 @disjoint_base
 class Controller:
@@ -163,70 +156,7 @@ class Controller:
     def __getstate__(self) -> dict[str, Any]: ...
     def __setstate__(self, state: dict[str, Any]) -> None: ...
 
-class GSMC(Controller):
-    name: ClassVar[str]
-    label: ClassVar[str]
-    def __new__(
-        cls,
-        inertia: ArrayLike,
-        *,
-        m0: float | None = None,
-        lam: float = 0.1,
-        k_r: _Gain | None = None,
-        sign_mode: _SignMode = "none",
-        hysteresis: float = 0.1,
-    ) -> Self: ...
-
-class EuclideanSMC(Controller):
-    name: ClassVar[str]
-    label: ClassVar[str]
-    def __new__(
-        cls,
-        inertia: ArrayLike,
-        *,
-        m0: float | None = None,
-        lam: _Gain | None = None,
-        k_s: _Gain | None = None,
-    ) -> Self: ...
-
-class QuaternionPD(Controller):
-    name: ClassVar[str]
-    label: ClassVar[str]
-    def __new__(
-        cls, inertia: ArrayLike, *, k_p: float | None = None, k_d: _Gain | None = None
-    ) -> Self: ...
-
-class HybridQuaternion(Controller):
-    name: ClassVar[str]
-    label: ClassVar[str]
-    def __new__(
-        cls,
-        inertia: ArrayLike,
-        *,
-        k_p: float | None = None,
-        k_d: _Gain | None = None,
-        delta: float = 0.1,
-    ) -> Self: ...
-
-class GeometricSO3(Controller):
-    name: ClassVar[str]
-    label: ClassVar[str]
-    def __new__(
-        cls, inertia: ArrayLike, *, k_R: float | None = None, k_Omega: _Gain | None = None
-    ) -> Self: ...
-
-class MRPFeedback(Controller):
-    name: ClassVar[str]
-    label: ClassVar[str]
-    def __new__(
-        cls,
-        inertia: ArrayLike,
-        *,
-        K: float | None = None,
-        P: _Gain | None = None,
-        Ki: float | None = None,
-        integral_limit: float | None = None,
-    ) -> Self: ...
+def laws() -> list[dict[str, Any]]: ...
 
 # closed loop
 class SimulationError(RuntimeError): ...

@@ -32,38 +32,17 @@ from typing import Any
 
 import numpy as np
 
-from geosmc._core import (
-    GSMC,
-    Controller,
-    EuclideanSMC,
-    GeometricSO3,
-    HybridQuaternion,
-    MRPFeedback,
-    QuaternionPD,
-)
+from geosmc import _laws
+from geosmc._core import Controller
+from geosmc._laws import *  # noqa: F403 — every law's class, by _laws.__all__
 
-__all__ = [
-    "GSMC",
-    "REGISTRY",
-    "Controller",
-    "EuclideanSMC",
-    "GeometricSO3",
-    "HybridQuaternion",
-    "MRPFeedback",
-    "QuaternionPD",
-]
+__all__ = ["REGISTRY", "Controller", *_laws.__all__]
 
 
 def _compiled_laws() -> dict[str, type[Controller]]:
-    """The compiled laws: the classes of geosmc._core that derive from Controller."""
-    out: dict[str, type[Controller]] = {}
-    stack = list(Controller.__subclasses__())
-    while stack:
-        cls = stack.pop(0)
-        if cls.__module__ == "geosmc._core":
-            out[cls.name] = cls  # type: ignore[attr-defined]
-        stack.extend(cls.__subclasses__())
-    return out
+    """The compiled laws: the generated classes of geosmc._laws, by registry name."""
+    classes = (getattr(_laws, c) for c in _laws.__all__)
+    return {cls.name: cls for cls in classes}
 
 
 #: Every compiled law, by its registry name (``"gsmc"``, ``"euclidean_smc"``, …). A name

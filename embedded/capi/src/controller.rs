@@ -1,6 +1,7 @@
 //! Every controller of the registry behind one opaque handle per precision: created from its
-//! gains (one `_init` per law, the parameters named as in the Python API) or by its registry
-//! name with the gains of Table 1; then `torque` and `reset`.
+//! gains (one `_init` per law, generated in `laws.rs` from the law's parameters, named as in
+//! the Python API) or by its registry name with the gains of Table 1; then `torque` and
+//! `reset`.
 //!
 //! Each `extern "C"` function is written out once per precision, because cbindgen reads the
 //! source and does not expand macros; every body is one call of the generic function above it.
@@ -9,12 +10,9 @@
 
 use core::ffi::{CStr, c_char};
 
-use geosmc::controllers::{GeometricSo3, HybridQuaternion, MrpFeedback, QuaternionPd};
+use geosmc::controllers::params::{Args, Param};
 use geosmc::s3::unit;
-use geosmc::{
-    AnyController, Controller, Desired, EuclideanSmc, Gsmc, Inertia, Lagrangian, ParamError,
-    SignMode,
-};
+use geosmc::{AnyController, Controller, Desired, Inertia, ParamError, Value};
 use nalgebra::RealField;
 
 use crate::ffi::{Slot, matrix3, matrix4, slot, slot_of, status, vector, write};
@@ -94,121 +92,72 @@ unsafe fn init<T: Real, H: Slot<AnyController<T>>>(
     report(err, made)
 }
 
-fn sign_mode(mode: i32) -> Result<SignMode, Refusal> {
-    match mode {
-        0 => Ok(SignMode::None),
-        1 => Ok(SignMode::Memoryless),
-        2 => Ok(SignMode::Hysteresis),
-        _ => Err(Refusal::Arg(
-            GeosmcStatus::NotOneOf,
-            "sign_mode",
-            "must be GEOSMC_SIGN_MODE_NONE, _MEMORYLESS or _HYSTERESIS",
-        )),
+/// One argument of a generated C constructor (`laws.rs`), as the C caller passed it; its
+/// name and kind are the law's parameter at the same position ([`make`]).
+pub(crate) enum Arg<T> {
+    /// A real number.
+    Real(T),
+    /// A real number, 0 for absent.
+    Optional(T),
+    /// A 3×3 gain, 9 values row-major.
+    Gain3(*const T),
+    /// A 4×4 gain, 16 values row-major.
+    Gain4(*const T),
+    /// The index of a choice.
+    Choice(i32),
+}
+
+/// The most parameters a law has (a fixed buffer: nothing is allocated).
+const MAX_PARAMS: usize = 8;
+
+impl<T: Real> Arg<T> {
+    /// The value for the law's parameter `p`; `None` if absent.
+    ///
+    /// # Safety
+    /// A gain's pointer is `NULL` or points to 9 (16) values.
+    unsafe fn value(&self, p: &Param) -> Result<Option<Value<T>>, Refusal> {
+        // SAFETY: forwarded contract.
+        Ok(match *self {
+            Self::Real(x) => Some(Value::Scalar(x)),
+            Self::Optional(x) => (x != T::zero()).then_some(Value::Scalar(x)),
+            Self::Gain3(m) => Some(Value::Matrix3(arg(unsafe { matrix3(m) }, p.name)?)),
+            Self::Gain4(m) => Some(Value::Matrix4(arg(unsafe { matrix4(m) }, p.name)?)),
+            Self::Choice(i) => Some(p.index(i)?),
+        })
     }
 }
 
-/// eq:CtrlS1 — the GSMC with model `(M̂, m0)`, `λ`, `K_r` (16, row-major) and a sign rule.
+/// Stores the law `name` with model `m` and the constructor's arguments `args` (one per
+/// parameter of the law, in order) in `out`, or reports why it could not: the body of
+/// every generated constructor (`laws.rs`).
 ///
 /// # Safety
-/// Pointers are `NULL` or point to arrays of the sizes named.
-unsafe fn gsmc<T: Real>(
+/// `out` and `err` as [`init`]; `m` and the gains' pointers `NULL` or of their sizes.
+pub(crate) unsafe fn make<T: Real, H: Slot<AnyController<T>>>(
+    out: *mut H,
+    err: *mut GeosmcError,
+    name: &str,
     m: *const T,
-    m0: T,
-    lam: T,
-    k_r: *const T,
-    mode: i32,
-    hysteresis: T,
-) -> Result<AnyController<T>, Refusal> {
+    args: &[Arg<T>],
+) -> GeosmcStatus {
     // SAFETY: forwarded contract.
-    let (m, k_r) = unsafe { (inertia(m)?, arg(matrix4(k_r), "k_r")?) };
-    let law = Gsmc::new(Lagrangian::new(m, m0)?, lam, k_r)?;
-    Ok(law.with_sign_mode(sign_mode(mode)?, hysteresis)?.into())
-}
-
-/// eq:s0 — the Euclidean baseline with model `(M̂, m0)`, `Λ` and `K_s` (16, row-major).
-///
-/// # Safety
-/// As [`gsmc`].
-unsafe fn euclidean_smc<T: Real>(
-    m: *const T,
-    m0: T,
-    lam: *const T,
-    k_s: *const T,
-) -> Result<AnyController<T>, Refusal> {
-    // SAFETY: forwarded contract.
-    let (m, lam, k_s) = unsafe {
-        (
-            inertia(m)?,
-            arg(matrix4(lam), "lam")?,
-            arg(matrix4(k_s), "k_s")?,
-        )
-    };
-    Ok(EuclideanSmc::new(Lagrangian::new(m, m0)?, lam, k_s)?.into())
-}
-
-/// Quaternion PD with model `M̂`, `k_p` and `K_d` (9, row-major).
-///
-/// # Safety
-/// As [`gsmc`].
-unsafe fn quaternion_pd<T: Real>(
-    m: *const T,
-    k_p: T,
-    k_d: *const T,
-) -> Result<AnyController<T>, Refusal> {
-    // SAFETY: forwarded contract.
-    let (m, k_d) = unsafe { (inertia(m)?, arg(matrix3(k_d), "k_d")?) };
-    Ok(QuaternionPd::new(m, k_p, k_d)?.into())
-}
-
-/// Hybrid quaternion feedback with model `M̂`, `k_p`, `K_d` (9) and hysteresis width δ.
-///
-/// # Safety
-/// As [`gsmc`].
-unsafe fn hybrid_quaternion<T: Real>(
-    m: *const T,
-    k_p: T,
-    k_d: *const T,
-    hysteresis: T,
-) -> Result<AnyController<T>, Refusal> {
-    // SAFETY: forwarded contract.
-    let (m, k_d) = unsafe { (inertia(m)?, arg(matrix3(k_d), "k_d")?) };
-    Ok(HybridQuaternion::new(m, k_p, k_d, hysteresis)?.into())
-}
-
-/// Lee's SO(3) law with model `M̂`, `k_R` and `K_Ω` (9).
-///
-/// # Safety
-/// As [`gsmc`].
-unsafe fn geometric_so3<T: Real>(
-    m: *const T,
-    k_r: T,
-    k_omega: *const T,
-) -> Result<AnyController<T>, Refusal> {
-    // SAFETY: forwarded contract.
-    let (m, k_omega) = unsafe { (inertia(m)?, arg(matrix3(k_omega), "k_omega")?) };
-    Ok(GeometricSo3::new(m, k_r, k_omega)?.into())
-}
-
-/// MRP feedback with model `M̂`, `K`, `P` (9); integral gain `K_i` (0: none) and its limit
-/// (0: none; ignored without integral action).
-///
-/// # Safety
-/// As [`gsmc`].
-unsafe fn mrp_feedback<T: Real>(
-    m: *const T,
-    k: T,
-    p: *const T,
-    ki: T,
-    integral_limit: T,
-) -> Result<AnyController<T>, Refusal> {
-    // SAFETY: forwarded contract.
-    let (m, p) = unsafe { (inertia(m)?, arg(matrix3(p), "P")?) };
-    let law = MrpFeedback::new(m, k, p)?;
-    if ki == T::zero() {
-        return Ok(law.into());
+    unsafe {
+        init(out, err, || {
+            let unknown = Refusal::Arg(GeosmcStatus::Unknown, "name", "is not a law");
+            let law = AnyController::<T>::LAWS.iter().find(|l| l.name == name);
+            let law = law.filter(|l| l.params.len() == args.len() && args.len() <= MAX_PARAMS);
+            let law = law.ok_or(unknown)?;
+            let m = inertia(m)?;
+            let mut given = [("", None); MAX_PARAMS];
+            for ((slot, p), a) in given.iter_mut().zip(law.params).zip(args) {
+                *slot = (p.name, a.value(p)?);
+            }
+            let given = &given[..args.len()];
+            AnyController::from_params(name, m, &Args::new(given))
+                .ok_or(unknown)?
+                .map_err(Refusal::from)
+        })
     }
-    let limit = (integral_limit != T::zero()).then_some(integral_limit);
-    Ok(law.with_integral(ki, limit)?.into())
 }
 
 /// The registry law `name` with the gains of Table 1 (matched gains for the standard laws).
@@ -353,236 +302,6 @@ pub unsafe extern "C" fn geosmc_table1_init_f64(
 ) -> GeosmcStatus {
     // SAFETY: forwarded contract.
     unsafe { init(out, err, || table1(name, inertia)) }
-}
-
-/// eq:CtrlS1 — the GSMC: model `inertia[9]` and `m0` (in `[λmin, λmax]`, lem2), `lam > 0`,
-/// `k_r[16]` symmetric positive definite, `sign_mode` a `GeosmcSignMode` and
-/// `hysteresis` δ in (0, 1).
-///
-/// # Safety
-/// `out`, `err` `NULL` or caller-owned; arrays `NULL` or of the sizes named.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn geosmc_gsmc_init_f32(
-    out: *mut GeosmcControllerF32,
-    inertia: *const f32,
-    m0: f32,
-    lam: f32,
-    k_r: *const f32,
-    sign_mode: i32,
-    hysteresis: f32,
-    err: *mut GeosmcError,
-) -> GeosmcStatus {
-    // SAFETY: forwarded contract.
-    unsafe {
-        init(out, err, || {
-            gsmc(inertia, m0, lam, k_r, sign_mode, hysteresis)
-        })
-    }
-}
-
-/// As [`geosmc_gsmc_init_f32`], in double precision.
-///
-/// # Safety
-/// As [`geosmc_gsmc_init_f32`].
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn geosmc_gsmc_init_f64(
-    out: *mut GeosmcControllerF64,
-    inertia: *const f64,
-    m0: f64,
-    lam: f64,
-    k_r: *const f64,
-    sign_mode: i32,
-    hysteresis: f64,
-    err: *mut GeosmcError,
-) -> GeosmcStatus {
-    // SAFETY: forwarded contract.
-    unsafe {
-        init(out, err, || {
-            gsmc(inertia, m0, lam, k_r, sign_mode, hysteresis)
-        })
-    }
-}
-
-/// eq:s0 — the Euclidean baseline: model `inertia[9]` and `m0`, `lam[16]` and `k_s[16]`
-/// symmetric positive definite.
-///
-/// # Safety
-/// As [`geosmc_gsmc_init_f32`].
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn geosmc_euclidean_smc_init_f32(
-    out: *mut GeosmcControllerF32,
-    inertia: *const f32,
-    m0: f32,
-    lam: *const f32,
-    k_s: *const f32,
-    err: *mut GeosmcError,
-) -> GeosmcStatus {
-    // SAFETY: forwarded contract.
-    unsafe { init(out, err, || euclidean_smc(inertia, m0, lam, k_s)) }
-}
-
-/// As [`geosmc_euclidean_smc_init_f32`], in double precision.
-///
-/// # Safety
-/// As [`geosmc_gsmc_init_f32`].
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn geosmc_euclidean_smc_init_f64(
-    out: *mut GeosmcControllerF64,
-    inertia: *const f64,
-    m0: f64,
-    lam: *const f64,
-    k_s: *const f64,
-    err: *mut GeosmcError,
-) -> GeosmcStatus {
-    // SAFETY: forwarded contract.
-    unsafe { init(out, err, || euclidean_smc(inertia, m0, lam, k_s)) }
-}
-
-/// Quaternion PD (Wen & Kreutz-Delgado): model `inertia[9]`, `k_p > 0`, `k_d[9]` symmetric
-/// positive definite.
-///
-/// # Safety
-/// As [`geosmc_gsmc_init_f32`].
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn geosmc_quaternion_pd_init_f32(
-    out: *mut GeosmcControllerF32,
-    inertia: *const f32,
-    k_p: f32,
-    k_d: *const f32,
-    err: *mut GeosmcError,
-) -> GeosmcStatus {
-    // SAFETY: forwarded contract.
-    unsafe { init(out, err, || quaternion_pd(inertia, k_p, k_d)) }
-}
-
-/// As [`geosmc_quaternion_pd_init_f32`], in double precision.
-///
-/// # Safety
-/// As [`geosmc_gsmc_init_f32`].
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn geosmc_quaternion_pd_init_f64(
-    out: *mut GeosmcControllerF64,
-    inertia: *const f64,
-    k_p: f64,
-    k_d: *const f64,
-    err: *mut GeosmcError,
-) -> GeosmcStatus {
-    // SAFETY: forwarded contract.
-    unsafe { init(out, err, || quaternion_pd(inertia, k_p, k_d)) }
-}
-
-/// Hybrid quaternion feedback (Mayhew, Sanfelice & Teel): model `inertia[9]`, `k_p > 0`,
-/// `k_d[9]` symmetric positive definite, `hysteresis` δ in (0, 1).
-///
-/// # Safety
-/// As [`geosmc_gsmc_init_f32`].
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn geosmc_hybrid_quaternion_init_f32(
-    out: *mut GeosmcControllerF32,
-    inertia: *const f32,
-    k_p: f32,
-    k_d: *const f32,
-    hysteresis: f32,
-    err: *mut GeosmcError,
-) -> GeosmcStatus {
-    // SAFETY: forwarded contract.
-    unsafe {
-        init(out, err, || {
-            hybrid_quaternion(inertia, k_p, k_d, hysteresis)
-        })
-    }
-}
-
-/// As [`geosmc_hybrid_quaternion_init_f32`], in double precision.
-///
-/// # Safety
-/// As [`geosmc_gsmc_init_f32`].
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn geosmc_hybrid_quaternion_init_f64(
-    out: *mut GeosmcControllerF64,
-    inertia: *const f64,
-    k_p: f64,
-    k_d: *const f64,
-    hysteresis: f64,
-    err: *mut GeosmcError,
-) -> GeosmcStatus {
-    // SAFETY: forwarded contract.
-    unsafe {
-        init(out, err, || {
-            hybrid_quaternion(inertia, k_p, k_d, hysteresis)
-        })
-    }
-}
-
-/// Geometric tracking on SO(3) (Lee): model `inertia[9]`, `k_r > 0`, `k_omega[9]`
-/// symmetric positive definite.
-///
-/// # Safety
-/// As [`geosmc_gsmc_init_f32`].
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn geosmc_geometric_so3_init_f32(
-    out: *mut GeosmcControllerF32,
-    inertia: *const f32,
-    k_r: f32,
-    k_omega: *const f32,
-    err: *mut GeosmcError,
-) -> GeosmcStatus {
-    // SAFETY: forwarded contract.
-    unsafe { init(out, err, || geometric_so3(inertia, k_r, k_omega)) }
-}
-
-/// As [`geosmc_geometric_so3_init_f32`], in double precision.
-///
-/// # Safety
-/// As [`geosmc_gsmc_init_f32`].
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn geosmc_geometric_so3_init_f64(
-    out: *mut GeosmcControllerF64,
-    inertia: *const f64,
-    k_r: f64,
-    k_omega: *const f64,
-    err: *mut GeosmcError,
-) -> GeosmcStatus {
-    // SAFETY: forwarded contract.
-    unsafe { init(out, err, || geometric_so3(inertia, k_r, k_omega)) }
-}
-
-/// MRP feedback (Schaub & Junkins; Basilisk's mrpFeedback): model `inertia[9]`, `k > 0`,
-/// `p[9]` symmetric positive definite; integral gain `ki` (0: no integral action) and the
-/// limit of `K ∫σ dt` per axis (0: no limit; ignored when `ki` is 0).
-///
-/// # Safety
-/// As [`geosmc_gsmc_init_f32`].
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn geosmc_mrp_feedback_init_f32(
-    out: *mut GeosmcControllerF32,
-    inertia: *const f32,
-    k: f32,
-    p: *const f32,
-    ki: f32,
-    integral_limit: f32,
-    err: *mut GeosmcError,
-) -> GeosmcStatus {
-    // SAFETY: forwarded contract.
-    unsafe { init(out, err, || mrp_feedback(inertia, k, p, ki, integral_limit)) }
-}
-
-/// As [`geosmc_mrp_feedback_init_f32`], in double precision.
-///
-/// # Safety
-/// As [`geosmc_gsmc_init_f32`].
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn geosmc_mrp_feedback_init_f64(
-    out: *mut GeosmcControllerF64,
-    inertia: *const f64,
-    k: f64,
-    p: *const f64,
-    ki: f64,
-    integral_limit: f64,
-    err: *mut GeosmcError,
-) -> GeosmcStatus {
-    // SAFETY: forwarded contract.
-    unsafe { init(out, err, || mrp_feedback(inertia, k, p, ki, integral_limit)) }
 }
 
 /// The torque `tau[3]` (N m) of controller `c` at the measured attitude `q[4]` and body rate

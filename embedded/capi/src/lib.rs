@@ -24,11 +24,13 @@
 mod body;
 mod controller;
 mod ffi;
+mod laws;
 mod reference;
 mod status;
 
 pub use body::*;
 pub use controller::*;
+pub use laws::*;
 pub use reference::*;
 pub use status::*;
 

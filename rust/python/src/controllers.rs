@@ -1,6 +1,8 @@
 //! Bindings of the controllers: one base class `geosmc.Controller` with every shared method,
-//! written once over the core's registry ([`AnyController`]), and per law only its class
-//! with a constructor (the `laws!` list at the end). Conversion and validation only.
+//! written once over the core's registry ([`AnyController`]), including the constructor of
+//! every law: a law's class (generated Python, `geosmc._laws`) names its law, and the
+//! arguments are converted by the kinds of the law's parameters ([`Param`]) and given to
+//! the core's [`AnyController::from_params`]. No law is named here. Conversion only.
 //!
 //! Thread safety: the classes are `frozen`; the law lives behind a `Mutex` that is held only
 //! around the arithmetic, after every argument has been converted (an argument's
@@ -13,25 +15,18 @@
 
 use std::sync::{Mutex, MutexGuard};
 
-use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
+use nalgebra::{Vector3, Vector4};
 use numpy::{PyArray1, PyArray2};
-use pyo3::PyClassInitializer;
 use pyo3::exceptions::{PyNotImplementedError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::pyclass::CompareOp;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::{PyDict, PyTuple, PyType};
 
 use super::convert::{
-    Real, Text, bad, gain, gain_or, inertia, out_mat, out_vec, quat, real_opt, value_error, vec3,
-    vec4,
+    Real, Text, bad, inertia, out_mat, out_vec, quat, scalar, value_error, vec3, vec4,
 };
-use geosmc::controllers::sign::SignMode;
-use geosmc::controllers::{
-    AnyController, Command, ControlLaw, Controller, Desired, Diagnostics, EuclideanSmc,
-    GeometricSo3, Gsmc, HybridQuaternion, MrpFeedback, QuaternionPd, Value,
-};
-use geosmc::inertia::Inertia;
-use geosmc::lagrange::Lagrangian;
+use geosmc::controllers::params::{Args, Kind, Param};
+use geosmc::controllers::{AnyController, Command, Controller, Desired, Diagnostics, Value};
 
 type Arr1<'py> = Bound<'py, PyArray1<f64>>;
 
@@ -132,13 +127,6 @@ pub struct PyController {
 }
 
 impl PyController {
-    /// The initializer of a compiled law's Python object.
-    fn of(law: impl Into<AnyController<f64>>) -> PyClassInitializer<Self> {
-        PyClassInitializer::from(Self {
-            law: Some(Mutex::new(law.into())),
-        })
-    }
-
     /// The law, locked; a `NotImplementedError` for a Python subclass without one.
     fn lock(&self, method: &str) -> PyResult<MutexGuard<'_, AnyController<f64>>> {
         match &self.law {
@@ -226,11 +214,19 @@ fn restore_state(law: &mut AnyController<f64>, state: &Bound<'_, PyDict>) -> PyR
 
 #[pymethods]
 impl PyController {
-    /// A Python subclass calls this (implicitly); it carries no compiled law.
+    /// A law's class (`geosmc.GSMC(inertia, **params)`) builds its compiled law; a Python
+    /// subclass of `Controller` calls this implicitly and carries none.
     #[new]
-    #[pyo3(signature = (*_args, **_kwargs))]
-    fn new(_args: &Bound<'_, PyTuple>, _kwargs: Option<&Bound<'_, PyDict>>) -> Self {
-        Self { law: None }
+    #[classmethod]
+    #[pyo3(signature = (*args, **kwargs))]
+    fn new(
+        cls: &Bound<'_, PyType>,
+        args: &Bound<'_, PyTuple>,
+        kwargs: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        Ok(Self {
+            law: law_of(cls, args, kwargs)?.map(Mutex::new),
+        })
     }
 
     /// The body torque τ (3,) for the measurement (q, omega) and the reference (q_d,
@@ -574,221 +570,129 @@ impl Controller<f64> for Callback<'_> {
     }
 }
 
-/// The model of a law: the validated `M̂` and `m0` (default: Table 1's 6, clamped into
-/// `[λmin(M̂), λmax(M̂)]`; an explicit value outside the range is refused).
-fn model(inertia: &Bound<'_, PyAny>, m0: Option<Real>) -> PyResult<Lagrangian<f64>> {
-    let m_hat: Inertia<f64> = self::inertia(inertia, "inertia")?;
-    match real_opt(m0, "m0")? {
-        None => Ok(Lagrangian::clamped(m_hat, 6.0)),
-        Some(m0) => Lagrangian::new(m_hat, m0).map_err(value_error),
+/// A law's value from the Python `obj`, by the kind of its parameter `p`.
+fn param_value(obj: &Bound<'_, PyAny>, p: &Param) -> PyResult<Option<Value<f64>>> {
+    // `None` is absent only where it is the shown default (`m0=None`); `lam=None` is refused
+    // as a value that is not a number, as every real argument of the API is.
+    if obj.is_none() && p.default == "None" {
+        return Ok(None);
     }
+    let real = |o: &Bound<'_, PyAny>| -> PyResult<f64> { o.extract::<Real>()?.get(p.name) };
+    Ok(Some(match p.kind {
+        Kind::Real | Kind::Optional => Value::Scalar(real(obj)?),
+        Kind::Gain3 => match scalar(obj) {
+            Some(k) => Value::Scalar(k),
+            None => Value::Matrix3(super::convert::matrix::<3, 3>(obj, p.name)?),
+        },
+        Kind::Gain4 => match scalar(obj) {
+            Some(k) => Value::Scalar(k),
+            None => Value::Matrix4(super::convert::matrix::<4, 4>(obj, p.name)?),
+        },
+        Kind::Choice(_) => {
+            let text = obj.extract::<Text>()?.get(p.name)?;
+            p.text(&text)
+                .map_err(|e| bad(p.name, format!("{}, got {text:?}", e.rule)))?
+        }
+    }))
 }
 
-/// A law's Python class: a subclass of `geosmc.Controller` whose constructor converts the
-/// arguments and builds the core law; `name` and `label` come from the law.
-macro_rules! law_class {
-    (
-        $(#[$doc:meta])*
-        $class:ident = $py_name:literal for $law:ident,
-        #[pyo3(signature = $sig:tt)]
-        $(#[$fattr:meta])*
-        fn new($($arg:ident: $ty:ty),* $(,)?) $body:block
-    ) => {
-        $(#[$doc])*
-        #[pyclass(name = $py_name, module = "geosmc._core", extends = PyController, frozen, subclass)]
-        pub struct $class;
-
-        #[pymethods]
-        impl $class {
-            #[new]
-            #[pyo3(signature = $sig)]
-            $(#[$fattr])*
-            fn new($($arg: $ty),*) -> PyResult<PyClassInitializer<Self>> {
-                let law: $law<f64> = $body;
-                Ok(PyController::of(law).add_subclass(Self))
-            }
-
-            /// The law's name in the registry.
-            #[classattr]
-            fn name() -> &'static str {
-                <$law<f64> as ControlLaw<f64>>::NAME
-            }
-
-            /// The law's label for plots and tables.
-            #[classattr]
-            fn label() -> &'static str {
-                <$law<f64> as ControlLaw<f64>>::LABEL
-            }
+/// The law of class `cls` (a generated class of `geosmc._laws`, or a subclass of one: its
+/// `_geosmc_law` names the law) from the constructor's arguments, `(inertia, **params)`;
+/// `None` for a Python controller, whose class names no law.
+fn law_of(
+    cls: &Bound<'_, PyType>,
+    args: &Bound<'_, PyTuple>,
+    kwargs: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Option<AnyController<f64>>> {
+    let Ok(law) = cls.getattr(pyo3::intern!(cls.py(), "_geosmc_law")) else {
+        return Ok(None);
+    };
+    let name: String = law.extract()?;
+    let info = AnyController::<f64>::LAWS
+        .iter()
+        .find(|l| l.name == name)
+        .ok_or_else(|| PyTypeError::new_err(format!("_geosmc_law: {name:?} is not a law")))?;
+    let class = info.class;
+    let m_hat = match (
+        args.len(),
+        kwargs.and_then(|k| k.get_item("inertia").ok().flatten()),
+    ) {
+        (1, None) => args.get_item(0)?,
+        (0, Some(m)) => m,
+        (0, None) => {
+            return Err(PyTypeError::new_err(format!(
+                "{class}() missing 1 required argument: 'inertia'"
+            )));
+        }
+        (n, _) => {
+            return Err(PyTypeError::new_err(format!(
+                "{class}() takes 1 positional argument (inertia) but {n} were given"
+            )));
         }
     };
-}
-
-law_class! {
-    /// The geometric sliding-mode controller (GSMC), eq:s1 and eq:CtrlS1, with eq:Tff for the
-    /// applied torque.
-    ///
-    /// `inertia` is the controller's model M̂ (3×3 SPD). `m0` lies in [λmin(M̂), λmax(M̂)]
-    /// (lem2; default Table 1's 6, clamped into the range). `lam` (λ > 0, default 0.1) and
-    /// `k_r` (K_r: a positive scalar k for k·I4, or a 4×4 SPD matrix; default 3·I4) are
-    /// Table 1's. `sign_mode` is "none" (the paper's law, target +1̄), "memoryless" (Remark 1
-    /// corrected: h = sign(q0,e)) or "hysteresis" (h flips only when h·q0,e < −hysteresis).
-    PyGsmc = "GSMC" for Gsmc,
-    #[pyo3(signature = (
-        inertia, *, m0=None, lam=Real::of(0.1), k_r=None, sign_mode=Text::of("none"),
-        hysteresis=Real::of(0.1)
-    ))]
-    #[pyo3(text_signature = "(inertia, *, m0=None, lam=0.1, k_r=None, sign_mode='none', \
-                             hysteresis=0.1)")]
-    fn new(
-        inertia: &Bound<'_, PyAny>,
-        m0: Option<Real>,
-        lam: Real,
-        k_r: Option<&Bound<'_, PyAny>>,
-        sign_mode: Text,
-        hysteresis: Real,
-    ) {
-        let (lam, hysteresis) = (lam.get("lam")?, hysteresis.get("hysteresis")?);
-        let sign_mode = sign_mode.get("sign_mode")?;
-        let sign_mode = sign_mode.as_str();
-        let model = model(inertia, m0)?;
-        let k_r: Matrix4<f64> = gain(k_r, "k_r", 3.0)?;
-        let mode = SignMode::from_name(sign_mode)
-            .map_err(|e| bad("sign_mode", format!("{}, got {sign_mode:?}", e.rule)))?;
-        Gsmc::new(model, lam, k_r)
-            .and_then(|g| g.with_sign_mode(mode, hysteresis))
-            .map_err(value_error)?
-    }
-}
-
-law_class! {
-    /// The Euclidean sliding-mode baseline, a RECONSTRUCTION of "controller (37)" of
-    /// Espindola & Tang's four-DOF paper (not available): s0 = q̇ − q̇_d + Λ(q − q_d) (eq:s0),
-    /// τ̄ = D q̈_r + C q̇_r − K_s s0, τ = 2 Jᵀ(q) τ̄.
-    ///
-    /// `inertia` is the controller's model M̂; `m0` as for GSMC. `lam` is Λ and `k_s` is K_s,
-    /// each a positive scalar k for k·I4 or a 4×4 SPD matrix (defaults Table 1's 0.1·I4 and
-    /// 3·I4).
-    PyEuclideanSmc = "EuclideanSMC" for EuclideanSmc,
-    #[pyo3(signature = (inertia, *, m0=None, lam=None, k_s=None))]
-    fn new(
-        inertia: &Bound<'_, PyAny>,
-        m0: Option<Real>,
-        lam: Option<&Bound<'_, PyAny>>,
-        k_s: Option<&Bound<'_, PyAny>>,
-    ) {
-        let model = model(inertia, m0)?;
-        let lam: Matrix4<f64> = gain(lam, "lam", 0.1)?;
-        let k_s: Matrix4<f64> = gain(k_s, "k_s", 3.0)?;
-        EuclideanSmc::new(model, lam, k_s).map_err(value_error)?
-    }
-}
-
-law_class! {
-    /// Quaternion PD with the exact tracking feed-forward (Wen & Kreutz-Delgado, IEEE TAC
-    /// 36(10), 1991): τ = −k_p q⃗_e − k_d ω_e + FF, FF = ω × M̂ω − M̂(ω × v) + M̂ R_eᵀ ω̇_d.
-    /// It always drives q_e to +1̄, so it unwinds.
-    ///
-    /// `inertia` is the model M̂. `k_p` (> 0) and `k_d` (a positive scalar or a 3×3 SPD matrix)
-    /// default to the gains matched to Table 1's GSMC: k_p = 2λK = 0.6, k_d = K I3 + λ M̂.
-    PyQuaternionPd = "QuaternionPD" for QuaternionPd,
-    #[pyo3(signature = (inertia, *, k_p=None, k_d=None))]
-    fn new(inertia: &Bound<'_, PyAny>, k_p: Option<Real>, k_d: Option<&Bound<'_, PyAny>>) {
-        let k_p = real_opt(k_p, "k_p")?;
-        let m_hat = self::inertia(inertia, "inertia")?;
-        let matched = QuaternionPd::table1(m_hat);
-        let k_d: Matrix3<f64> = gain_or(k_d, "k_d", *matched.k_d())?;
-        QuaternionPd::new(m_hat, k_p.unwrap_or(matched.k_p()), k_d).map_err(value_error)?
-    }
-}
-
-law_class! {
-    /// Hysteretic hybrid quaternion feedback (Mayhew, Sanfelice & Teel, IEEE TAC 56(11),
-    /// 2011): τ = −k_p h q⃗_e − k_d ω_e + FF, with h starting at +1 and flipping when
-    /// h q0,e < −delta (the GSMC's hysteresis rule). No unwinding, no chattering under noise
-    /// smaller than delta.
-    ///
-    /// `k_p`, `k_d` as for QuaternionPD (matched defaults); `delta` in (0, 1), default 0.1.
-    PyHybridQuaternion = "HybridQuaternion" for HybridQuaternion,
-    #[pyo3(signature = (inertia, *, k_p=None, k_d=None, delta=Real::of(0.1)))]
-    #[pyo3(text_signature = "(inertia, *, k_p=None, k_d=None, delta=0.1)")]
-    fn new(
-        inertia: &Bound<'_, PyAny>,
-        k_p: Option<Real>,
-        k_d: Option<&Bound<'_, PyAny>>,
-        delta: Real,
-    ) {
-        let (k_p, delta) = (real_opt(k_p, "k_p")?, delta.get("delta")?);
-        let m_hat = self::inertia(inertia, "inertia")?;
-        let matched = QuaternionPd::table1(m_hat);
-        let k_d: Matrix3<f64> = gain_or(k_d, "k_d", *matched.k_d())?;
-        HybridQuaternion::new(m_hat, k_p.unwrap_or(matched.k_p()), k_d, delta)
-            .map_err(value_error)?
-    }
-}
-
-law_class! {
-    /// Geometric tracking on SO(3) (Lee, ACC 2011): e_R = ½(R_dᵀR − RᵀR_d)^∨,
-    /// e_Ω = ω − RᵀR_d ω_d, τ = −k_R e_R − k_Ω e_Ω + ω × M̂ω − M̂(ω^ RᵀR_d ω_d − RᵀR_d ω̇_d).
-    /// No unwinding, but an undesired equilibrium at every 180° error (e_R = 0 there).
-    ///
-    /// `k_R` (> 0) and `k_Omega` (a positive scalar or a 3×3 SPD matrix) default to the gains
-    /// matched to Table 1's GSMC: k_R = λK = 0.3, k_Omega = K I3 + λ M̂.
-    PyGeometricSo3 = "GeometricSO3" for GeometricSo3,
-    #[pyo3(signature = (inertia, *, k_R=None, k_Omega=None))]
-    #[allow(non_snake_case)]
-    fn new(inertia: &Bound<'_, PyAny>, k_R: Option<Real>, k_Omega: Option<&Bound<'_, PyAny>>) {
-        let k_R = real_opt(k_R, "k_R")?;
-        let m_hat = self::inertia(inertia, "inertia")?;
-        let matched = GeometricSo3::table1(m_hat);
-        let k_omega: Matrix3<f64> = gain_or(k_Omega, "k_Omega", *matched.k_omega())?;
-        GeometricSo3::new(m_hat, k_R.unwrap_or(matched.k_r()), k_omega).map_err(value_error)?
-    }
-}
-
-law_class! {
-    /// MRP feedback (Schaub & Junkins, Analytical Mechanics of Space Systems, AIAA, 4th ed. 2018,
-    /// ch. 8; the law of Basilisk's mrpFeedback, without reaction wheels): σ = q⃗_e/(1 + q0,e)
-    /// after the shadow switch, τ = −Kσ − P(ω_e + Ki z) + (v + Ki z) × (M̂ω)
-    /// − M̂(ω × v − R_eᵀ ω̇_d), with z = K∫σ dt + M̂ ω_e when integral action is on.
-    ///
-    /// `K` (> 0) and `P` (a positive scalar or a 3×3 SPD matrix) default to the gains matched to
-    /// Table 1's GSMC: K = 4λK = 1.2, P = K I3 + λ M̂. `Ki` (> 0) turns integral action on; its
-    /// integral is limited entrywise to `integral_limit` if given. The integral advances by the
-    /// time between calls (`torque(..., t=...)`; simulate passes the sample time).
-    PyMrpFeedback = "MRPFeedback" for MrpFeedback,
-    #[pyo3(signature = (inertia, *, K=None, P=None, Ki=None, integral_limit=None))]
-    #[allow(non_snake_case)]
-    fn new(
-        inertia: &Bound<'_, PyAny>,
-        K: Option<Real>,
-        P: Option<&Bound<'_, PyAny>>,
-        Ki: Option<Real>,
-        integral_limit: Option<Real>,
-    ) {
-        let (K, Ki) = (real_opt(K, "K")?, real_opt(Ki, "Ki")?);
-        let integral_limit = real_opt(integral_limit, "integral_limit")?;
-        let m_hat = self::inertia(inertia, "inertia")?;
-        let matched = MrpFeedback::table1(m_hat);
-        let p: Matrix3<f64> = gain_or(P, "P", *matched.p())?;
-        let law = MrpFeedback::new(m_hat, K.unwrap_or(matched.k()), p).map_err(value_error)?;
-        match (Ki, integral_limit) {
-            (Some(ki), limit) => law.with_integral(ki, limit).map_err(value_error)?,
-            (None, Some(_)) => {
-                return Err(bad("integral_limit", "applies only with integral action (Ki)"));
-            }
-            (None, None) => law,
+    let m_hat = inertia(&m_hat, "inertia")?;
+    let mut given: Vec<(&'static str, Option<Value<f64>>)> = Vec::new();
+    for (key, value) in kwargs.into_iter().flatten() {
+        let key: String = key.extract()?;
+        if key == "inertia" {
+            continue;
         }
+        let Some(p) = info.params.iter().find(|p| p.name == key) else {
+            return Err(PyTypeError::new_err(format!(
+                "{class}() got an unexpected keyword argument {key:?}"
+            )));
+        };
+        given.push((p.name, param_value(&value, p)?));
+    }
+    match AnyController::from_params(info.name, m_hat, &Args::new(&given)) {
+        Some(law) => law.map(Some).map_err(value_error),
+        None => Err(PyTypeError::new_err(format!(
+            "_geosmc_law: {name:?} is not a law"
+        ))),
     }
 }
 
-/// Registers the base class and every law's class.
+/// What each law of the registry is and takes, for `scripts/generate_laws.py` (which writes
+/// the Python classes and the C constructors from it): a list of dicts with `name`,
+/// `class`, `label`, `summary` and `params` (dicts with `name`, `kind`, `choices`,
+/// `default`, `doc`), in registry order.
+#[pyfunction]
+fn laws(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
+    AnyController::<f64>::LAWS
+        .iter()
+        .map(|law| {
+            let d = PyDict::new(py);
+            d.set_item("name", law.name)?;
+            d.set_item("class", law.class)?;
+            d.set_item("label", law.label)?;
+            d.set_item("summary", law.summary)?;
+            let params = law
+                .params
+                .iter()
+                .map(|p| {
+                    let e = PyDict::new(py);
+                    e.set_item("name", p.name)?;
+                    e.set_item("kind", p.kind.name())?;
+                    let choices: &[&str] = match p.kind {
+                        Kind::Choice(c) => c,
+                        _ => &[],
+                    };
+                    e.set_item("choices", choices.to_vec())?;
+                    e.set_item("default", p.default)?;
+                    e.set_item("doc", p.doc)?;
+                    Ok(e)
+                })
+                .collect::<PyResult<Vec<_>>>()?;
+            d.set_item("params", params)?;
+            Ok(d)
+        })
+        .collect()
+}
+
+/// Registers the base class of every controller and the laws' description; the laws'
+/// classes are generated Python (`geosmc._laws`).
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyController>()?;
-    m.add_class::<PyGsmc>()?;
-    m.add_class::<PyEuclideanSmc>()?;
-    m.add_class::<PyQuaternionPd>()?;
-    m.add_class::<PyHybridQuaternion>()?;
-    m.add_class::<PyGeometricSo3>()?;
-    m.add_class::<PyMrpFeedback>()?;
+    m.add_function(wrap_pyfunction!(laws, m)?)?;
     Ok(())
 }

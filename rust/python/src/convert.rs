@@ -16,7 +16,7 @@ use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBool, PyFloat, PyInt};
 
 use geosmc::error::ParamError;
-use geosmc::inertia::{Inertia, check_gain};
+use geosmc::inertia::Inertia;
 use geosmc::s3::unit;
 use geosmc::ts3::tangent_part;
 
@@ -322,33 +322,6 @@ pub fn tangent(obj: &Bound<'_, PyAny>, name: &str, q: &Vector4<f64>) -> PyResult
 pub fn inertia(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Inertia<f64>> {
     let m = matrix::<3, 3>(obj, name)?;
     Inertia::new(m).map_err(value_error_as(name))
-}
-
-/// A symmetric positive-definite `N×N` gain: a positive scalar `k` (meaning `k I`) or an
-/// `N×N` array. `None` gives `default · I`.
-pub fn gain<const N: usize>(
-    obj: Option<&Bound<'_, PyAny>>,
-    name: &'static str,
-    default: f64,
-) -> PyResult<SMatrix<f64, N, N>> {
-    gain_or(obj, name, SMatrix::<f64, N, N>::identity() * default)
-}
-
-/// A symmetric positive-definite `N×N` gain as for [`gain`]; `None` gives `default` (a gain
-/// the core computed, e.g. a matched default).
-pub fn gain_or<const N: usize>(
-    obj: Option<&Bound<'_, PyAny>>,
-    name: &'static str,
-    default: SMatrix<f64, N, N>,
-) -> PyResult<SMatrix<f64, N, N>> {
-    let Some(o) = obj else {
-        return Ok(default);
-    };
-    let k = match scalar(o) {
-        Some(k) => SMatrix::<f64, N, N>::identity() * k,
-        None => matrix::<N, N>(o, name)?,
-    };
-    check_gain(&k, name).map_err(value_error)
 }
 
 /// A real number given as a Python `int`/`float`, a numpy number or a 0-d array (never a
