@@ -8,6 +8,7 @@ import ast
 import importlib.util
 import inspect
 import pickle
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -31,7 +32,10 @@ def _generator():
     return module
 
 
-@pytest.mark.skipif(not SCRIPT.exists(), reason="needs the repository (not the wheel's test run)")
+@pytest.mark.skipif(
+    not SCRIPT.exists() or shutil.which("rustfmt") is None,
+    reason="needs the repository and rustfmt (not the installed wheel's test run)",
+)
 def test_generated_files_are_fresh():
     """Regenerate with ``python scripts/generate_laws.py`` (then ``scripts/embedded.sh
     --header``) after changing a law's parameters or the registry."""
