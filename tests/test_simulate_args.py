@@ -6,6 +6,7 @@ silently ignored), and the validation of every parameter.
 
 from __future__ import annotations
 
+import inspect
 from typing import Any
 
 import numpy as np
@@ -142,13 +143,34 @@ def test_a_keyword_that_does_not_apply_is_a_type_error_saying_where_it_belongs(
     assert key in message and where in message, message
 
 
+def _every_gain(name):
+    """Every keyword of the constructor's signature (not a hand-written list; the optional
+    ones included), each with a valid value: the default law's, or 0.01 for one that is
+    absent by default (MRP's ``Ki`` and ``integral_limit``)."""
+    cls = REGISTRY[name]
+    base = cls(PAPER_M).params
+    sig = inspect.signature(cls).parameters.values()
+    return {p.name: base.get(p.name, 0.01) for p in sig if p.kind is p.KEYWORD_ONLY}
+
+
 @pytest.mark.parametrize("name", list(REGISTRY))
 def test_every_gain_of_a_name_is_accepted_and_acts(name):
-    """Each keyword a law's constructor takes is a valid override for its name (and the
-    run is that object's run)."""
-    for key, value in REGISTRY[name](PAPER_M).params.items():
-        r = simulate(name, t_final=0.1, **{key: value})
-        assert_same_run(r, simulate(REGISTRY[name](PAPER_M, **{key: value}), t_final=0.1))
+    """Each keyword a law's constructor takes is a valid override for its name in
+    ``simulate``, ``simulate_batch`` and ``monte_carlo`` (and the run is that object's run).
+    Issue 19, defect 1: ``simulate("mrp_feedback", Ki=0.01)`` was a TypeError."""
+    gains = _every_gain(name)
+    obj = REGISTRY[name](PAPER_M, **gains)
+    assert_same_run(simulate(name, t_final=0.1, **gains), simulate(obj, t_final=0.1))
+    q0 = np.array([[1.0, 0.0, 0.0, 0.0], [0.8, 0.6, 0.0, 0.0]])
+    by_name = geosmc.simulate_batch(name, q0=q0, t_final=0.1, **gains)
+    assert np.array_equal(by_name.q, geosmc.simulate_batch(obj, q0=q0, t_final=0.1).q)
+    mc = geosmc.monte_carlo(2, controller=name, t_final=0.1, progress=False, **gains)
+    ref = geosmc.monte_carlo(2, controller=obj, t_final=0.1, progress=False)
+    assert np.array_equal(mc["q_err_final"], ref["q_err_final"])
+    for key, value in gains.items():
+        if key != "integral_limit":  # it applies only with Ki (a ValueError saying so)
+            r = simulate(name, t_final=0.1, **{key: value})
+            assert_same_run(r, simulate(REGISTRY[name](PAPER_M, **{key: value}), t_final=0.1))
 
 
 # ----------------------------------------------------------------------------- overrides

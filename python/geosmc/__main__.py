@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from geosmc import RigidBody, __version__, lie
+from geosmc import RigidBody, __version__, _core, lie
 from geosmc.simulation import PAPER_INERTIA
 
 
@@ -27,8 +27,10 @@ def demo(t_final: float = 10.0, dt: float = 1e-3) -> int:
         h = PAPER_INERTIA @ w
         return 0.5 * float(w @ h), lie.rotation(q) @ h
 
+    # The time grid of every run (the core's rule, as `reproduce` and `simulate` apply it):
+    # a `t_final` that is not a whole number of steps `dt`, or too many steps, is refused.
+    steps = _core.steps(t_final, dt)
     e0, h0 = invariants(q, omega)
-    steps = round(t_final / dt)
     for _ in range(steps):
         q, omega = body.step(q, omega, tau, dt)
     e1, h1 = invariants(q, omega)

@@ -47,7 +47,14 @@ from geosmc.controllers import REGISTRY, Controller
 from geosmc.controllers import label as law_label
 from geosmc.metrics import angle_deg, header, json_safe, last_time_above, unit
 from geosmc.monte_carlo import MonteCarloResult, monte_carlo
-from geosmc.simulation import PAPER_INERTIA, SimulationResult, check_count, check_seed, simulate
+from geosmc.simulation import (
+    PAPER_INERTIA,
+    SimulationResult,
+    check_count,
+    check_flag,
+    check_seed,
+    simulate,
+)
 
 #: Configured variants, each listed after its law: the GSMC with the hysteretic sign of
 #: Remark 1, and the MRP law with integral action, Ki = 0.01 (0.05 and 0.1 did not settle
@@ -288,6 +295,8 @@ def benchmark(
         plots: write the figures and the animation (needs matplotlib).
         progress: show a progress bar.
     """
+    quick, plots = check_flag(quick, "quick"), check_flag(plots, "plots")
+    progress = check_flag(progress, "progress")
     if isinstance(controllers, str):
         raise ValueError(
             f"controllers: must be a sequence of names, got the string {controllers!r}"

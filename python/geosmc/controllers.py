@@ -20,9 +20,10 @@ arithmetic, never refused.
 (and, if it has them, ``diagnostics``, ``reset`` and ``with_inertia``), or pass any object
 with such a ``torque`` method: :func:`geosmc.simulate` calls it back every sample in the same
 closed loop, so a law prototyped in Python is compared with the compiled ones in the same
-harness. It costs a Python call per sample (about 8 µs, so about 0.8 s for the paper's 100 s
-run at 1 ms, against 27 ms compiled; ``benches/bench_python.py`` measures it). A controller
-without a sliding variable records ``s = None``.
+harness. It costs one Python call per sample, beside the law's own arithmetic (measured by
+``python benches/bench_python.py``; its number is quoted in one place, the README's "A
+controller of your own"). A controller without a sliding variable records
+``s = None``.
 """
 
 from __future__ import annotations
@@ -30,9 +31,7 @@ from __future__ import annotations
 from functools import cache
 from typing import Any
 
-import numpy as np
-
-from geosmc import _laws
+from geosmc import _core, _laws
 from geosmc._core import Controller
 from geosmc._laws import *  # noqa: F403 — every law's class, by _laws.__all__
 
@@ -52,8 +51,10 @@ REGISTRY: dict[str, type[Controller]] = _compiled_laws()
 
 @cache
 def gain_names(law: str) -> tuple[str, ...]:
-    """The keyword arguments (gains) of the law named ``law``, in constructor order."""
-    return tuple(REGISTRY[law](np.eye(3)).params)
+    """The keyword arguments (gains) of the law named ``law``, in constructor order: every
+    parameter the law describes (``ControlLaw::PARAMS``), the optional ones included
+    (``MRPFeedback``'s ``Ki`` and ``integral_limit``)."""
+    return next(tuple(p["name"] for p in d["params"]) for d in _core.laws() if d["name"] == law)
 
 
 def name(controller: Any) -> str:

@@ -29,7 +29,9 @@ from geosmc.simulation import (
     TABLE1,
     _noise_pair,
     arrays_match,
+    check_auto,
     check_count,
+    check_flag,
     check_real,
     check_seed,
     npz_path,
@@ -285,6 +287,8 @@ def monte_carlo(
     if not (isinstance(precision, str) and precision in ("f64", "f32")):
         raise ValueError(f"precision: must be 'f64' or 'f32', got {precision!r}")
     runs = check_count(runs, "runs")
+    progress = check_flag(progress, "progress")
+    lanes, isa = check_auto(lanes, "lanes"), check_auto(isa, "isa")
     check_seed(seed)
     tol = check_real(tol, "tol")
     if tol <= 0:

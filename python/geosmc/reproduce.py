@@ -16,7 +16,7 @@ from typing import Any
 
 from geosmc import metrics as mx
 from geosmc.metrics import PAPER_CONTROLLERS, STEADY_FROM, Claim, header
-from geosmc.simulation import SCENARIOS, simulate
+from geosmc.simulation import SCENARIOS, check_flag, simulate
 
 #: The columns of the summary's main table and their number formats.
 TABLE = (
@@ -105,6 +105,7 @@ def reproduce(
 ) -> dict[str, Any]:
     """Runs every scenario for the paper's two controllers and writes figures and summaries
     to ``out``."""
+    plots, verbose = check_flag(plots, "plots"), check_flag(verbose, "verbose")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()

@@ -259,6 +259,23 @@ def check_count(value: Any, name: str, low: int = 0, high: int = 2**64 - 1) -> i
     return int(value)
 
 
+def check_flag(value: Any, name: str) -> bool:
+    """The one rule for true/false options: a Python or numpy bool only (a ``TypeError``
+    naming ``name`` for anything else: a string such as ``"no"`` is not false, and None is
+    not a choice)."""
+    if not isinstance(value, bool | np.bool_):
+        raise TypeError(f"{name}: must be True or False, got {type(value).__name__} {value!r}")
+    return bool(value)
+
+
+def check_auto(value: Any, name: str) -> Any:
+    """``value`` of an option whose default is ``"auto"`` (``lanes``, ``isa``): None is not
+    a way to say it (a ``TypeError``); the value itself is checked by the core."""
+    if value is None:
+        raise TypeError(f"{name}: must be 'auto' or a value the docs list, got None")
+    return value
+
+
 def check_real(value: Any, name: str) -> float:
     """The one rule for real arguments, as the core's: a Python int or float or a numpy
     integer or floating scalar (never a bool or a string; a ``TypeError`` naming ``name``),
@@ -579,6 +596,7 @@ def simulate_batch(
     ctrl, plant = resolve(
         controller, scenario, overrides, caller="simulate_batch", plant_keys=plant_keys, own=own
     )
+    isa = check_auto(isa, "isa")
     q = np.asarray(q0)
     if q.ndim != 2 or q.shape[1] != 4 or q.shape[0] < 1:
         raise ValueError(f"q0: must have shape (N, 4) with N >= 1 (one row per run), got {q.shape}")

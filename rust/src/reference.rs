@@ -3,7 +3,7 @@
 use nalgebra::{RealField, SVector, Vector3, Vector4, convert};
 
 use crate::controllers::Desired;
-use crate::error::{ParamError, finite, finite_all};
+use crate::error::{ParamError, Rule, finite, finite_all};
 use crate::plant::kinematics;
 use crate::precision::{Cast, round};
 use crate::rk4::{Rk4, System};
@@ -78,7 +78,9 @@ impl<T: RealField + Copy> Profile<T> {
     /// profile.
     ///
     /// # Errors
-    /// `omega_d`, `omega_d_amplitude` and `omega_d_frequency` must be finite.
+    /// `omega_d`, `omega_d_amplitude` and `omega_d_frequency` must be finite, and a nonzero
+    /// amplitude needs a nonzero frequency (at frequency 0 it would have no effect at all:
+    /// [`Rule::OnlyWith`](crate::Rule::OnlyWith), naming `omega_d_amplitude`).
     ///
     /// # Examples
     /// ```
@@ -87,6 +89,8 @@ impl<T: RealField + Copy> Profile<T> {
     /// let p = Profile::sinusoid(Vector3::zeros(), Vector3::new(0.1, 0.0, 0.0), 2.0)?;
     /// let (w, w_dot) = p.rate(0.0);
     /// assert_eq!((w[0], w_dot[0]), (0.0, 0.2));
+    /// let e = Profile::sinusoid(Vector3::zeros(), Vector3::new(0.1, 0.0, 0.0), 0.0).unwrap_err();
+    /// assert_eq!(e.to_string(), "omega_d_amplitude: applies only with a nonzero omega_d_frequency");
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     pub fn sinusoid(
@@ -99,6 +103,10 @@ impl<T: RealField + Copy> Profile<T> {
         let frequency = finite(frequency, "omega_d_frequency")?;
         if amplitude == Vector3::zeros() {
             return Self::constant(offset);
+        }
+        if frequency == T::zero() {
+            let rule = Rule::OnlyWith("a nonzero omega_d_frequency");
+            return Err(ParamError::new("omega_d_amplitude", rule));
         }
         Ok(Self {
             kind: Kind::Sinusoid {

@@ -51,24 +51,25 @@ pub fn noise_level(noise: Option<(f64, f64)>) -> PyResult<Option<NoiseLevel>> {
 }
 
 /// The loop options of a run of `t_final` seconds at `dt`, recording every `record_every`
-/// samples (refused if the record would exceed 2 GiB), with the noise of `seed` (stream 0),
-/// the limit `tau_max` and a constant `disturbance`.
+/// samples (refused if the record would exceed 2 GiB; `None` for a run that keeps no record,
+/// Monte Carlo's, which has no such limit), with the noise of `seed` (stream 0), the limit
+/// `tau_max` and a constant `disturbance`.
 #[allow(clippy::too_many_arguments)]
 pub fn options(
     t_final: f64,
     dt: f64,
-    record_every: u64,
+    record_every: Option<u64>,
     noise: Option<(f64, f64)>,
     seed: u64,
     tau_max: Option<f64>,
     disturbance: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Options<f64>> {
-    let every = usize::try_from(record_every).unwrap_or(usize::MAX);
+    let every = usize::try_from(record_every.unwrap_or(1)).unwrap_or(usize::MAX);
     let mut options = Options::from_duration(t_final, dt)
         .and_then(|o| o.with_record_every(every))
         .map_err(value_error)?;
     let samples = options.recorded_samples();
-    if samples.saturating_mul(BYTES_PER_SAMPLE) > MAX_RECORD_BYTES {
+    if record_every.is_some() && samples.saturating_mul(BYTES_PER_SAMPLE) > MAX_RECORD_BYTES {
         return Err(bad(
             "record_every",
             format!(
@@ -124,4 +125,15 @@ pub fn model_inertia<'py>(
             .map_err(value_error)?,
     };
     out_mat(py, m_hat.matrix())
+}
+
+/// The number of steps of a run of `t_final` seconds at `dt`, by the closed loop's grid rule
+/// (`Options::from_duration`: `dt > 0`, `t_final ≥ 0` a whole number of steps to 1e-9
+/// relative, at most 10¹⁵ steps); a `ValueError` naming the argument otherwise. The demo's
+/// loop, written in Python, takes its time grid from here.
+#[pyfunction]
+pub fn steps(t_final: Real, dt: Real) -> PyResult<u64> {
+    let options =
+        Options::from_duration(t_final.get("t_final")?, dt.get("dt")?).map_err(value_error)?;
+    Ok(options.steps() as u64)
 }

@@ -23,7 +23,8 @@ use pyo3::pyclass::CompareOp;
 use pyo3::types::{PyDict, PyTuple, PyType};
 
 use super::convert::{
-    Real, Text, bad, inertia, out_mat, out_vec, quat, scalar, value_error, vec3, vec4,
+    Real, Text, bad, inertia, or_interrupt, out_mat, out_vec, quat, scalar, soft, value_error,
+    vec3, vec4,
 };
 use geosmc::controllers::params::{Args, Kind, Param};
 use geosmc::controllers::{AnyController, Command, Controller, Desired, Diagnostics, Value};
@@ -46,7 +47,7 @@ fn value_from_py(obj: &Bound<'_, PyAny>, name: &str, like: Value<f64>) -> PyResu
     Ok(match like {
         Value::Scalar(_) => Value::Scalar(
             obj.extract::<f64>()
-                .map_err(|_| bad(name, "must be a real number"))?,
+                .map_err(|e| or_interrupt(obj.py(), e, || bad(name, "must be a real number")))?,
         ),
         Value::Vector3(_) => Value::Vector3(vec3(obj, name)?),
         Value::Matrix3(_) => Value::Matrix3(super::convert::matrix::<3, 3>(obj, name)?),
@@ -380,6 +381,17 @@ impl PyController {
         }
     }
 
+    /// Pickling, at every protocol (0 and 1 included): `copyreg.__newobj_ex__(cls, (M̂,),
+    /// params)` rebuilds the law through the constructor, then `__setstate__` restores the
+    /// state and the instance's own attributes.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let newobj = py.import("copyreg")?.getattr("__newobj_ex__")?;
+        let (args, kwargs) = Self::__getnewargs_ex__(slf)?;
+        let call = (slf.get_type(), args, kwargs).into_pyobject(py)?;
+        (newobj, call, Self::__getstate__(slf)?).into_pyobject(py)
+    }
+
     /// Pickling: the constructor's arguments ((M̂,), params).
     fn __getnewargs_ex__<'py>(
         slf: &Bound<'py, Self>,
@@ -435,9 +447,8 @@ pub struct Callback<'py> {
 impl<'py> Callback<'py> {
     /// The callback of `obj`; a `TypeError` if it has no callable `torque`.
     pub fn new(obj: &Bound<'py, PyAny>) -> PyResult<Self> {
-        let torque = obj
-            .getattr("torque")
-            .ok()
+        let py = obj.py();
+        let torque = soft(py, obj.getattr("torque"))?
             .filter(|t| t.is_callable())
             .ok_or_else(|| {
                 PyTypeError::new_err(
@@ -445,12 +456,14 @@ impl<'py> Callback<'py> {
                  a torque(q, omega, q_d, omega_d, omega_d_dot) method",
                 )
             })?;
-        let method = |name: &str| obj.getattr(name).ok().filter(|m| m.is_callable());
+        let method = |name: &str| -> PyResult<Option<Bound<'py, PyAny>>> {
+            Ok(soft(py, obj.getattr(name))?.filter(|m| m.is_callable()))
+        };
         Ok(Self {
             obj: obj.clone(),
             torque,
-            diagnostics: method("diagnostics"),
-            reset: method("reset"),
+            diagnostics: method("diagnostics")?,
+            reset: method("reset")?,
             error: std::cell::RefCell::new(None),
         })
     }
@@ -580,11 +593,11 @@ fn param_value(obj: &Bound<'_, PyAny>, p: &Param) -> PyResult<Option<Value<f64>>
     let real = |o: &Bound<'_, PyAny>| -> PyResult<f64> { o.extract::<Real>()?.get(p.name) };
     Ok(Some(match p.kind {
         Kind::Real | Kind::Optional => Value::Scalar(real(obj)?),
-        Kind::Gain3 => match scalar(obj) {
+        Kind::Gain3 => match scalar(obj)? {
             Some(k) => Value::Scalar(k),
             None => Value::Matrix3(super::convert::matrix::<3, 3>(obj, p.name)?),
         },
-        Kind::Gain4 => match scalar(obj) {
+        Kind::Gain4 => match scalar(obj)? {
             Some(k) => Value::Scalar(k),
             None => Value::Matrix4(super::convert::matrix::<4, 4>(obj, p.name)?),
         },

@@ -10,7 +10,7 @@
 use nalgebra::{SMatrix, Vector3, Vector4};
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::exceptions::{PyException, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBool, PyFloat, PyInt};
@@ -38,18 +38,37 @@ impl ScalarError {
     }
 }
 
-/// The numpy dtype kind of a numpy scalar or 0-d array (`None` for anything else).
-fn numpy_scalar_kind(obj: &Bound<'_, PyAny>) -> Option<char> {
-    let ndim: usize = obj.getattr("ndim").ok()?.extract().ok()?;
-    if ndim != 0 {
-        return None;
+/// Ctrl-C stays Ctrl-C: `e` itself when it is not an `Exception` (a `KeyboardInterrupt`
+/// raised while an argument was being converted, a `SystemExit`), else the error `or` makes
+/// (the rule the argument broke, naming it). Every conversion that turns a Python error into
+/// a rule goes through here or [`soft`].
+pub fn or_interrupt(py: Python<'_>, e: PyErr, or: impl FnOnce() -> PyErr) -> PyErr {
+    if e.is_instance_of::<PyException>(py) {
+        or()
+    } else {
+        e
     }
-    obj.getattr("dtype")
-        .ok()?
-        .getattr("kind")
-        .ok()?
-        .extract()
-        .ok()
+}
+
+/// `r` as `Some`, or `None` for an `Exception` (the value is not of the kind asked); an
+/// error that is not an `Exception` (Ctrl-C) is passed on ([`or_interrupt`]).
+pub fn soft<T>(py: Python<'_>, r: PyResult<T>) -> PyResult<Option<T>> {
+    match r {
+        Ok(v) => Ok(Some(v)),
+        Err(e) if e.is_instance_of::<PyException>(py) => Ok(None),
+        Err(e) => Err(e),
+    }
+}
+
+/// The numpy dtype kind of a numpy scalar or 0-d array (`None` for anything else).
+fn numpy_scalar_kind(obj: &Bound<'_, PyAny>) -> PyResult<Option<char>> {
+    let py = obj.py();
+    let ndim = obj.getattr("ndim").and_then(|n| n.extract::<usize>());
+    if soft(py, ndim)? != Some(0) {
+        return Ok(None);
+    }
+    let kind = obj.getattr("dtype").and_then(|d| d.getattr("kind"));
+    soft(py, kind.and_then(|k| k.extract::<char>()))
 }
 
 fn type_name(obj: &Bound<'_, PyAny>) -> String {
@@ -60,49 +79,53 @@ fn type_name(obj: &Bound<'_, PyAny>) -> String {
 
 /// The one rule for numeric scalars: a Python int or float, or a numpy integer or floating
 /// scalar; never a bool (Python's or numpy's), a string or anything else.
-fn classify_real(obj: &Bound<'_, PyAny>) -> Result<f64, ScalarError> {
-    let kind = numpy_scalar_kind(obj);
+fn classify_real(obj: &Bound<'_, PyAny>) -> PyResult<Result<f64, ScalarError>> {
+    let kind = numpy_scalar_kind(obj)?;
     if obj.is_instance_of::<PyBool>() || kind == Some('b') {
-        return Err(ScalarError::Type(
+        return Ok(Err(ScalarError::Type(
             "must be a real number, not a bool".into(),
-        ));
+        )));
     }
     let numeric = obj.is_instance_of::<PyFloat>()
         || obj.is_instance_of::<PyInt>()
         || matches!(kind, Some('i' | 'u' | 'f'));
     if !numeric {
-        return Err(ScalarError::Type(format!(
+        return Ok(Err(ScalarError::Type(format!(
             "must be a real number (an int, a float or a numpy integer or floating scalar), got {}",
             type_name(obj)
-        )));
+        ))));
     }
-    obj.extract::<f64>()
-        .map_err(|_| ScalarError::Value("must be a real number within float64's range".into()))
+    let range = || ScalarError::Value("must be a real number within float64's range".into());
+    Ok(soft(obj.py(), obj.extract::<f64>())?.ok_or_else(range))
 }
 
 /// As [`classify_real`] for a non-negative integer: a Python int or a numpy integer scalar.
-fn classify_count(obj: &Bound<'_, PyAny>) -> Result<u64, ScalarError> {
-    let kind = numpy_scalar_kind(obj);
+fn classify_count(obj: &Bound<'_, PyAny>) -> PyResult<Result<u64, ScalarError>> {
+    let kind = numpy_scalar_kind(obj)?;
     if obj.is_instance_of::<PyBool>() || kind == Some('b') {
-        return Err(ScalarError::Type("must be an integer, not a bool".into()));
-    }
-    if !(obj.is_instance_of::<PyInt>() || matches!(kind, Some('i' | 'u'))) {
-        return Err(ScalarError::Type(format!(
-            "must be an integer (an int or a numpy integer scalar), got {}",
-            type_name(obj)
+        return Ok(Err(ScalarError::Type(
+            "must be an integer, not a bool".into(),
         )));
     }
-    obj.extract::<u64>().map_err(|_| {
+    if !(obj.is_instance_of::<PyInt>() || matches!(kind, Some('i' | 'u'))) {
+        return Ok(Err(ScalarError::Type(format!(
+            "must be an integer (an int or a numpy integer scalar), got {}",
+            type_name(obj)
+        ))));
+    }
+    let range = || {
         ScalarError::Value(format!(
             "must be a non-negative integer below 2**64, got {}",
             obj.str().map_or_else(|_| "?".to_owned(), |s| s.to_string())
         ))
-    })
+    };
+    Ok(soft(obj.py(), obj.extract::<u64>())?.ok_or_else(range))
 }
 
-/// An argument whose conversion error waits until its name is known: extraction never fails,
-/// `get(name)` returns the value or the error naming `name` (pyo3's own note naming the
-/// argument exists only on Python ≥ 3.11).
+/// An argument whose conversion error waits until its name is known: extraction fails only
+/// for Ctrl-C (a `KeyboardInterrupt` is passed on as itself), and `get(name)` returns the
+/// value or the error naming `name` (pyo3's own note naming the argument exists only on
+/// Python ≥ 3.11).
 macro_rules! deferred {
     ($(#[$doc:meta])* $name:ident($ty:ty) = $classify:expr) => {
         $(#[$doc])*
@@ -120,7 +143,7 @@ macro_rules! deferred {
             type Error = PyErr;
 
             fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-                Ok(Self($classify(&obj)))
+                Ok(Self($classify(&obj)?))
             }
         }
     };
@@ -138,9 +161,10 @@ deferred! {
 
 deferred! {
     /// A string argument (a choice such as `sign_mode` or `plant`).
-    Text(String) = |obj: &Bound<'_, PyAny>| obj.extract::<String>().map_err(|_| {
-        ScalarError::Type(format!("must be a string, got {}", type_name(obj)))
-    })
+    Text(String) = |obj: &Bound<'_, PyAny>| -> PyResult<Result<String, ScalarError>> {
+        let kind = || ScalarError::Type(format!("must be a string, got {}", type_name(obj)));
+        Ok(soft(obj.py(), obj.extract::<String>())?.ok_or_else(kind))
+    }
 }
 
 impl Real {
@@ -219,20 +243,19 @@ fn read_into(obj: &Bound<'_, PyAny>, name: &str, shape: &[usize], out: &mut [f64
     let arr = match obj.cast::<PyArrayDyn<f64>>() {
         Ok(a) => a,
         Err(_) => {
-            let any = asarray(py)?.call1((obj,)).map_err(|_| {
-                bad(
-                    name,
-                    format!(
-                        "must be a real numeric array of shape {}",
-                        shape_text(shape)
-                    ),
-                )
+            let any = asarray(py)?.call1((obj,)).map_err(|e| {
+                or_interrupt(py, e, || {
+                    bad(
+                        name,
+                        format!(
+                            "must be a real numeric array of shape {}",
+                            shape_text(shape)
+                        ),
+                    )
+                })
             })?;
-            let kind: char = any
-                .getattr("dtype")
-                .and_then(|d| d.getattr("kind"))
-                .and_then(|k| k.extract())
-                .unwrap_or('O');
+            let kind = any.getattr("dtype").and_then(|d| d.getattr("kind"));
+            let kind = soft(py, kind.and_then(|k| k.extract::<char>()))?.unwrap_or('O');
             if !matches!(kind, 'i' | 'u' | 'f') {
                 return Err(bad(
                     name,
@@ -325,22 +348,19 @@ pub fn inertia(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Inertia<f64>> {
 }
 
 /// A real number given as a Python `int`/`float`, a numpy number or a 0-d array (never a
-/// `bool`, a string or a complex number); `None` for anything else.
-pub fn scalar(obj: &Bound<'_, PyAny>) -> Option<f64> {
+/// `bool`, a string or a complex number); `None` for anything else. Ctrl-C is passed on.
+pub fn scalar(obj: &Bound<'_, PyAny>) -> PyResult<Option<f64>> {
     let py = obj.py();
-    let arr = asarray(py).ok()?.call1((obj,)).ok()?;
-    let ndim: usize = arr.getattr("ndim").ok()?.extract().ok()?;
-    let kind: char = arr
-        .getattr("dtype")
-        .ok()?
-        .getattr("kind")
-        .ok()?
-        .extract()
-        .ok()?;
-    if ndim != 0 || !matches!(kind, 'i' | 'u' | 'f') {
-        return None;
+    let Some(arr) = soft(py, asarray(py).and_then(|f| f.call1((obj,))))? else {
+        return Ok(None);
+    };
+    if !matches!(numpy_scalar_kind(&arr)?, Some('i' | 'u' | 'f')) {
+        return Ok(None);
     }
-    arr.call_method0("item").ok()?.extract::<f64>().ok()
+    soft(
+        py,
+        arr.call_method0("item").and_then(|x| x.extract::<f64>()),
+    )
 }
 
 /// A group element `g = (q, p)` of TS³ from any pair (tuple, list, or a 2×4 array).
@@ -349,7 +369,7 @@ pub fn element(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<(Vector4<f64>, Ve
     let items: Vec<Bound<'_, PyAny>> = obj
         .try_iter()
         .and_then(|it| it.collect())
-        .map_err(|_| rule())?;
+        .map_err(|e| or_interrupt(obj.py(), e, rule))?;
     let [q, p] = items.as_slice() else {
         return Err(rule());
     };

@@ -33,5 +33,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     simulate::register(m)?;
     monte_carlo::register(m)?;
     m.add_function(wrap_pyfunction!(args::model_inertia, m)?)?;
+    m.add_function(wrap_pyfunction!(args::steps, m)?)?;
     Ok(())
 }

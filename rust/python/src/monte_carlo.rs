@@ -300,7 +300,7 @@ fn monte_carlo<'py>(
         options(
             t_final.get("t_final")?,
             dt.get("dt")?,
-            1,
+            None,
             noise_pair(noise)?,
             seed,
             real_opt(tau_max, "tau_max")?,

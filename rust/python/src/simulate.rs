@@ -126,7 +126,7 @@ fn simulate<'py>(
     let options = options(
         t_final.get("t_final")?,
         dt.get("dt")?,
-        record_every.get("record_every")?,
+        Some(record_every.get("record_every")?),
         noise_pair(noise)?,
         seed.get("seed")?,
         real_opt(tau_max, "tau_max")?,
@@ -267,7 +267,7 @@ fn simulate_batch<'py>(
     let options = options(
         t_final.get("t_final")?,
         dt.get("dt")?,
-        record_every.get("record_every")?,
+        Some(record_every.get("record_every")?),
         noise,
         0,
         real_opt(tau_max, "tau_max")?,

@@ -213,7 +213,7 @@ impl<'a, T: RealField + Copy> Args<'a, T> {
     /// ```
     /// use geosmc::controllers::params::Args;
     /// use geosmc::controllers::QuaternionPd;
-/// use geosmc::{ControlLaw, Value};
+    /// use geosmc::{ControlLaw, Value};
     /// let given = [("k_i", Some(Value::Scalar(1.0)))];
     /// let e = Args::new(&given).check(QuaternionPd::<f64>::PARAMS).unwrap_err();
     /// assert_eq!(e.to_string(), "k_i: is not known to this controller");

@@ -1,0 +1,226 @@
+"""What a hostile new user found on the new surface (issue "Hardening, second pass"), one
+section per defect, numbered as in the issue: each test failed before the change that it comes
+with. Defect 1 (every constructor keyword accepted by name) is
+``test_simulate_args.py::test_every_gain_of_a_name_is_accepted_and_acts``."""
+
+from __future__ import annotations
+
+import copy
+import os
+import pickle
+import signal
+import sys
+import threading
+
+import numpy as np
+import pytest
+from strategies import PAPER_M
+
+import geosmc
+from geosmc.__main__ import main
+from geosmc.controllers import REGISTRY
+
+# ------------------------------------------- 2. Ctrl-C during argument conversion
+
+
+class InterruptingArray:
+    """An array-like whose conversion is interrupted (Ctrl-C arriving while numpy reads it)."""
+
+    def __array__(self, dtype=None, copy=None):
+        raise KeyboardInterrupt
+
+
+class InterruptingScalar:
+    """A scalar-like whose inspection is interrupted, whichever way it is read."""
+
+    @property
+    def ndim(self):
+        raise KeyboardInterrupt
+
+    def __array__(self, dtype=None, copy=None):
+        raise KeyboardInterrupt
+
+    def __float__(self):
+        raise KeyboardInterrupt
+
+
+class InterruptingPair:
+    """A TS³ pair whose iteration is interrupted."""
+
+    def __iter__(self):
+        raise KeyboardInterrupt
+
+
+Q1 = np.array([1.0, 0.0, 0.0, 0.0])
+W0 = np.zeros(3)
+ARRAY_CALLS = {
+    "RigidBody.step": lambda x: geosmc.RigidBody(PAPER_M).step(Q1, W0, x, 1e-3),
+    "lie.qmul": lambda x: geosmc.lie.qmul(x, Q1),
+    "dynamics.inertia_matrix": lambda x: geosmc.dynamics.inertia_matrix(x, PAPER_M, 6.0),
+    "Controller.torque": lambda x: geosmc.GSMC(PAPER_M).torque(Q1, x, Q1, W0),
+    "GSMC(inertia)": lambda x: geosmc.GSMC(x),
+    "GSMC(k_r)": lambda x: geosmc.GSMC(PAPER_M, k_r=x),
+    "simulate(omega0)": lambda x: geosmc.simulate("gsmc", t_final=0.01, omega0=x),
+    "monte_carlo(disturbance)": lambda x: geosmc.monte_carlo(
+        2, t_final=0.01, progress=False, disturbance=x
+    ),
+}
+SCALAR_CALLS = {
+    "GSMC(lam)": lambda x: geosmc.GSMC(PAPER_M, lam=x),
+    "GSMC(k_r scalar)": lambda x: geosmc.GSMC(PAPER_M, k_r=x),
+    "simulate(tau_max)": lambda x: geosmc.simulate("gsmc", t_final=0.01, tau_max=x),
+    "RigidBody.step(dt)": lambda x: geosmc.RigidBody(PAPER_M).step(Q1, W0, W0, x),
+}
+
+
+@pytest.mark.parametrize("name", list(ARRAY_CALLS))
+def test_ctrl_c_while_an_array_is_converted_is_a_keyboard_interrupt(name):
+    with pytest.raises(KeyboardInterrupt):
+        ARRAY_CALLS[name](InterruptingArray())
+
+
+@pytest.mark.parametrize("name", list(SCALAR_CALLS))
+def test_ctrl_c_while_a_scalar_is_converted_is_a_keyboard_interrupt(name):
+    with pytest.raises(KeyboardInterrupt):
+        SCALAR_CALLS[name](InterruptingScalar())
+
+
+def test_ctrl_c_while_a_pair_is_converted_is_a_keyboard_interrupt():
+    g = (Q1, np.zeros(4))
+    with pytest.raises(KeyboardInterrupt):
+        geosmc.lie.tangent_mul(InterruptingPair(), g, 0.1)
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to self is POSIX")
+def test_ctrl_c_in_a_users_loop_is_a_keyboard_interrupt():
+    """The issue's probe: SIGINT sent into a loop of ``body.step`` with list arguments, 20
+    times; each must end as ``KeyboardInterrupt``, never as a ``ValueError`` blaming an
+    argument."""
+    body = geosmc.RigidBody(PAPER_M)
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        for k in range(20):
+            timer = threading.Timer(0.01 + 0.003 * k, os.kill, (os.getpid(), signal.SIGINT))
+            timer.start()
+            try:
+                with pytest.raises(KeyboardInterrupt):
+                    q, w = [1.0, 0.0, 0.0, 0.0], [0.1, 0.2, 0.3]
+                    while True:
+                        q, w = body.step(list(q), list(w), [0.0, 0, 0], 1e-3)
+            finally:
+                timer.cancel()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+# ------------------------------------------------- 3. the record limit applies to records only
+
+
+def test_a_long_monte_carlo_run_is_not_refused_for_a_record_it_does_not_keep():
+    # 8·10⁶ steps: a record of them would need 2.2 GiB, but monte_carlo keeps none.
+    res = geosmc.monte_carlo(2, t_final=8000.0, dt=1e-3, progress=False)
+    assert res.failed == 0 and np.isfinite(res["q_err_final"]).all()
+    # simulate keeps one, and still refuses it, saying how much it needs.
+    with pytest.raises(ValueError, match="record_every: recording .* GiB"):
+        geosmc.simulate("gsmc", t_final=8000.0)
+
+
+# ----------------------------------------------------------- 7. the demo's time grid
+
+
+@pytest.mark.parametrize(
+    ("dt", "rule"),
+    [("1e-300", "too many steps"), ("20", "whole number of steps"), ("0.3", "whole number")],
+)
+def test_demo_follows_the_time_grid_of_reproduce(dt, rule, capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["demo", "--dt", dt])
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    assert "geosmc demo: error: t_final:" in err and rule in err, err
+
+
+def test_demo_runs_on_its_grid(capsys):
+    assert main(["demo", "--t-final", "1", "--dt", "0.01"]) == 0
+    assert "100 RK4 steps of 0.01 s (1 s)" in capsys.readouterr().out
+
+
+# ------------------------------------------------------------------------- 8. pickling
+
+
+class Tagged(geosmc.GSMC):
+    """A subclass of a compiled law with attributes of its own."""
+
+
+@pytest.mark.parametrize("protocol", range(pickle.HIGHEST_PROTOCOL + 1))
+@pytest.mark.parametrize("name", list(REGISTRY))
+def test_every_law_pickles_at_every_protocol(name, protocol):
+    c = REGISTRY[name](PAPER_M)
+    c.torque([0.6, 0.0, 0.8, 0.0], [0.1, 0.2, 0.3], [1.0, 0, 0, 0], [0.0, 0, 0], t=0.5)
+    again = pickle.loads(pickle.dumps(c, protocol=protocol))
+    assert type(again) is type(c) and again == c
+    assert again.state.keys() == c.state.keys()
+    for key, value in c.state.items():
+        np.testing.assert_array_equal(again.state[key], value, err_msg=key)
+
+
+@pytest.mark.parametrize("protocol", range(pickle.HIGHEST_PROTOCOL + 1))
+def test_a_subclass_with_its_own_attributes_round_trips(protocol):
+    t = Tagged(PAPER_M, lam=0.2, sign_mode="hysteresis")
+    t.tag = "flight 7"
+    for again in (pickle.loads(pickle.dumps(t, protocol=protocol)), copy.deepcopy(t)):
+        assert type(again) is Tagged and again == t and again.tag == "flight 7"
+        assert again.params["lam"] == 0.2
+
+
+# ------------------------------------------------------------ 9. true/false options
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: geosmc.monte_carlo(2, t_final=0.01, progress="no"),
+        lambda: geosmc.benchmark(None, quick="no", plots=False, progress=False),
+        lambda: geosmc.benchmark(None, quick=True, plots="no", progress=False),
+        lambda: geosmc.benchmark(None, quick=True, plots=False, progress=None),
+    ],
+    ids=["monte_carlo-progress", "benchmark-quick", "benchmark-plots", "benchmark-progress"],
+)
+def test_a_flag_is_a_bool(call):
+    with pytest.raises(TypeError, match="must be True or False"):
+        call()
+
+
+def test_a_flag_takes_a_numpy_bool():
+    res = geosmc.monte_carlo(2, t_final=0.01, progress=np.False_)
+    assert len(res["q_err_final"]) == 2
+
+
+@pytest.mark.parametrize(
+    ("call", "name"),
+    [
+        (lambda: geosmc.monte_carlo(2, t_final=0.01, progress=False, lanes=None), "lanes"),
+        (lambda: geosmc.monte_carlo(2, t_final=0.01, progress=False, isa=None), "isa"),
+        (lambda: geosmc.simulate_batch(q0=np.eye(4)[:2], t_final=0.01, isa=None), "isa"),
+    ],
+)
+def test_none_is_not_auto(call, name):
+    with pytest.raises(TypeError, match=f"^{name}: must be 'auto'"):
+        call()
+
+
+# ------------------------------------------- 10. an amplitude without a frequency
+
+
+def test_an_amplitude_without_a_frequency_is_refused():
+    with pytest.raises(ValueError, match="omega_d_amplitude: applies only with a nonzero"):
+        geosmc.simulate("gsmc", t_final=0.01, omega_d_amplitude=[0.05, 0.0, 0.0])
+    with pytest.raises(ValueError, match="omega_d_amplitude"):
+        geosmc.monte_carlo(2, t_final=0.01, progress=False, omega_d_amplitude=[0.05, 0, 0])
+
+
+# ----------------------------------------------------------------- 11. documentation
+
+
+def test_the_python_controller_cost_is_quoted_in_one_place():
+    assert "µs" not in (geosmc.controllers.__doc__ or "")
