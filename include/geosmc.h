@@ -67,6 +67,9 @@ typedef enum {
   // A parameter given without the one it refines (an integral limit without integral
   // action).
   GEOSMC_STATUS_ONLY_WITH = 30,
+  // A value that rounds to 0 or to infinity in a lower precision (the core's float32
+  // study; no C function returns it).
+  GEOSMC_STATUS_ROUNDS = 31,
 } GeosmcStatus;
 
 // The sign rule of Remark 1 (`geosmc.SignMode`): the value passed as `sign_mode`.

@@ -125,6 +125,94 @@ def test_a_long_monte_carlo_run_is_not_refused_for_a_record_it_does_not_keep():
         geosmc.simulate("gsmc", t_final=8000.0)
 
 
+# ------------------------------------------------- 4. a metric that overflows is a failure
+
+HUGE = 1e160 * np.eye(3)  # finite torques whose square overflows float64
+
+
+def test_an_overflowing_energy_is_a_simulation_error_not_an_inf():
+    for call in (
+        lambda: geosmc.simulate("gsmc", inertia=HUGE, t_final=1.0),
+        lambda: geosmc.simulate_batch("gsmc", q0=np.tile(Q1, (2, 1)), inertia=HUGE, t_final=1.0),
+    ):
+        with pytest.raises(geosmc.SimulationError, match="its square or the energy overflows"):
+            call()
+
+
+@pytest.mark.parametrize(
+    ("precision", "inertia"), [("f64", HUGE), ("f32", 1e30 * np.eye(3))], ids=["f64", "f32"]
+)
+def test_an_overflowing_metric_is_a_failed_run(precision, inertia):
+    with pytest.warns(RuntimeWarning, match="2 of 2 runs became non-finite"):
+        res = geosmc.monte_carlo(
+            2, precision=precision, inertia=inertia, t_final=1.0, progress=False
+        )
+    assert res.failed == 2 and (res.data["failed_step"] == 0).all()
+    for metric in ("peak_tau", "energy_final"):
+        assert not np.isinf(res[metric]).any(), metric
+
+
+def test_the_largest_finite_torques_still_run():
+    """The check costs no run that was fine: 1e150·I has ‖τ‖² ≈ 1e300, inside float64."""
+    r = geosmc.simulate("gsmc", inertia=1e150 * np.eye(3), t_final=0.01)
+    assert np.isfinite(r.energy).all()
+
+
+# ------------------------------------------- 5. values that round to 0 or ∞ in float32
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"inertia": 1e39 * np.eye(3)}, "inertia: rounds to ∞ in float32"),
+        ({"inertia": 1e-40 * np.eye(3)}, "inertia: rounds to ∞ in float32"),  # its inverse
+        ({"dt": 1e-46, "t_final": 1e-45}, "dt: rounds to 0 in float32"),
+        ({"lam": 1e-46}, "lam: rounds to 0 in float32"),
+        ({"hysteresis": 1e-46, "sign_mode": "hysteresis"}, "hysteresis: rounds to 0 in float32"),
+        ({"tau_max": 1e-46}, "tau_max: rounds to 0 in float32"),
+        ({"controller": "mrp_feedback", "Ki": 1e-46}, "Ki: rounds to 0 in float32"),
+        ({"omega0_max": 1e-46}, "omega0_max: rounds to 0 in float32"),
+        ({"disturbance": [1e39, 0.0, 0.0]}, "disturbance: rounds to ∞ in float32"),
+    ],
+    ids=lambda v: v if isinstance(v, str) else None,
+)
+def test_a_value_that_rounds_away_in_float32_is_refused(kwargs, message):
+    kwargs = {"t_final": 1.0, **kwargs}
+    geosmc.monte_carlo(1, progress=False, errors="ignore", **kwargs)  # valid in float64 ...
+    with pytest.raises(ValueError, match=f"^{message}$"):  # ... and refused in float32
+        geosmc.monte_carlo(1, precision="f32", progress=False, **kwargs)
+
+
+def test_a_small_entry_of_a_vector_may_round_to_zero():
+    res = geosmc.monte_carlo(
+        2, precision="f32", t_final=0.1, disturbance=[1e-3, 1e-46, 0.0], progress=False
+    )
+    assert res.failed == 0
+
+
+# ------------------------------------------------ 6. Ctrl-C and memory on huge studies
+
+
+def test_a_study_too_large_to_store_is_refused_saying_what_it_needs():
+    with pytest.raises(ValueError, match=r"^runs: 1000000000000 runs need 2\.53e\+05 GiB"):
+        geosmc.monte_carlo(10**12)
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to self is POSIX")
+def test_ctrl_c_on_a_huge_study_is_a_keyboard_interrupt():
+    """10⁷ runs of 100 s: the Ctrl-C ends the call (the skipped runs are not begun;
+    ``tests/rust/batch_loop.rs::a_halted_study_skips_the_runs_it_has_not_begun``)."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
+    try:
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            geosmc.monte_carlo(10**7, progress=False)
+    finally:
+        timer.cancel()
+        signal.signal(signal.SIGINT, previous)
+
+
 # ----------------------------------------------------------- 7. the demo's time grid
 
 

@@ -57,6 +57,15 @@ _PLANT_KEYS = tuple(k for k in TABLE1 if k not in ("plant", "q0", "q_d0", "noise
 #: The trailing shape of each per-run parameter array (one row per run).
 _PARAMETER_SHAPES = {"index": (), "q0": (4,), "omega0": (3,), "q_d0": (4,), "inertia_model": (3, 3)}
 
+#: The bytes of one run's row of a result: every metric, every parameter and ``failed_step``,
+#: 8 bytes each.
+BYTES_PER_RUN = 8 * (len(METRICS) + sum(math.prod(s) for s in _PARAMETER_SHAPES.values()) + 1)
+
+#: The largest result a study may build: 4 GiB (about 16 million runs). Its chunks and their
+#: concatenation hold it about twice at the peak, so a larger study is refused up front,
+#: saying what it needs, rather than grown until memory runs out.
+RESULT_LIMIT = 4 * 2**30
+
 
 @dataclass(frozen=True, eq=False)
 class MonteCarloResult:
@@ -232,7 +241,9 @@ def monte_carlo(
     """Runs a Monte Carlo study of the closed loop of a Table 1 scenario.
 
     Args:
-        runs: the number of runs (≥ 0).
+        runs: the number of runs (≥ 0; at most what a 4 GiB result holds,
+            :data:`RESULT_LIMIT`, about 16 million: a larger study is refused, saying how much
+            it needs).
         controller: a compiled controller object (its gains and its model M̂, the nominal one)
             or a registry name (Table 1's gains); see :func:`geosmc.simulate`. Python
             controllers run in :func:`geosmc.simulate` only.
@@ -254,7 +265,8 @@ def monte_carlo(
         chunk_size: runs per chunk (default: about 20 chunks, each a multiple of 16 runs).
         t_final, dt: the length and sample time of each run (s).
         tol: the convergence threshold of ``converged`` / ``attitude_converged``.
-        errors: what a run whose state becomes non-finite does: ``"warn"`` (a
+        errors: what a run whose state or torque becomes non-finite (or whose ‖τ‖² or
+            energy overflows the precision) does: ``"warn"`` (a
             ``RuntimeWarning`` with the count and the first such run; the default),
             ``"raise"`` (a :class:`geosmc.SimulationError` for the first such run, after the
             study) or ``"ignore"``. Its metrics are NaN and ``failed_step`` says when;
@@ -272,7 +284,8 @@ def monte_carlo(
             controller's gains and model, the draws, the reference, ``dt``) with every number
             rounded to float32, integrated in float32; the metrics are reported as float64
             (exactly). Run ``i`` is the same run in either precision (the same random numbers),
-            so the two can be compared run by run.
+            so the two can be compared run by run. A value that rounds to 0 or ∞ in float32
+            (a gain, ``dt``, a limit, the inertia or its inverse) is a ``ValueError`` naming it.
         **overrides: the keys of :data:`geosmc.TABLE1` except ``plant``, ``q0``, ``q_d0`` and
             ``noise`` (arguments above); the model (``inertia_model`` or ``inertia_scale``);
             with a controller name, that law's gains.
@@ -287,6 +300,12 @@ def monte_carlo(
     if not (isinstance(precision, str) and precision in ("f64", "f32")):
         raise ValueError(f"precision: must be 'f64' or 'f32', got {precision!r}")
     runs = check_count(runs, "runs")
+    if runs * BYTES_PER_RUN > RESULT_LIMIT:
+        raise ValueError(
+            f"runs: {runs} runs need {runs * BYTES_PER_RUN / 2**30:.3g} GiB of results "
+            f"({BYTES_PER_RUN} bytes a run; limit {RESULT_LIMIT // 2**30} GiB); run the study "
+            "in parts, each with its own seed"
+        )
     progress = check_flag(progress, "progress")
     lanes, isa = check_auto(lanes, "lanes"), check_auto(isa, "isa")
     check_seed(seed)
@@ -381,11 +400,11 @@ def monte_carlo(
         if bar is not None:
             bar.close()
     result = MonteCarloResult(controller=name, scenario=scenario, tol=tol, data=_concat(parts))
-    _report_failures(result, errors, dt)
+    _report_failures(result, errors, dt, "float32" if precision == "f32" else "float64")
     return result
 
 
-def _report_failures(result: MonteCarloResult, errors: str, dt: float) -> None:
+def _report_failures(result: MonteCarloResult, errors: str, dt: float, precision: str) -> None:
     """Warns of (or raises for) the runs whose state became non-finite, as ``errors`` says."""
     if errors == "ignore" or result.failed == 0:
         return
@@ -394,8 +413,9 @@ def _report_failures(result: MonteCarloResult, errors: str, dt: float) -> None:
     step = int(steps[first])
     message = (
         f"{result.failed} of {len(result)} runs became non-finite; the first is run {first} "
-        f"(index {int(result.data['index'][first])}), at step {step} (t = {step * dt:g} s): try "
-        "a smaller dt or a torque limit"
+        f"(index {int(result.data['index'][first])}), at step {step} (t = {step * dt:g} s). "
+        "A state that diverges needs a smaller dt or a torque limit; a torque, ‖τ‖² or energy "
+        f"that overflows {precision}, a model and gains inside its range"
     )
     if errors == "raise":
         raise SimulationError(message, step, step * dt)

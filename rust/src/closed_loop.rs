@@ -16,7 +16,7 @@ use crate::fixed::{dot, norm};
 use crate::lanes::{self, clamp, extract, replace};
 use crate::noise::{Noise, NoiseLevel};
 use crate::plant::Plant;
-use crate::precision::{Cast, round};
+use crate::precision::{Cast, kept, round};
 use crate::reference::Reference;
 use crate::s3::{conj, identity, qmul};
 use crate::tracking::TrackingError;
@@ -63,6 +63,13 @@ impl<T: RealField + Copy> Cast for Options<T> {
             disturbance: self.disturbance.map(round),
             tau_max: self.tau_max.map(round),
         }
+    }
+
+    fn check<U: RealField + Copy>(&self) -> Result<(), ParamError> {
+        kept::<T, U>("dt", &[self.dt])?;
+        kept::<T, U>("disturbance", self.disturbance.as_slice())?;
+        self.tau_max
+            .map_or(Ok(()), |v| kept::<T, U>("tau_max", &[v]))
     }
 }
 
@@ -431,6 +438,10 @@ pub enum Failure {
     Torque,
     /// The state (q, ω) became non-finite after a step (dt too large for the dynamics).
     State,
+    /// The torque is finite but its square `τᵀτ` or the energy `∫τᵀτ dt` of the run
+    /// overflows the precision (a model or gains too large for it): the run's `‖τ‖` and `E`
+    /// could not be reported.
+    Overflow,
     /// The recorder asked to stop ([`Recorder::stop`]).
     Stopped,
 }
@@ -742,6 +753,15 @@ where
             results[lane] = Err(stopped(Failure::Torque, k));
         }
         active &= finite_tau;
+        // τᵀτ: the power the energy integrates and the square of the peak ‖τ‖; a finite torque
+        // whose square overflows has no ‖τ‖ or E to report.
+        let power = dot(&tau, &tau);
+        let finite_power = lanes::finite_scalar(power).bitmask() as u32;
+        let failed = active & !finite_power;
+        for lane in (0..n).filter(|l| failed >> l & 1 == 1) {
+            results[lane] = Err(stopped(Failure::Overflow, k));
+        }
+        active &= finite_power;
         if k % every == 0 || k == options.steps {
             let truth = match cmd.error {
                 Some(e) if !noisy => e,
@@ -789,7 +809,13 @@ where
             results[lane] = Err(stopped(Failure::State, k + 1));
         }
         active &= finite_state;
-        energy_sq += dot(&tau, &tau) * W::splat(dt);
+        energy_sq += power * W::splat(dt);
+        let finite_energy = lanes::finite_scalar(energy_sq).bitmask() as u32;
+        let failed = active & !finite_energy;
+        for lane in (0..n).filter(|l| failed >> l & 1 == 1) {
+            results[lane] = Err(stopped(Failure::Overflow, k + 1));
+        }
+        active &= finite_energy;
         let t1 = convert::<f64, W::Element>((k + 1) as f64) * dt;
         for r in references.iter_mut() {
             r.advance(t1);

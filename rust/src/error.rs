@@ -79,6 +79,15 @@ pub enum Rule {
         /// The step.
         dt: f64,
     },
+    /// A value that loses its meaning in a lower precision (the `f32` study): a nonzero
+    /// value whose every entry rounds to 0, or a finite one (or what the core derives from
+    /// it, such as an inertia's inverse) that rounds to ∞.
+    Rounds {
+        /// `"0"` or `"∞"`.
+        to: &'static str,
+        /// The precision's numpy name, `"float32"`.
+        precision: &'static str,
+    },
 }
 
 impl fmt::Display for Rule {
@@ -120,6 +129,7 @@ impl fmt::Display for Rule {
                  or choose dt that divides it"
             ),
             Self::OnlyWith(other) => write!(f, "applies only with {other}"),
+            Self::Rounds { to, precision } => write!(f, "rounds to {to} in {precision}"),
             Self::NotOneOf(choices) => {
                 f.write_str("must be one of ")?;
                 for (i, c) in choices.iter().enumerate() {

@@ -79,6 +79,33 @@ impl<T: RealField + Copy> Cast for Inertia<T> {
     }
 }
 
+impl<T: RealField + Copy> Inertia<T> {
+    /// Refuses this inertia, named `name`, if `M`, `M⁻¹` or an eigenvalue rounds to 0 or ∞
+    /// in `U` ([`kept`](crate::precision::kept); `M⁻¹` is rounded, not recomputed, so a tiny
+    /// `M` whose inverse overflows `U` is refused here).
+    ///
+    /// # Errors
+    /// [`Rule::Rounds`] naming `name`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::Inertia;
+    /// use nalgebra::Matrix3;
+    /// assert!(Inertia::new(Matrix3::<f64>::identity() * 6.0)?.check_cast::<f32>("inertia").is_ok());
+    /// // 1e-40 is a float32 (a subnormal), but its inverse 1e40 is not.
+    /// let tiny = Inertia::new(Matrix3::<f64>::identity() * 1e-40)?;
+    /// assert_eq!(tiny.check_cast::<f32>("inertia").unwrap_err().to_string(), "inertia: rounds to ∞ in float32");
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn check_cast<U: RealField + Copy>(&self, name: &'static str) -> Result<(), ParamError> {
+        use crate::precision::kept;
+        kept::<T, U>(name, self.m.as_slice())?;
+        kept::<T, U>(name, self.m_inv.as_slice())?;
+        kept::<T, U>(name, &[self.lambda_min])?;
+        kept::<T, U>(name, &[self.lambda_max])
+    }
+}
+
 /// What the equations read, at any width: a scalar inertia, or `L` inertias side by side in
 /// SIMD lanes (the batch engine).
 impl<T: SimdRealField + Copy> Inertia<T> {

@@ -181,17 +181,25 @@ pub fn clamp<T: SimdRealField + Copy>(x: T, lo: T, hi: T) -> T {
 #[must_use]
 #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
 pub fn finite<T: SimdRealField + Copy, const N: usize>(v: &SVector<T, N>) -> T::SimdBool {
-    // A function, not a closure: `inline(always)` does not reach closures.
-    #[allow(clippy::eq_op)] // x − x is the test, not a mistake
-    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
-    fn gap<T: SimdRealField + Copy>(x: T) -> T::SimdBool {
-        (x - x).simd_eq(T::zero())
-    }
-    let mut mask = gap(v[0]);
+    let mut mask = finite_scalar(v[0]);
     for i in 1..N {
-        mask = mask & gap(v[i]);
+        mask = mask & finite_scalar(v[i]);
     }
     mask
+}
+
+/// Per lane: whether `x` is finite (`x − x = 0`, false for NaN and ±∞).
+///
+/// # Examples
+/// ```
+/// use geosmc::lanes::finite_scalar;
+/// assert!(finite_scalar(1e308_f64) && !finite_scalar(f64::INFINITY) && !finite_scalar(f32::NAN));
+/// ```
+#[must_use]
+#[allow(clippy::eq_op)] // x − x is the test, not a mistake
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn finite_scalar<T: SimdRealField + Copy>(x: T) -> T::SimdBool {
+    (x - x).simd_eq(T::zero())
 }
 
 /// `f(lanes[i])` for every lane, for a packer that takes a slice (`Inertia::from_lanes`, …):

@@ -17,7 +17,7 @@ use crate::controllers::AnyController;
 use crate::error::{ParamError, finite_all, in_unit_interval, non_negative};
 use crate::inertia::Inertia;
 use crate::plant::RigidBody;
-use crate::precision::{Cast, round};
+use crate::precision::{Cast, kept, round};
 use crate::reference::{Profile, Reference};
 use crate::s3::{identity, normalize, unit};
 
@@ -146,6 +146,14 @@ impl<T: RealField + Copy> Cast for Spread<T> {
             omega0: self.omega0.map(round),
             q_d0: self.q_d0.cast(),
         }
+    }
+
+    /// The spread and the offset of ω(0); the fixed quaternions are unit vectors, which no
+    /// rounding makes 0 or ∞.
+    fn check<U: RealField + Copy>(&self) -> Result<(), ParamError> {
+        kept::<T, U>("inertia_spread", &[self.inertia_spread])?;
+        kept::<T, U>("omega0_max", &[self.omega0_max])?;
+        kept::<T, U>("omega0", self.omega0.as_slice())
     }
 }
 
@@ -577,6 +585,31 @@ impl<T: RealField + Copy> Cast for Study<T> {
             options: self.options.cast(),
             seed: self.seed,
         }
+    }
+
+    /// The study is refused, naming the parameter, if the body, the controller (its gains
+    /// and its model), the spread, the reference or the options lose a value in `U`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{monte_carlo::{Draw, Spread, Study}, precision::Cast, AnyController, Inertia, Options, Profile};
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let m = Inertia::new(Matrix3::identity() * 6.0)?;
+    /// let spread = Spread::new(Draw::Uniform, Draw::Uniform)?;
+    /// let study = |c| Study::new(m, c, spread, Profile::constant(Vector3::zeros()).unwrap(), Options::new(1e-2, 10).unwrap(), 0);
+    /// let c = AnyController::table1("gsmc", m).unwrap();
+    /// assert!(study(c).check::<f32>().is_ok());
+    /// let tiny = [("lam", Some(geosmc::Value::Scalar(1e-46)))];
+    /// let c = AnyController::from_params("gsmc", m, &geosmc::controllers::params::Args::new(&tiny)).unwrap()?;
+    /// assert_eq!(study(c).check::<f32>().unwrap_err().to_string(), "lam: rounds to 0 in float32");
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    fn check<U: RealField + Copy>(&self) -> Result<(), ParamError> {
+        self.plant.check_cast::<U>("inertia")?;
+        self.controller.check::<U>()?;
+        self.spread.check::<U>()?;
+        self.profile.check::<U>()?;
+        self.options.check::<U>()
     }
 }
 

@@ -8,6 +8,8 @@
 
 use nalgebra::RealField;
 
+use crate::error::{ParamError, Rule};
+
 /// A value whose real numbers can be given in another precision `U`.
 ///
 /// # Examples
@@ -26,6 +28,57 @@ pub trait Cast {
     /// Every real number rounded to the nearest `U` (through `f64`, which holds every `f32`
     /// exactly); counts, seeds and modes are kept.
     fn cast<U: RealField + Copy>(&self) -> Self::In<U>;
+
+    /// Refuses, naming the parameter, a value that would lose its meaning in `U` ([`kept`]:
+    /// a nonzero value rounded to 0, a finite one to ∞); call it before [`Cast::cast`]. The
+    /// default has nothing to check.
+    ///
+    /// # Errors
+    /// [`Rule::Rounds`], naming the first such parameter.
+    fn check<U: RealField + Copy>(&self) -> Result<(), ParamError> {
+        Ok(())
+    }
+}
+
+/// Refuses the parameter `name`, whose entries are `values`, if it loses its meaning when
+/// rounded to `U`: a finite entry that rounds to ∞, or a nonzero value whose every entry
+/// rounds to 0 (a gain, a step or a limit that would silently be 0). An entry of a nonzero
+/// vector may round to 0 (it is 0 next to the others, in `U`).
+///
+/// # Errors
+/// [`Rule::Rounds`] with the precision's numpy name (`"float32"`).
+///
+/// # Examples
+/// ```
+/// use geosmc::precision::kept;
+/// assert!(kept::<f64, f32>("lam", &[1e-30]).is_ok());
+/// assert_eq!(kept::<f64, f32>("lam", &[1e-46]).unwrap_err().to_string(), "lam: rounds to 0 in float32");
+/// assert_eq!(kept::<f64, f32>("inertia", &[1e39, 0.0]).unwrap_err().to_string(), "inertia: rounds to ∞ in float32");
+/// assert!(kept::<f64, f32>("omega0", &[1.0, 1e-46, 0.0]).is_ok());
+/// ```
+pub fn kept<T: RealField + Copy, U: RealField + Copy>(
+    name: &'static str,
+    values: &[T],
+) -> Result<(), ParamError> {
+    let precision = if core::mem::size_of::<U>() <= 4 {
+        "float32"
+    } else {
+        "float64"
+    };
+    let rounds = |to| Err(ParamError::new(name, Rule::Rounds { to, precision }));
+    let (mut nonzero, mut rounded_nonzero) = (false, false);
+    for &x in values {
+        let r: U = round(x);
+        if x.is_finite() && !r.is_finite() {
+            return rounds("∞");
+        }
+        nonzero |= x != T::zero();
+        rounded_nonzero |= r != U::zero();
+    }
+    if nonzero && !rounded_nonzero {
+        return rounds("0");
+    }
+    Ok(())
 }
 
 /// `x` rounded to the nearest `U` (through `f64`: exact from `f32`, round-to-nearest from

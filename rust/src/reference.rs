@@ -52,6 +52,22 @@ impl<T: RealField + Copy> Cast for Profile<T> {
         };
         Profile { kind }
     }
+
+    fn check<U: RealField + Copy>(&self) -> Result<(), ParamError> {
+        use crate::precision::kept;
+        match self.kind {
+            Kind::Constant(w) => kept::<T, U>("omega_d", w.as_slice()),
+            Kind::Sinusoid {
+                offset,
+                amplitude,
+                frequency,
+            } => {
+                kept::<T, U>("omega_d", offset.as_slice())?;
+                kept::<T, U>("omega_d_amplitude", amplitude.as_slice())?;
+                kept::<T, U>("omega_d_frequency", &[frequency])
+            }
+        }
+    }
 }
 
 impl<T: RealField + Copy> Profile<T> {
@@ -80,7 +96,7 @@ impl<T: RealField + Copy> Profile<T> {
     /// # Errors
     /// `omega_d`, `omega_d_amplitude` and `omega_d_frequency` must be finite, and a nonzero
     /// amplitude needs a nonzero frequency (at frequency 0 it would have no effect at all:
-    /// [`Rule::OnlyWith`](crate::Rule::OnlyWith), naming `omega_d_amplitude`).
+    /// [`Rule::OnlyWith`], naming `omega_d_amplitude`).
     ///
     /// # Examples
     /// ```

@@ -243,3 +243,30 @@ fn the_cast_study_is_the_same_study_in_f32() {
     }
     println!("largest |Δ q_err_final| between f64 and f32 runs: {worst:e}");
 }
+
+/// A halted study returns at once: the batches not yet begun are skipped, not each begun and
+/// stopped (10⁷ runs took 3.6 s to answer a Ctrl-C before; issue "Hardening, second pass" 6).
+#[test]
+fn a_halted_study_skips_the_runs_it_has_not_begun() {
+    let options = Options::from_duration(100.0, 1e-3).unwrap();
+    let s = study(AnyController::table1("gsmc", m()).unwrap(), options);
+    let halted = geosmc_batch::parallel::run_batch(
+        &s,
+        0,
+        10_000_000,
+        Some(2),
+        Engine::auto::<f64>(),
+        &|| true,
+    );
+    assert!(halted.unwrap().is_empty());
+    // Not halted, the same call runs (a short range, to the end).
+    let short = Options::from_duration(0.01, 1e-3).unwrap();
+    let s = study(AnyController::table1("gsmc", m()).unwrap(), short);
+    let all =
+        geosmc_batch::parallel::run_batch(&s, 0, 9, Some(2), Engine::auto::<f64>(), &|| false)
+            .unwrap();
+    assert_eq!(
+        all.iter().map(|o| o.index).collect::<Vec<_>>(),
+        (0..9).collect::<Vec<_>>()
+    );
+}

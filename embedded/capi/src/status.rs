@@ -64,11 +64,14 @@ pub enum GeosmcStatus {
     /// A parameter given without the one it refines (an integral limit without integral
     /// action).
     OnlyWith = 30,
+    /// A value that rounds to 0 or to infinity in a lower precision (the core's float32
+    /// study; no C function returns it).
+    Rounds = 31,
 }
 
 impl GeosmcStatus {
     /// Every status, for the lookup from a C `int`.
-    const ALL: [Self; 26] = [
+    const ALL: [Self; 27] = [
         Self::Ok,
         Self::NullPointer,
         Self::NotInitialized,
@@ -95,6 +98,7 @@ impl GeosmcStatus {
         Self::NotAMultipleOfDt,
         Self::NotOnePerLane,
         Self::OnlyWith,
+        Self::Rounds,
     ];
 }
 
@@ -122,6 +126,7 @@ impl From<Rule> for GeosmcStatus {
             Rule::NotAMultipleOfDt { .. } => Self::NotAMultipleOfDt,
             Rule::NotOnePerLane { .. } => Self::NotOnePerLane,
             Rule::OnlyWith(_) => Self::OnlyWith,
+            Rule::Rounds { .. } => Self::Rounds,
         }
     }
 }
@@ -250,6 +255,7 @@ impl GeosmcStatus {
         Self::NotAMultipleOfDt => c"must be a whole number of steps dt",
         Self::NotOnePerLane => c"must hold one entry per lane",
         Self::OnlyWith => c"applies only with another parameter",
+        Self::Rounds => c"rounds to 0 or to infinity in a lower precision",
         }
     }
 }

@@ -10,8 +10,10 @@ use geosmc::error::ParamError;
 use geosmc::monte_carlo::{Outcome, Study};
 
 /// Runs `study` for the indices `start..stop` on `threads` threads (`None`: all cores), in
-/// batches of `engine`'s lanes; once `halt()` says so, the runs in flight stop within 1024 steps and the rest at their
-/// first ([`Failure::Stopped`](geosmc::closed_loop::Failure::Stopped)).
+/// batches of `engine`'s lanes. Once `halt()` says so, the runs in flight stop within 1024
+/// steps ([`Failure::Stopped`](geosmc::closed_loop::Failure::Stopped)) and the batches not yet
+/// begun are skipped (one check each): a halted call returns only the runs it began (each
+/// names its `index`; a caller's Ctrl-C discards them).
 ///
 /// # Errors
 /// The thread pool could not be built.
@@ -55,7 +57,12 @@ where
             .into_par_iter()
             .flat_map_iter(|b| {
                 let first = start + b * width;
-                engine.run(study, first..(first + width).min(stop), halt)
+                let runs = if halt() {
+                    first..first
+                } else {
+                    first..(first + width).min(stop)
+                };
+                engine.run(study, runs, halt)
             })
             .collect()
     }))

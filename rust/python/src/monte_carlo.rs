@@ -308,7 +308,11 @@ fn monte_carlo<'py>(
         )?,
         seed,
     );
-    // f32: the same study with every number rounded (`Cast`), reported back in f64 (exact).
+    // f32: the same study with every number rounded (`Cast`), reported back in f64 (exact);
+    // a value that rounds to 0 or ∞ is refused first, by name.
+    if single {
+        study.check::<f32>().map_err(value_error)?;
+    }
     let outcomes = interruptible(py, |halt| {
         if single {
             let study = study.cast::<f32>();

@@ -38,6 +38,11 @@ pub fn simulation_error(e: &CoreError<f64>) -> PyErr {
              model overflow float64",
             e.step, e.t
         ),
+        Failure::Overflow => format!(
+            "the torque is finite but its square or the energy overflows float64 at step {} \
+             (t = {} s): the controller's gains or its model are too large",
+            e.step, e.t
+        ),
         Failure::State | Failure::Stopped => format!(
             "the state became non-finite at step {} (t = {} s); try a smaller dt or a torque \
              limit",

@@ -358,6 +358,26 @@ macro_rules! registry {
                     $( Self::$law(c) => AnyController::$law(c.cast()), )+
                 }
             }
+
+            /// The model (`inertia_model`) and every parameter the law reports
+            /// ([`AnyController::visit_params`]), by its API name.
+            fn check<U: RealField + Copy>(&self) -> Result<(), ParamError> {
+                use crate::precision::kept;
+                self.inertia().check_cast::<U>("inertia_model")?;
+                let mut first = Ok(());
+                self.visit_params(&mut |name, value| {
+                    if first.is_ok() {
+                        first = match value {
+                            Value::Scalar(x) => kept::<T, U>(name, &[x]),
+                            Value::Vector3(v) => kept::<T, U>(name, v.as_slice()),
+                            Value::Matrix3(m) => kept::<T, U>(name, m.as_slice()),
+                            Value::Matrix4(m) => kept::<T, U>(name, m.as_slice()),
+                            Value::Text(_) => Ok(()),
+                        };
+                    }
+                });
+                first
+            }
         }
 
         dispatch_controller!(#[inline] AnyController<T: RealField>, $($law),+);
