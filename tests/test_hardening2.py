@@ -147,7 +147,8 @@ def test_an_overflowing_metric_is_a_failed_run(precision, inertia):
         res = geosmc.monte_carlo(
             2, precision=precision, inertia=inertia, t_final=1.0, progress=False
         )
-    assert res.failed == 2 and (res.data["failed_step"] == 0).all()
+    # found at the end of the run (E² only grows), so failed_step is the last step
+    assert res.failed == 2 and (res.data["failed_step"] == 1000).all()
     for metric in ("peak_tau", "energy_final"):
         assert not np.isinf(res[metric]).any(), metric
 

@@ -440,7 +440,8 @@ pub enum Failure {
     State,
     /// The torque is finite but its square `τᵀτ` or the energy `∫τᵀτ dt` of the run
     /// overflows the precision (a model or gains too large for it): the run's `‖τ‖` and `E`
-    /// could not be reported.
+    /// could not be reported. Found at the end of the run (`E²` only grows), so its step is
+    /// the last one.
     Overflow,
     /// The recorder asked to stop ([`Recorder::stop`]).
     Stopped,
@@ -480,7 +481,8 @@ fn attitude_error<T: SimdRealField + Copy>(q: &Vector4<T>, q_d: &Vector4<T>) -> 
 ///
 /// # Errors
 /// [`SimulationError`] with the step and time at which the torque or the state became
-/// non-finite.
+/// non-finite, or, at the last step, [`Failure::Overflow`] (a finite torque whose square or
+/// energy overflowed).
 ///
 /// # Examples
 /// ```
@@ -753,15 +755,6 @@ where
             results[lane] = Err(stopped(Failure::Torque, k));
         }
         active &= finite_tau;
-        // τᵀτ: the power the energy integrates and the square of the peak ‖τ‖; a finite torque
-        // whose square overflows has no ‖τ‖ or E to report.
-        let power = dot(&tau, &tau);
-        let finite_power = lanes::finite_scalar(power).bitmask() as u32;
-        let failed = active & !finite_power;
-        for lane in (0..n).filter(|l| failed >> l & 1 == 1) {
-            results[lane] = Err(stopped(Failure::Overflow, k));
-        }
-        active &= finite_power;
         if k % every == 0 || k == options.steps {
             let truth = match cmd.error {
                 Some(e) if !noisy => e,
@@ -809,20 +802,23 @@ where
             results[lane] = Err(stopped(Failure::State, k + 1));
         }
         active &= finite_state;
-        energy_sq += power * W::splat(dt);
-        let finite_energy = lanes::finite_scalar(energy_sq).bitmask() as u32;
-        let failed = active & !finite_energy;
-        for lane in (0..n).filter(|l| failed >> l & 1 == 1) {
-            results[lane] = Err(stopped(Failure::Overflow, k + 1));
-        }
-        active &= finite_energy;
+        energy_sq += dot(&tau, &tau) * W::splat(dt);
         let t1 = convert::<f64, W::Element>((k + 1) as f64) * dt;
         for r in references.iter_mut() {
             r.advance(t1);
         }
     }
+    // E² only grows: once infinite it stays so, and one check at the end finds a finite
+    // torque whose square τᵀτ or energy ∫τᵀτ dt overflowed at any step (a check per step, or
+    // one in the loop at its last step, cost the batched loop 5–40 %: examples/mc_probe.rs).
+    // The last sample's torque is recorded but not integrated; `MetricsRecorder` checks its
+    // square (the peak ‖τ‖).
     for lane in (0..n).filter(|l| active >> l & 1 == 1) {
-        results[lane] = Ok((extract(&q, lane), extract(&omega, lane)));
+        results[lane] = if lanes::finite_scalar(energy_sq.extract(lane)) {
+            Ok((extract(&q, lane), extract(&omega, lane)))
+        } else {
+            Err(stopped(Failure::Overflow, options.steps))
+        };
     }
     Ok(())
 }

@@ -399,6 +399,40 @@ impl<T: RealField + Copy> Default for MetricsRecorder<T> {
 }
 
 impl<T: RealField + Copy> MetricsRecorder<T> {
+    /// The metrics of a run that ended with `end` ([`run`]'s result) on the grid of
+    /// `options`: [`Failure::Overflow`] at its last step if the peak `‖τ‖` overflowed, which
+    /// the loop's check of the energy does not see when only the last sample's torque
+    /// overflows (it is recorded, not integrated).
+    ///
+    /// # Errors
+    /// `end`'s error, or the overflow.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::monte_carlo::MetricsRecorder;
+    /// use geosmc::Options;
+    /// let options = Options::new(1e-2, 10)?;
+    /// assert!(MetricsRecorder::<f64>::default().finished(Ok(()), &options).is_ok());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn finished<E>(
+        &self,
+        end: Result<E, SimulationError<T>>,
+        options: &Options<T>,
+    ) -> Result<Metrics<T>, SimulationError<T>> {
+        end?;
+        let m = self.metrics();
+        if m.peak_tau.is_finite() {
+            return Ok(m);
+        }
+        let step = options.steps();
+        Err(SimulationError {
+            step,
+            t: convert::<f64, T>(step as f64) * options.dt(),
+            failure: Failure::Overflow,
+        })
+    }
+
     /// The metrics of the samples seen so far.
     ///
     /// # Examples
@@ -718,7 +752,7 @@ impl<T: RealField + Copy> Study<T> {
                     inner: MetricsRecorder::default(),
                     halt,
                 };
-                run(
+                let end = run(
                     &RigidBody::new(self.plant),
                     &mut controller,
                     &reference,
@@ -726,8 +760,8 @@ impl<T: RealField + Copy> Study<T> {
                     &spec.omega0,
                     &options,
                     &mut rec,
-                )
-                .map(|_| rec.inner.metrics())
+                );
+                rec.inner.finished(end, &options)
             });
         Outcome {
             index,

@@ -39,8 +39,9 @@ pub fn simulation_error(e: &CoreError<f64>) -> PyErr {
             e.step, e.t
         ),
         Failure::Overflow => format!(
-            "the torque is finite but its square or the energy overflows float64 at step {} \
-             (t = {} s): the controller's gains or its model are too large",
+            "the torque is finite but its square or the energy overflows float64 (found at \
+             the end of the run, step {}, t = {} s): the controller's gains or its model are \
+             too large",
             e.step, e.t
         ),
         Failure::State | Failure::Stopped => format!(

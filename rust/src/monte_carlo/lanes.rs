@@ -246,7 +246,10 @@ impl<T: RealField + Copy> Study<T> {
             out[lane] = Outcome {
                 index: indices[lane],
                 spec: specs[lane],
-                metrics: results[lane].map(|_| recorders.inner.lane(lane).metrics()),
+                metrics: recorders
+                    .inner
+                    .lane(lane)
+                    .finished(results[lane], &self.options),
             };
         }
         true
