@@ -28,6 +28,7 @@ PACKAGE = (
     "__init__.py",
     "__main__.py",
     "_core.pyi",
+    "_keywords.py",
     "_laws.py",
     "py.typed",
     "benchmark.py",

@@ -7,7 +7,7 @@ import argparse
 import math
 import sys
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -77,15 +77,24 @@ EXIT_CODES = """exit codes: 0 done; 1 a check failed (demo); 2 a usage error (a 
 an output folder that cannot be written); 130 interrupted (Ctrl-C)."""
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with usage errors on one line, as every other usage error of the command
+    line (the usage itself is one ``--help`` away)."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="geosmc",
         description=__doc__,
         epilog=EXIT_CODES,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--version", action="version", version=f"geosmc {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True)
+    # The metavar names the commands in the one-line error of a bare `geosmc`.
+    sub = parser.add_subparsers(dest="command", required=True, metavar="{reproduce,benchmark,demo}")
     p_rep = sub.add_parser(
         "reproduce",
         help="run §5 of the paper: figures and summary",
@@ -147,7 +156,10 @@ def _run(args: argparse.Namespace) -> int:
     if args.command == "benchmark":
         from geosmc.benchmark import benchmark
 
-        names = None if args.controllers is None else args.controllers.split(",")
+        # "gsmc, quaternion_pd" is the list a user means: names are stripped.
+        names = (
+            None if args.controllers is None else [n.strip() for n in args.controllers.split(",")]
+        )
         summary = benchmark(
             args.out,
             runs=args.runs,

@@ -12,6 +12,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, ClassVar, Literal
 
 from geosmc._core import Controller
+from geosmc._keywords import suggest_keywords
 
 if TYPE_CHECKING:
     from typing import TypeAlias
@@ -54,6 +55,7 @@ class GSMC(Controller):
     name: ClassVar[str] = "gsmc"
     label: ClassVar[str] = "GSMC (eq:CtrlS1)"
 
+    @suggest_keywords
     def __new__(
         cls,
         inertia: ArrayLike,
@@ -90,6 +92,7 @@ class EuclideanSMC(Controller):
     name: ClassVar[str] = "euclidean_smc"
     label: ClassVar[str] = "Euclidean SMC (eq:s0, reconstruction)"
 
+    @suggest_keywords
     def __new__(
         cls,
         inertia: ArrayLike,
@@ -119,6 +122,7 @@ class QuaternionPD(Controller):
     name: ClassVar[str] = "quaternion_pd"
     label: ClassVar[str] = "Quaternion PD (Wen & Kreutz-Delgado 1991)"
 
+    @suggest_keywords
     def __new__(
         cls,
         inertia: ArrayLike,
@@ -149,6 +153,7 @@ class HybridQuaternion(Controller):
     name: ClassVar[str] = "hybrid_quaternion"
     label: ClassVar[str] = "Hybrid quaternion (Mayhew, Sanfelice & Teel 2011)"
 
+    @suggest_keywords
     def __new__(
         cls,
         inertia: ArrayLike,
@@ -178,6 +183,7 @@ class GeometricSO3(Controller):
     name: ClassVar[str] = "geometric_so3"
     label: ClassVar[str] = "Geometric SO(3) (Lee 2011)"
 
+    @suggest_keywords
     def __new__(
         cls,
         inertia: ArrayLike,
@@ -211,6 +217,7 @@ class MRPFeedback(Controller):
     name: ClassVar[str] = "mrp_feedback"
     label: ClassVar[str] = "MRP feedback (Schaub & Junkins; Basilisk mrpFeedback)"
 
+    @suggest_keywords
     def __new__(
         cls,
         inertia: ArrayLike,

@@ -309,6 +309,13 @@ def benchmark(
         )
     seed = check_seed(seed)
     runs = check_count((32 if quick else 200) if runs is None else runs, "runs", low=1)
+    if out is not None:
+        # Checked before the minute of simulation, not after: an output folder that cannot
+        # be made or written is an OSError now (a usage error of `geosmc benchmark`).
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        if not os.access(out, os.W_OK):
+            raise PermissionError(f"out: cannot write into {out}")
     horizon = 200.0
     start = time.perf_counter()
     bar = None
@@ -362,8 +369,6 @@ def benchmark(
         },
     }
     if out is not None:
-        out = Path(out)
-        out.mkdir(parents=True, exist_ok=True)
         (out / "benchmark.json").write_text(json.dumps(json_safe(summary), indent=2))
         (out / "benchmark.md").write_text(markdown(summary))
         if plots:

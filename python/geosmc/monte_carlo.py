@@ -35,6 +35,7 @@ from geosmc.simulation import (
     check_real,
     check_seed,
     npz_path,
+    read_npz,
     resolve,
 )
 
@@ -84,8 +85,24 @@ class MonteCarloResult:
     tol: float
     data: dict[str, NDArray[Any]]
 
-    def __getitem__(self, name: str) -> NDArray[Any]:
-        return self.data[name]
+    def __getitem__(self, key: str | int) -> Any:
+        """``r["peak_tau"]``: a metric or parameter, one entry per run; ``r[i]``: run ``i``
+        (negative counts from the end) as a dict of its values (copies), with ``converged``
+        and ``attitude_converged``."""
+        if isinstance(key, str):
+            if key not in self.data:
+                raise KeyError(f"{key!r}: not a metric or parameter of the study")
+            return self.data[key]
+        if isinstance(key, bool | np.bool_) or not isinstance(key, int | np.integer):
+            raise TypeError(f"key: must be a name or a run index, got {type(key).__name__}")
+        n = len(self)
+        i = int(key) + n if key < 0 else int(key)
+        if not 0 <= i < n:
+            raise IndexError(f"run {key} of a study of {n}")
+        return {
+            name: np.array(a[i]) if a.ndim > 1 else a[i].item()
+            for name, a in self.to_dict().items()
+        }
 
     def __len__(self) -> int:
         return int(self.data["index"].shape[0])
@@ -134,9 +151,7 @@ class MonteCarloResult:
     def load(cls, path: str | Path) -> MonteCarloResult:
         """Reads a study written by :meth:`save` (the path given to ``save`` or the one it
         returned), checking the names, shapes, dtypes and finiteness (NaN only in metrics)."""
-        path = Path(path) if Path(path).exists() else npz_path(path)
-        with np.load(path, allow_pickle=False) as contents:
-            arrays = {n: np.array(contents[n]) for n in contents.files}
+        path, arrays = read_npz(path, cls.__name__)
 
         def bad(what: str) -> ValueError:
             return ValueError(f"{path}: not a geosmc MonteCarloResult: {what}")
@@ -247,7 +262,10 @@ def monte_carlo(
         controller: a compiled controller object (its gains and its model M̂, the nominal one)
             or a registry name (Table 1's gains); see :func:`geosmc.simulate`. Python
             controllers run in :func:`geosmc.simulate` only.
-        scenario: the Table 1 scenario the runs start from (see :func:`geosmc.simulate`).
+        scenario: the Table 1 scenario whose body, gains, model, noise and reference the
+            study takes (see :func:`geosmc.simulate`); the starts and models are drawn
+            around it by the arguments below (by default q0 uniform on S³ and a 30 % model
+            spread). Its single run is ``inertia_spread=0.0, q0=geosmc.TABLE1["q0"]``.
         inertia_spread: each run's M̂ is the nominal one with every entry scaled by
             ``1 + spread·u``, ``u ~ U(−1, 1)`` (symmetric, redrawn until positive definite);
             the controller is rebuilt with it (``with_inertia``, m0 clamped into
@@ -356,6 +374,11 @@ def monte_carlo(
     )
     if threads is not None:
         threads = check_count(threads, "threads", low=1, high=MAX_THREADS)
+    if executor is not None and not callable(getattr(executor, "submit", None)):
+        raise TypeError(
+            "executor: must be None, a concurrent.futures.Executor or a dask.distributed "
+            f"Client (an object with a submit method), got {type(executor).__name__}"
+        )
     workers = threads or os.cpu_count() or 1
     if chunk_size is None:
         # A multiple of 16 runs: whole batches of lanes at every width.

@@ -175,15 +175,19 @@ def benchmark_figures(
 
     for scenario, runs in records.items():
         fig, (ax_a, ax_t) = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
+        # Under measurement noise the raw torque of every law jumps each sample and the last
+        # one drawn covers the others: its moving RMS is drawn instead, as in Fig. 4(c).
+        noisy = any(not np.array_equal(r.q_err, r.q_err_measured) for r in runs.values())
         for c in names:
             r = runs[c]
             angle = np.maximum(angle_deg(r), 1e-4)
             ax_a.plot(r.t, angle, color=colors[c], lw=0.9, label=labels[c])
-            ax_t.plot(r.t, np.linalg.norm(r.tau, axis=1), color=colors[c], lw=0.9)
+            tau = np.linalg.norm(r.tau, axis=1)
+            ax_t.plot(r.t, moving_rms(r.t, tau) if noisy else tau, color=colors[c], lw=0.9)
         ax_a.axhline(2.0, color="k", lw=0.6, ls=":")
         ax_a.set_yscale("log")
         ax_a.set_ylabel("2 acos|q0,e| (°)")
-        ax_t.set_ylabel("‖τ‖ (N m)")
+        ax_t.set_ylabel(f"‖τ‖, moving RMS over {RMS_WINDOW:g} s (N m)" if noisy else "‖τ‖ (N m)")
         ax_t.set_xlabel("t (s)")
         for ax in (ax_a, ax_t):
             ax.grid(True, alpha=0.3)
@@ -243,11 +247,17 @@ def _random_starts(
     cells = [(r, k) for r in range(3) for k in range(5) if not (r < 2 and k < 2)]
     for metric, (row, col) in zip(metrics, cells, strict=False):
         a = fig.add_subplot(grid[row, col])
-        a.bar(
-            range(len(names)), [table[c][metric] for c in names], color=[colors[c] for c in names]
-        )
-        a.set_xticks(range(len(names)), names, rotation=70, fontsize=6)
+        values = [table[c][metric] for c in names]
         a.set_title(header(metric), fontsize=8)
+        if len(set(values)) == 1:
+            # A panel of equal bars (all 0: no run ends above 2°, no law switches its h)
+            # says nothing as a chart: it says so in words.
+            a.text(0.5, 0.5, f"every law: {values[0]:g}", ha="center", va="center", fontsize=8)
+            a.set_xticks([])
+            a.set_yticks([])
+            continue
+        a.bar(range(len(names)), values, color=[colors[c] for c in names])
+        a.set_xticks(range(len(names)), names, rotation=70, fontsize=6)
         a.tick_params(axis="y", labelsize=7)
         a.grid(True, axis="y", alpha=0.3)
     written: list[Path] = []

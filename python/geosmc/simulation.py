@@ -19,9 +19,9 @@ not have, a gain given beside a controller object, or two ways of setting the mo
 
 from __future__ import annotations
 
-import difflib
 import inspect
 import math
+import zipfile
 from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from pathlib import Path
@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from geosmc import _core
+from geosmc._keywords import did_you_mean
 from geosmc.controllers import REGISTRY, gain_names
 from geosmc.controllers import name as controller_name
 
@@ -82,6 +83,48 @@ def npz_path(path: str | Path) -> Path:
     """The file ``np.savez`` writes for ``path`` (it appends ``.npz`` when missing)."""
     path = Path(path)
     return path if path.suffix == ".npz" else path.with_name(path.name + ".npz")
+
+
+def read_npz(path: str | Path, what: str) -> tuple[Path, dict[str, np.ndarray]]:
+    """The arrays of the ``.npz`` file written by a ``save`` (given the path given to ``save``
+    or the one it returned); a ``ValueError`` that says what is wrong, not numpy's advice
+    about pickles, for a file that is not an ``.npz`` archive."""
+    path = Path(path) if Path(path).exists() else npz_path(path)
+    rule = f"{path}: not a geosmc {what}: not an .npz archive written by its save()"
+    try:
+        data = np.load(path, allow_pickle=False)
+    except (ValueError, EOFError, zipfile.BadZipFile):
+        # numpy's own message advises allow_pickle=True: wrong (and unsafe) here.
+        raise ValueError(rule) from None
+    if not isinstance(data, np.lib.npyio.NpzFile):  # a single .npy array
+        raise ValueError(f"{rule} (a single .npy array)")
+    with data:
+        return path, {n: np.array(data[n]) for n in data.files}
+
+
+def _flat_columns(arrays: Mapping[str, Any], lead: int) -> dict[str, NDArray[Any]]:
+    """Columns for a DataFrame: each array's first ``lead`` axes become rows and its
+    remaining axis one column per component (``q_0`` … ``q_3``); None arrays are left out."""
+    out: dict[str, NDArray[Any]] = {}
+    for name, a in arrays.items():
+        if a is None:
+            continue
+        a = np.asarray(a)
+        rows = a.reshape(-1, *a.shape[lead:])
+        if rows.ndim == 1:
+            out[name] = rows
+        else:
+            for j in range(rows.shape[1]):
+                out[f"{name}_{j}"] = rows[:, j]
+    return out
+
+
+def _pandas(caller: str) -> Any:
+    try:
+        import pandas as pd
+    except ImportError:
+        raise ImportError(f"{caller} needs pandas: pip install 'geosmc[pandas]'") from None
+    return pd
 
 
 def arrays_match(a: Any, b: Any, *, rtol: float = 0.0, atol: float = 0.0) -> bool:
@@ -172,10 +215,15 @@ class SimulationResult:
         it returned. The file is checked: the names, each column's shape, float64 values,
         finite (NaN allowed only in the optional columns); a ``ValueError`` says what is wrong.
         """
-        path = Path(path) if Path(path).exists() else npz_path(path)
-        with np.load(path, allow_pickle=False) as data:
-            contents = {n: np.array(data[n]) for n in data.files}
+        path, contents = read_npz(path, cls.__name__)
         return cls(**_checked_record(contents, path, cls.columns(), cls.optional()))
+
+    def to_pandas(self) -> Any:
+        """A ``pandas.DataFrame``, one row per sample: ``t`` and every column flattened
+        (``q_0`` … ``q_3``, ``omega_0`` …; absent ones left out). Needs pandas
+        (``pip install 'geosmc[pandas]'``)."""
+        pd = _pandas("SimulationResult.to_pandas")
+        return pd.DataFrame(_flat_columns({n: getattr(self, n) for n in self.columns()}, 1))
 
     def norms(self) -> dict[str, NDArray[np.float64]]:
         """‖τ‖ per sample, and ‖s‖, ‖s_measured‖ where the controller has s."""
@@ -187,13 +235,18 @@ class SimulationResult:
 
 
 def _checked_record(
-    contents: dict[str, np.ndarray], path: Path, columns: tuple[str, ...], optional: tuple[str, ...]
+    contents: dict[str, np.ndarray],
+    path: Path,
+    columns: tuple[str, ...],
+    optional: tuple[str, ...],
+    kind: str = "SimulationResult",
 ) -> dict[str, Any]:
-    """The arguments of a :class:`SimulationResult` from the arrays of a file, each rule
-    checked (a ``ValueError`` naming the file and the array)."""
+    """The arguments of a :class:`SimulationResult` (or, ``kind="SimulationBatch"``, of a
+    batch: every array with a leading run axis) from the arrays of a file, each rule checked
+    (a ``ValueError`` naming the file and the array)."""
 
     def bad(what: str) -> ValueError:
-        return ValueError(f"{path}: not a geosmc SimulationResult: {what}")
+        return ValueError(f"{path}: not a geosmc {kind}: {what}")
 
     names = {"controller", "scenario", *columns}
     if unknown := sorted(set(contents) - names):
@@ -205,16 +258,19 @@ def _checked_record(
         if contents[key].shape != () or contents[key].dtype.kind != "U":
             raise bad(f"{key} must be a string")
         out[key] = str(contents[key])
-    rows = contents["t"].shape[0] if contents["t"].ndim == 1 else -1
-    if rows < 1:
-        raise bad(f"t must be a 1-D array with at least one row, got shape {contents['t'].shape}")
+    axes = 2 if kind == "SimulationBatch" else 1
+    lead = contents["t"].shape
+    if len(lead) != axes or min(lead) < 1:
+        raise bad(
+            f"t must be a {axes}-D array with at least one row, got shape {contents['t'].shape}"
+        )
     for name in columns:
         a = contents.get(name)
         if a is None:
             out[name] = None
             continue
         width = _WIDTHS[name]
-        shape = (rows,) if width == 0 else (rows, width)
+        shape = lead if width == 0 else (*lead, width)
         if a.shape != shape:
             raise bad(f"{name} must have shape {shape}, got {a.shape}")
         if a.dtype != np.float64:
@@ -315,8 +371,7 @@ def _unknown(
             f"controller (e.g. {REGISTRY[owners[0]].__name__}(M, {key}=...)), not here"
         )
     law_gains = gain_names(law) if law is not None else ()
-    close = difflib.get_close_matches(key, (*own, *plant_keys, *MODEL_KEYS, *law_gains), n=1)
-    hint = f" (did you mean {close[0]!r}?)" if close else ""
+    hint = did_you_mean(key, (*own, *plant_keys, *MODEL_KEYS, *law_gains))
     gains = f"; gains of {law!r}: {', '.join(law_gains)}" if law is not None else ""
     return TypeError(
         f"{caller}() got an unexpected keyword argument {key!r}{hint}; plant and scenario: "
@@ -488,7 +543,9 @@ class SimulationBatch:
     """The records of N runs of :func:`simulate_batch`: every column of
     :class:`SimulationResult` with a leading run axis (``r.q`` has shape ``(N, samples, 4)``,
     ``r.t`` ``(N, samples)``; an optional column is ``None`` for a controller without it).
-    ``r[i]`` is run ``i`` as a :class:`SimulationResult`; ``len(r)`` is N.
+    ``r[i]`` is run ``i`` as a :class:`SimulationResult`, a copy (changing it leaves the
+    batch as it was); ``len(r)`` is N. Two batches are ``==`` when their names and arrays
+    are bit-identical, as two results are.
     """
 
     def __init__(self, controller: str, scenario: str, arrays: Mapping[str, Any]) -> None:
@@ -519,29 +576,76 @@ class SimulationBatch:
         return SimulationResult(
             controller=self.controller,
             scenario=self.scenario,
-            **{k: None if a is None else a[index] for k, a in self._arrays.items()},
+            **{k: None if a is None else a[index].copy() for k, a in self._arrays.items()},
         )
 
     def __iter__(self) -> Any:
         return (self[i] for i in range(len(self)))
 
+    def __eq__(self, other: object) -> bool:
+        """Equal names and bit-identical arrays (NaN matching NaN), as for results."""
+        if not isinstance(other, SimulationBatch):
+            return NotImplemented
+        return self.allclose(other, rtol=0.0, atol=0.0)
+
+    __hash__ = None  # type: ignore[assignment]  # the arrays are mutable
+
+    def allclose(self, other: SimulationBatch, rtol: float = 1e-9, atol: float = 0.0) -> bool:
+        """:meth:`SimulationResult.allclose`, run by run at once."""
+        return (
+            self.controller == other.controller
+            and self.scenario == other.scenario
+            and all(
+                arrays_match(self._arrays[n], other._arrays[n], rtol=rtol, atol=atol)
+                for n in SimulationResult.columns()
+            )
+        )
+
     def to_dict(self) -> dict[str, Any]:
         """A plain dict of the arrays (and the two names)."""
         return {"controller": self.controller, "scenario": self.scenario, **self._arrays}
 
+    def save(self, path: str | Path) -> Path:
+        """Writes the batch to an ``.npz`` file, as :meth:`SimulationResult.save` does;
+        returns the path written."""
+        arrays = {n: a for n, a in self._arrays.items() if a is not None}
+        np.savez(npz_path(path), controller=self.controller, scenario=self.scenario, **arrays)
+        return npz_path(path)
 
-def _per_run(value: Any, name: str, width: int, runs: int, default: Any) -> list[Any]:
-    """``value`` as one row per run: an ``(N, width)`` array, or one ``(width,)`` row for
-    every run (``None``: ``default``)."""
+    @classmethod
+    def load(cls, path: str | Path) -> SimulationBatch:
+        """Reads a batch written by :meth:`save`, checked as :meth:`SimulationResult.load`
+        checks a result (every array with its leading run axis)."""
+        path, contents = read_npz(path, cls.__name__)
+        checked = _checked_record(
+            contents, path, SimulationResult.columns(), SimulationResult.optional(), cls.__name__
+        )
+        return cls(checked.pop("controller"), checked.pop("scenario"), checked)
+
+    def to_pandas(self) -> Any:
+        """A ``pandas.DataFrame``, one row per run and sample: ``run``, then the columns of
+        :meth:`SimulationResult.to_pandas`. Needs pandas."""
+        pd = _pandas("SimulationBatch.to_pandas")
+        runs, samples = self._arrays["t"].shape
+        return pd.DataFrame(
+            {"run": np.repeat(np.arange(runs), samples), **_flat_columns(self._arrays, 2)}
+        )
+
+
+def _per_run(value: Any, name: str, width: int, runs: int, default: Any) -> NDArray[np.float64]:
+    """``value`` as a float64 array of one row per run: an ``(N, width)`` array, or one
+    ``(width,)`` row for every run (``None``: ``default``; broadcast, not copied)."""
     a = np.asarray(default if value is None else value)
-    if a.ndim == 1 and a.shape == (width,):
-        return [a] * runs
-    if a.shape != (runs, width):
+    if a.dtype.kind not in "iuf":
+        raise ValueError(f"{name}: must be a real numeric array, got dtype {a.dtype}")
+    if a.shape == (width,):
+        a = np.broadcast_to(a, (runs, width))
+    elif a.shape != (runs, width):
         raise ValueError(
             f"{name}: must have shape ({runs}, {width}) (one row per run of q0) or ({width},), "
             f"got {a.shape}"
         )
-    return list(a)
+    return a.astype(np.float64, copy=False)
 
 
 def simulate_batch(
@@ -603,16 +707,18 @@ def simulate_batch(
     runs = q.shape[0]
     if isinstance(seed, int | np.integer) and not isinstance(seed, bool | np.bool_):
         first = check_count(seed, "seed", high=2**64 - runs)
-        seeds = [first + i for i in range(runs)]
+        seeds = np.arange(runs, dtype=np.uint64) + np.uint64(first)
     else:
         items = seed if isinstance(seed, list | tuple | np.ndarray) else [seed]
-        seeds = [check_count(s, f"seed[{i}]") for i, s in enumerate(items)]
+        seeds = np.array(
+            [check_count(s, f"seed[{i}]") for i, s in enumerate(items)], dtype=np.uint64
+        )
         if len(seeds) != runs:
             raise ValueError(f"seed: must be an int or one seed per run ({runs}), got {len(seeds)}")
     record_every = check_count(record_every, "record_every", low=1, high=2**64 - 1)
     out = _core.simulate_batch(
         ctrl,
-        q0=list(q),
+        q0=_per_run(q, "q0", 4, runs, None),
         omega0=_per_run(omega0, "omega0", 3, runs, TABLE1["omega0"]),
         q_d0=_per_run(q_d0, "q_d0", 4, runs, TABLE1["q_d0"]),
         seeds=seeds,

@@ -90,6 +90,24 @@ pub enum Rule {
     },
 }
 
+/// A number in a message, short at any magnitude: as `Display` writes it (to `digits`
+/// decimals when not `usize::MAX`) between 1e-5 and 1e16, else in exponent form
+/// (`1e308`, not its 309 digits), so that a message stays one readable line.
+struct Short(f64, usize);
+
+impl fmt::Display for Short {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let Self(v, digits) = *self;
+        let plain = v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&v.abs());
+        match (plain, digits == usize::MAX) {
+            (true, true) => write!(f, "{v}"),
+            (true, false) => write!(f, "{v:.digits$}"),
+            (false, true) => write!(f, "{v:e}"),
+            (false, false) => write!(f, "{v:.digits$e}"),
+        }
+    }
+}
+
 impl fmt::Display for Rule {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -99,7 +117,9 @@ impl fmt::Display for Rule {
             Self::NotPositiveDefinite => f.write_str("must be positive definite"),
             Self::M0OutOfRange { lo, hi } => write!(
                 f,
-                "must lie in [lambda_min(M), lambda_max(M)] = [{lo:.6}, {hi:.6}] (lem2)"
+                "must lie in [lambda_min(M), lambda_max(M)] = [{}, {}] (lem2)",
+                Short(*lo, 6),
+                Short(*hi, 6)
             ),
             Self::NotPositive => f.write_str("must be positive"),
             Self::Negative => f.write_str("must be non-negative"),
@@ -125,8 +145,9 @@ impl fmt::Display for Rule {
             }
             Self::NotAMultipleOfDt { dt } => write!(
                 f,
-                "must be a whole number of steps of dt = {dt} (to 1e-9 relative): round it, \
-                 or choose dt that divides it"
+                "must be a whole number of steps of dt = {} (to 1e-9 relative): round it, \
+                 or choose dt that divides it",
+                Short(*dt, usize::MAX)
             ),
             Self::OnlyWith(other) => write!(f, "applies only with {other}"),
             Self::Rounds { to, precision } => write!(f, "rounds to {to} in {precision}"),
@@ -147,7 +168,8 @@ impl fmt::Display for Rule {
 /// A parameter that breaks a rule: its public name, the rule, and the offending scalar
 /// when there is one.
 ///
-/// `Display` gives `"<param>: <rule>"`, with `", got <value>"` for a scalar.
+/// `Display` gives `"<param>: <rule>"`, with `", got <value>"` for a scalar (in exponent
+/// form beyond 1e16 or below 1e-5, so that an extreme value stays short).
 ///
 /// # Examples
 /// ```
@@ -155,6 +177,8 @@ impl fmt::Display for Rule {
 /// let e = positive(-0.5_f64, "lam").unwrap_err();
 /// assert_eq!(e, ParamError::new("lam", Rule::NotPositive).got(-0.5));
 /// assert_eq!(e.to_string(), "lam: must be positive, got -0.5");
+/// let far = ParamError::new("m0", Rule::M0OutOfRange { lo: 3.6e300, hi: 9.4e300 }).got(1e308);
+/// assert_eq!(far.to_string(), "m0: must lie in [lambda_min(M), lambda_max(M)] = [3.600000e300, 9.400000e300] (lem2), got 1e308");
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ParamError {
@@ -220,7 +244,7 @@ impl fmt::Display for ParamError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}: {}", self.param, self.rule)?;
         if let Some(v) = self.value {
-            write!(f, ", got {v}")?;
+            write!(f, ", got {}", Short(v, usize::MAX))?;
         }
         Ok(())
     }

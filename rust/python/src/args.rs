@@ -3,11 +3,12 @@
 //! options and the plant.
 
 use numpy::PyArray2;
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use super::convert::{Real, bad, inertia, out_mat, real_opt, value_error, vec3};
 use geosmc::closed_loop::Options;
-use geosmc::error::Rule;
+use geosmc::error::{ParamError, Rule};
 use geosmc::inertia::Inertia;
 use geosmc::lagrange::Lagrangian;
 use geosmc::noise::NoiseLevel;
@@ -66,7 +67,8 @@ pub fn options(
 ) -> PyResult<Options<f64>> {
     let every = usize::try_from(record_every.unwrap_or(1)).unwrap_or(usize::MAX);
     let mut options = Options::from_duration(t_final, dt)
-        .and_then(|o| o.with_record_every(every))
+        .map_err(|e| grid_error(e, dt))?
+        .with_record_every(every)
         .map_err(value_error)?;
     let samples = options.recorded_samples();
     if record_every.is_some() && samples.saturating_mul(BYTES_PER_SAMPLE) > MAX_RECORD_BYTES {
@@ -133,7 +135,29 @@ pub fn model_inertia<'py>(
 /// loop, written in Python, takes its time grid from here.
 #[pyfunction]
 pub fn steps(t_final: Real, dt: Real) -> PyResult<u64> {
+    let dt = dt.get("dt")?;
     let options =
-        Options::from_duration(t_final.get("t_final")?, dt.get("dt")?).map_err(value_error)?;
+        Options::from_duration(t_final.get("t_final")?, dt).map_err(|e| grid_error(e, dt))?;
     Ok(options.steps() as u64)
+}
+
+/// The time grid's error, with the rule for a float32 `dt` where it applies: a
+/// `numpy.float32` is read at its exact value (`np.float32(1e-3)` is 0.0010000000474974513,
+/// not 0.001), so a duration on the grid of the decimal is off the grid of the float32; the
+/// message says so and what to pass instead. (Reading a float32 as the decimal it prints as
+/// would be a second rule for one number type; every other argument takes its exact value.)
+fn grid_error(e: ParamError, dt: f64) -> PyErr {
+    let mut text = e.to_string();
+    if matches!(e.rule, Rule::NotAMultipleOfDt { .. }) {
+        #[allow(clippy::cast_possible_truncation)] // the test is whether dt is a float32
+        let single = dt as f32;
+        let decimal: f64 = single.to_string().parse().unwrap_or(dt);
+        if f64::from(single) == dt && decimal != dt {
+            text.push_str(&format!(
+                " (dt = {dt:?} is a float32 value, read exactly: pass the float64 {decimal:?} \
+                 if that is the step you mean)"
+            ));
+        }
+    }
+    PyValueError::new_err(text)
 }

@@ -208,11 +208,9 @@ pub fn value_error(e: ParamError) -> PyErr {
 /// items of a TS³ pair, `g1[0]`): the same message under `name`.
 pub fn value_error_as(name: &str) -> impl Fn(ParamError) -> PyErr + '_ {
     move |e| {
-        let mut text = format!("{name}: {}", e.rule);
-        if let Some(v) = e.value {
-            text.push_str(&format!(", got {v}"));
-        }
-        PyValueError::new_err(text)
+        // The core's text ("<param>: <rule>, got <value>") under the run-time name.
+        let text = e.to_string();
+        PyValueError::new_err(format!("{name}{}", &text[e.param.len()..]))
     }
 }
 

@@ -60,32 +60,6 @@ impl Column {
             .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
         Ok(PyArray2::from_owned_array(py, arr).into_any().unbind())
     }
-
-    /// The same column of `runs.len()` runs with equally many rows, stacked along a new first
-    /// axis (`(runs, rows)` or `(runs, rows, width)`); `None` if no run had a value.
-    fn stack(runs: Vec<Column>, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        let n = runs.len();
-        let width = runs.first().map_or(0, |c| c.width);
-        if !runs.iter().any(|c| c.present) && runs.iter().any(|c| !c.values.is_empty()) {
-            return Ok(py.None());
-        }
-        let total = runs.iter().map(|c| c.values.len()).sum();
-        let mut values = Vec::new();
-        values
-            .try_reserve_exact(total)
-            .map_err(|_| PyMemoryError::new_err("the batch's record does not fit in memory"))?;
-        for c in runs {
-            values.extend_from_slice(&c.values);
-        }
-        let rows = values.len() / (n.max(1) * width.max(1));
-        let shape_error = |e: numpy::ndarray::ShapeError| PyRuntimeError::new_err(e.to_string());
-        if width == 0 {
-            let arr = Array2::from_shape_vec((n, rows), values).map_err(shape_error)?;
-            return Ok(PyArray2::from_owned_array(py, arr).into_any().unbind());
-        }
-        let arr = Array3::from_shape_vec((n, rows, width), values).map_err(shape_error)?;
-        Ok(PyArray3::from_owned_array(py, arr).into_any().unbind())
-    }
 }
 
 macro_rules! columns {
@@ -122,25 +96,119 @@ macro_rules! columns {
                 Ok(Self { $( $name: Column::new($width, rows).ok_or_else(no_room)?, )+ })
             }
 
-            /// The records of runs with equally many samples, as one dict whose arrays have
-            /// a leading run axis (the memory of each column is freed as it is stacked).
-            pub fn stack(mut runs: Vec<Self>, py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
-                let out = PyDict::new(py);
-                $(
-                    let parts: Vec<Column> = runs
-                        .iter_mut()
-                        .map(|r| core::mem::replace(&mut r.$name, Column { width: $width, values: Vec::new(), present: false }))
-                        .collect();
-                    out.set_item(stringify!($name), Column::stack(parts, py)?)?;
-                )+
-                Ok(out)
-            }
-
             /// The columns as a dict of numpy arrays (or `None`).
             pub fn into_dict(self, py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
                 let out = PyDict::new(py);
                 $( out.set_item(stringify!($name), self.$name.into_py(py)?)?; )+
                 Ok(out)
+            }
+        }
+
+        /// The record of a batch, allocated once at its final size: one buffer per column for
+        /// every run, `(runs, rows)` or `(runs, rows, width)`, NaN until written. Each run
+        /// writes its own rows in place through a [`Rows`] view, so the peak memory is the
+        /// record itself (no per-run buffers to stack), and the arrays go to numpy unmoved.
+        pub struct BatchColumns {
+            $( $name: Vec<f64>, )+
+            runs: usize,
+            rows: usize,
+            present: u32,
+        }
+
+        /// One run's rows of a [`BatchColumns`]: a view per column, and the next row.
+        pub struct Rows<'a> {
+            $( $name: &'a mut [f64], )+
+            row: usize,
+            present: u32,
+        }
+
+        impl BatchColumns {
+            /// The record of `runs` runs of `rows` samples each (a `MemoryError` if it does
+            /// not fit).
+            pub fn with_capacity(runs: usize, rows: usize) -> PyResult<Self> {
+                let no_room = || {
+                    PyMemoryError::new_err(format!(
+                        "a record of {runs} runs of {rows} samples does not fit in memory; \
+                         raise record_every or split the batch"
+                    ))
+                };
+                let buffer = |width: usize| -> PyResult<Vec<f64>> {
+                    let len = runs
+                        .checked_mul(rows)
+                        .and_then(|n| n.checked_mul(usize::max(width, 1)))
+                        .ok_or_else(no_room)?;
+                    let mut v = Vec::new();
+                    v.try_reserve_exact(len).map_err(|_| no_room())?;
+                    v.resize(len, f64::NAN);
+                    Ok(v)
+                };
+                Ok(Self { $( $name: buffer($width)?, )+ runs, rows, present: 0 })
+            }
+
+            /// The views of runs `first..first + count` (fewer past the last run).
+            pub fn rows(&mut self, first: usize, count: usize) -> Vec<Rows<'_>> {
+                let (rows, end) = (self.rows, (first + count).min(self.runs));
+                $(
+                    let per_run = rows * usize::max($width, 1);
+                    let mut $name = self.$name[first * per_run..end * per_run]
+                        .chunks_exact_mut(per_run.max(1));
+                )+
+                (first..end)
+                    .map(|_| Rows { $( $name: $name.next().unwrap_or_default(), )+ row: 0, present: 0 })
+                    .collect()
+            }
+
+            /// Notes the columns some run reported ([`Rows::reported`]; an optional column
+            /// is `None` when no run of the batch had it).
+            pub fn seen(&mut self, reported: u32) {
+                self.present |= reported;
+            }
+
+            /// The columns as a dict of numpy arrays with a leading run axis (or `None`).
+            pub fn into_dict(self, py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+                let out = PyDict::new(py);
+                let (runs, rows, present) = (self.runs, self.rows, self.present);
+                let mut bit = 0;
+                let shape_error =
+                    |e: numpy::ndarray::ShapeError| PyRuntimeError::new_err(e.to_string());
+                $(
+                    let value: Py<PyAny> = if present >> bit & 1 == 0 && runs * rows > 0 {
+                        py.None()
+                    } else if $width == 0 {
+                        PyArray2::from_owned_array(py, Array2::from_shape_vec((runs, rows), self.$name).map_err(shape_error)?).into_any().unbind()
+                    } else {
+                        PyArray3::from_owned_array(py, Array3::from_shape_vec((runs, rows, $width), self.$name).map_err(shape_error)?).into_any().unbind()
+                    };
+                    out.set_item(stringify!($name), value)?;
+                    bit += 1;
+                )+
+                let _ = bit;
+                Ok(out)
+            }
+        }
+
+        impl Rows<'_> {
+            /// The columns (bit `i`: the `i`-th) that any of `views` recorded.
+            pub fn reported(views: &[Self]) -> u32 {
+                views.iter().fold(0, |a, r| a | r.present)
+            }
+        }
+
+        impl Recorder<f64> for Rows<'_> {
+            fn record(&mut self, sample: &Sample<f64>) {
+                let row = self.row;
+                let mut bit = 0;
+                $(
+                    let $x = sample;
+                    let width = usize::max($width, 1);
+                    if let (Some(v), Some(cells)) = ($value, self.$name.get_mut(row * width..(row + 1) * width)) {
+                        cells.copy_from_slice(&v[..]);
+                        self.present |= 1 << bit;
+                    }
+                    bit += 1;
+                )+
+                let _ = bit;
+                self.row += 1;
             }
         }
 

@@ -11,16 +11,22 @@ use super::args::{
     BYTES_PER_SAMPLE, MAX_RECORD_BYTES, noise_level, noise_pair, options, plant, profile,
 };
 use super::controllers::{Callback, compiled_law};
-use super::convert::{Count, Real, Text, bad, inertia, quat, real_opt, value_error, vec3};
+use super::convert::{
+    Count, Real, Text, bad, inertia, quat, real_opt, value_error, value_error_as, vec3,
+};
 use super::monte_carlo::{MAX_THREADS, interruptible, isa_arg};
-use super::record::{self, Columns};
+use super::record::{self, BatchColumns, Columns, Rows};
 use geosmc::closed_loop::{
     self, Failure, Recorder, RunResult, Sample, SimulationError as CoreError,
 };
-use geosmc::noise::Noise;
-use geosmc::reference::Reference;
+use geosmc::noise::{Noise, NoiseLevel};
+use geosmc::reference::{Profile, Reference};
+use geosmc::s3::unit;
 use geosmc_batch::parallel;
 use geosmc_batch::{Batch, Start};
+use nalgebra::{Vector3, Vector4};
+use numpy::ndarray::{ArrayView1, ArrayView2};
+use numpy::{PyReadonlyArray1, PyReadonlyArray2};
 
 create_exception!(
     geosmc,
@@ -58,12 +64,12 @@ pub const SIGNAL_EVERY: usize = 8192;
 
 /// A recorder that also stops the run when Python has a pending signal (checked every
 /// [`SIGNAL_EVERY`] steps, taking the GIL for that moment), keeping the signal's error.
-struct Interruptible<'a> {
-    cols: &'a mut Columns,
+struct Interruptible<'a, R> {
+    cols: &'a mut R,
     interrupt: Option<PyErr>,
 }
 
-impl Recorder<f64> for Interruptible<'_> {
+impl<R: Recorder<f64>> Recorder<f64> for Interruptible<'_, R> {
     fn record(&mut self, sample: &Sample<f64>) {
         self.cols.record(sample);
     }
@@ -180,12 +186,12 @@ fn simulate<'py>(
 }
 
 /// A run's record that stops the run once `halt()` says so (checked every 1024 steps).
-struct Halting<'h> {
-    cols: Columns,
+struct Halting<'a, 'r, 'h> {
+    cols: &'a mut Rows<'r>,
     halt: &'h (dyn Fn() -> bool + Sync),
 }
 
-impl Recorder<f64> for Halting<'_> {
+impl Recorder<f64> for Halting<'_, '_, '_> {
     fn record(&mut self, sample: &Sample<f64>) {
         self.cols.record(sample);
     }
@@ -209,9 +215,49 @@ fn batch_error(run: usize, e: &CoreError<f64>) -> PyErr {
     })
 }
 
+/// The runs of a batch that advance together: their recorders (a view of each run's rows)
+/// and their starts exist only for one block, so the batch's memory is its record, its
+/// inputs and one block.
+const BLOCK: usize = 4096;
+
+/// Run `i`'s start of a batch: its rows of `q0`, `omega0`, `q_d0` and `seeds`, checked
+/// (finite, nonzero quaternions, normalized as `simulate` does; errors name `q0[i]`, …).
+fn start_of(
+    i: usize,
+    rows: &[ArrayView2<'_, f64>; 3],
+    seeds: &ArrayView1<'_, u64>,
+    profile: Profile<f64>,
+    level: Option<NoiseLevel>,
+) -> PyResult<Start<f64>> {
+    let [q0, omega0, q_d0] = rows;
+    let row = |a: &ArrayView2<'_, f64>, name: &str| -> PyResult<Vec<f64>> {
+        let v: Vec<f64> = a.row(i).to_vec();
+        if v.iter().all(|x| x.is_finite()) {
+            Ok(v)
+        } else {
+            Err(bad(
+                &format!("{name}[{i}]"),
+                "must be finite (no NaN or infinity)",
+            ))
+        }
+    };
+    let unit_row = |a: &ArrayView2<'_, f64>, name: &str| -> PyResult<Vector4<f64>> {
+        let x = Vector4::from_column_slice(&row(a, name)?);
+        unit(&x, "q").map_err(value_error_as(&format!("{name}[{i}]")))
+    };
+    let reference = Reference::new(unit_row(q_d0, "q_d0")?, profile).map_err(value_error)?;
+    Ok(Start {
+        q0: unit_row(q0, "q0")?,
+        omega0: Vector3::from_column_slice(&row(omega0, "omega0")?),
+        reference,
+        noise: level.map(|l| Noise::new(l, seeds[i], 0)),
+    })
+}
+
 /// The closed loops of `len(q0)` runs that differ only in their start (`q0[i]`, `omega0[i]`,
-/// `q_d0[i]`) and noise seed (`seeds[i]`); see `geosmc.simulate_batch`. Returns the dict of
-/// `simulate` with a leading run axis on every array.
+/// `q_d0[i]`: float64 arrays of `N` rows) and noise seed (`seeds[i]`, uint64); see
+/// `geosmc.simulate_batch`. Returns the dict of `simulate` with a leading run axis on every
+/// array.
 #[pyfunction]
 #[pyo3(signature = (
     controller, *, inertia, q0, omega0, q_d0, seeds, omega_d, omega_d_amplitude=None,
@@ -227,10 +273,10 @@ fn simulate_batch<'py>(
     py: Python<'py>,
     controller: &Bound<'py, PyAny>,
     inertia: &Bound<'py, PyAny>,
-    q0: Vec<Bound<'py, PyAny>>,
-    omega0: Vec<Bound<'py, PyAny>>,
-    q_d0: Vec<Bound<'py, PyAny>>,
-    seeds: Vec<Count>,
+    q0: PyReadonlyArray2<'py, f64>,
+    omega0: PyReadonlyArray2<'py, f64>,
+    q_d0: PyReadonlyArray2<'py, f64>,
+    seeds: PyReadonlyArray1<'py, u64>,
     omega_d: &Bound<'py, PyAny>,
     omega_d_amplitude: Option<&Bound<'py, PyAny>>,
     omega_d_frequency: Real,
@@ -244,21 +290,32 @@ fn simulate_batch<'py>(
     threads: Option<Count>,
     isa: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let runs = q0.len();
+    let (q0, omega0, q_d0, seeds) = (
+        q0.as_array(),
+        omega0.as_array(),
+        q_d0.as_array(),
+        seeds.as_array(),
+    );
+    let runs = q0.nrows();
     if runs == 0 {
         return Err(bad("q0", "must hold at least one run"));
     }
-    for (name, len) in [
-        ("omega0", omega0.len()),
-        ("q_d0", q_d0.len()),
-        ("seeds", seeds.len()),
-    ] {
-        if len != runs {
+    for (name, a, width) in [("q0", &q0, 4), ("omega0", &omega0, 3), ("q_d0", &q_d0, 4)] {
+        if a.dim() != (runs, width) {
             return Err(bad(
                 name,
-                format!("must hold one entry per run ({runs}), got {len}"),
+                format!(
+                    "must have shape ({runs}, {width}) (one row per run), got {:?}",
+                    a.dim()
+                ),
             ));
         }
+    }
+    if seeds.len() != runs {
+        return Err(bad(
+            "seeds",
+            format!("must hold one entry per run ({runs}), got {}", seeds.len()),
+        ));
     }
     let plant = plant.get("plant")?;
     let m = self::inertia(inertia, "inertia")?;
@@ -280,9 +337,11 @@ fn simulate_batch<'py>(
         disturbance,
     )?;
     let samples = options.recorded_samples();
+    // What is allocated: the record, at its final size, and the block's starts.
     let bytes = samples
         .saturating_mul(BYTES_PER_SAMPLE)
-        .saturating_mul(runs);
+        .saturating_mul(runs)
+        .saturating_add(BLOCK * core::mem::size_of::<Start<f64>>());
     if bytes > MAX_RECORD_BYTES {
         return Err(bad(
             "record_every",
@@ -302,97 +361,89 @@ fn simulate_batch<'py>(
     }
     let threads = threads.and_then(|n| usize::try_from(n).ok());
     let isa = isa_arg(isa)?;
-    let mut starts = Vec::with_capacity(runs);
-    let mut run_seeds = Vec::with_capacity(runs);
-    for (i, seed) in seeds.into_iter().enumerate() {
-        let seed = seed.get(&format!("seeds[{i}]"))?;
-        let reference =
-            Reference::new(quat(&q_d0[i], &format!("q_d0[{i}]"))?, profile).map_err(value_error)?;
-        starts.push(Start {
-            q0: quat(&q0[i], &format!("q0[{i}]"))?,
-            omega0: vec3(&omega0[i], &format!("omega0[{i}]"))?,
-            reference,
-            noise: level.map(|l| Noise::new(l, seed, 0)),
-        });
-        run_seeds.push(seed);
-    }
     let law = compiled_law(controller)?;
-    let (results, records): (Vec<RunResult<f64>>, Vec<Columns>) = match law {
-        // The batch engine: a compiled law on the rigid body, on worker threads.
-        Some(law) if plant == "euler" => interruptible(py, |halt| {
-            let mut recorders = Vec::with_capacity(runs);
-            for _ in 0..runs {
-                recorders.push(Halting {
-                    cols: Columns::with_capacity(samples)?,
-                    halt,
-                });
-            }
-            let batch = Batch {
-                body: m,
-                controller: &law,
-                options: &options,
-            };
-            let results = parallel::simulate_batch(isa, &batch, &starts, &mut recorders, threads)
-                .map_err(value_error)?;
-            Ok::<_, PyErr>((results, recorders.into_iter().map(|r| r.cols).collect()))
-        })??,
-        // One run after the other: a Python controller (with the GIL), or the Lagrangian plant.
-        law => {
-            let mut callback = match law {
-                Some(_) => None,
-                None => Some(Callback::new(controller)?),
-            };
-            let mut results = Vec::with_capacity(runs);
-            let mut records = Vec::with_capacity(runs);
-            for (start, &seed) in starts.iter().zip(&run_seeds) {
-                let options = level.map_or(options, |l| options.with_noise(l, seed));
-                let mut cols = Columns::with_capacity(samples)?;
-                let mut rec = Interruptible {
-                    cols: &mut cols,
-                    interrupt: None,
-                };
-                let result = match (law, callback.as_mut()) {
-                    (Some(mut law), _) => py.detach(|| {
-                        closed_loop::run(
-                            body.as_ref(),
-                            &mut law,
-                            &start.reference,
-                            &start.q0,
-                            &start.omega0,
-                            &options,
-                            &mut rec,
-                        )
-                    }),
-                    (None, Some(callback)) => {
-                        let result = closed_loop::run(
-                            body.as_ref(),
-                            callback,
-                            &start.reference,
-                            &start.q0,
-                            &start.omega0,
-                            &options,
-                            &mut rec,
-                        );
-                        if let Some(e) = callback.take_error() {
-                            return Err(e);
-                        }
-                        result
-                    }
-                    (None, None) => return Err(PyRuntimeError::new_err("no controller")),
-                };
-                if let Some(e) = rec.interrupt {
-                    return Err(e);
-                }
-                results.push(result);
-                records.push(cols);
-            }
-            (results, records)
-        }
+    let mut callback = match law {
+        Some(_) => None,
+        None => Some(Callback::new(controller)?),
     };
-    if let Some((run, Err(e))) = results.iter().enumerate().find(|(_, r)| r.is_err()) {
-        return Err(batch_error(run, e));
+    let rows = [q0, omega0, q_d0];
+    let mut record = BatchColumns::with_capacity(runs, samples)?;
+    for first in (0..runs).step_by(BLOCK) {
+        let starts = (first..(first + BLOCK).min(runs))
+            .map(|i| start_of(i, &rows, &seeds, profile, level))
+            .collect::<PyResult<Vec<_>>>()?;
+        let mut views = record.rows(first, starts.len());
+        let results: Vec<RunResult<f64>> = match law {
+            // The batch engine: a compiled law on the rigid body, on worker threads.
+            Some(law) if plant == "euler" => interruptible(py, |halt| {
+                let mut recorders: Vec<_> = views
+                    .iter_mut()
+                    .map(|cols| Halting { cols, halt })
+                    .collect();
+                let batch = Batch {
+                    body: m,
+                    controller: &law,
+                    options: &options,
+                };
+                parallel::simulate_batch(isa, &batch, &starts, &mut recorders, threads)
+                    .map_err(value_error)
+            })??,
+            // One run after the other: a Python controller (with the GIL), or the Lagrangian
+            // plant.
+            law => {
+                let mut results = Vec::with_capacity(starts.len());
+                for (k, (start, cols)) in starts.iter().zip(views.iter_mut()).enumerate() {
+                    let options =
+                        level.map_or(options, |l| options.with_noise(l, seeds[first + k]));
+                    let mut rec = Interruptible {
+                        cols,
+                        interrupt: None,
+                    };
+                    let result = match (law, callback.as_mut()) {
+                        (Some(mut law), _) => py.detach(|| {
+                            closed_loop::run(
+                                body.as_ref(),
+                                &mut law,
+                                &start.reference,
+                                &start.q0,
+                                &start.omega0,
+                                &options,
+                                &mut rec,
+                            )
+                        }),
+                        (None, Some(callback)) => {
+                            let result = closed_loop::run(
+                                body.as_ref(),
+                                callback,
+                                &start.reference,
+                                &start.q0,
+                                &start.omega0,
+                                &options,
+                                &mut rec,
+                            );
+                            if let Some(e) = callback.take_error() {
+                                return Err(e);
+                            }
+                            result
+                        }
+                        (None, None) => return Err(PyRuntimeError::new_err("no controller")),
+                    };
+                    if let Some(e) = rec.interrupt {
+                        return Err(e);
+                    }
+                    results.push(result);
+                }
+                results
+            }
+        };
+        if let Some((k, Err(e))) = results.iter().enumerate().find(|(_, r)| r.is_err()) {
+            return Err(batch_error(first + k, e));
+        }
+        let reported = Rows::reported(&views);
+        drop(views);
+        record.seen(reported);
     }
-    Columns::stack(records, py)
+    record.into_dict(py)
 }
 
 /// Registers `simulate`, `simulate_batch`, `SimulationError` and the record's column names.
