@@ -454,3 +454,13 @@ def test_a_batch_record_costs_about_its_size_in_memory():
 def test_a_gain_of_another_law_names_its_law():
     with pytest.raises(TypeError, match="got the keyword 'Ki', a gain of 'mrp_feedback', not of"):
         geosmc.simulate("gsmc", Ki=0.01, t_final=0.01)
+
+
+def test_every_result_pickles_and_copies():
+    results = [
+        geosmc.simulate("gsmc", t_final=0.01),
+        geosmc.simulate_batch("gsmc", q0=np.eye(4)[:2], t_final=0.01),
+        geosmc.monte_carlo(2, t_final=0.01, progress=False),
+    ]
+    for r in results:
+        assert pickle.loads(pickle.dumps(r)) == r and copy.deepcopy(r) == r

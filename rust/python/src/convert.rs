@@ -210,7 +210,8 @@ pub fn value_error_as(name: &str) -> impl Fn(ParamError) -> PyErr + '_ {
     move |e| {
         // The core's text ("<param>: <rule>, got <value>") under the run-time name.
         let text = e.to_string();
-        PyValueError::new_err(format!("{name}{}", &text[e.param.len()..]))
+        let rest = text.strip_prefix(e.param).unwrap_or(&text);
+        PyValueError::new_err(format!("{name}{rest}"))
     }
 }
 
