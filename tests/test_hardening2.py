@@ -140,24 +140,31 @@ def test_an_overflowing_energy_is_a_simulation_error_not_an_inf():
             call()
 
 
+@pytest.mark.parametrize("lanes", ["auto", 1])
+@pytest.mark.parametrize("t_final", [1.0, 0.0], ids=["energy", "last-sample"])
 @pytest.mark.parametrize(
     ("precision", "inertia"), [("f64", HUGE), ("f32", 1e30 * np.eye(3))], ids=["f64", "f32"]
 )
-def test_an_overflowing_metric_is_a_failed_run(precision, inertia):
+def test_an_overflowing_metric_is_a_failed_run(precision, inertia, t_final, lanes):
+    """On the batched lanes and the scalar path alike; at t_final = 0 only the last (and
+    only) sample's torque overflows, which MetricsRecorder::finished finds."""
     with pytest.warns(RuntimeWarning, match="2 of 2 runs became non-finite"):
         res = geosmc.monte_carlo(
-            2, precision=precision, inertia=inertia, t_final=1.0, progress=False
+            2, precision=precision, inertia=inertia, t_final=t_final, lanes=lanes, progress=False
         )
     # found at the end of the run (E² only grows), so failed_step is the last step
-    assert res.failed == 2 and (res.data["failed_step"] == 1000).all()
-    for metric in ("peak_tau", "energy_final"):
-        assert not np.isinf(res[metric]).any(), metric
+    assert res.failed == 2 and (res.data["failed_step"] == round(t_final / 1e-3)).all()
+    for metric in ("peak_tau", "energy_final", "tau_variation"):
+        assert np.isnan(res[metric]).all(), metric  # a failed run's metrics, never inf
 
 
-def test_the_largest_finite_torques_still_run():
+@pytest.mark.parametrize("lanes", ["auto", 1])
+def test_the_largest_finite_torques_still_run(lanes):
     """The check costs no run that was fine: 1e150·I has ‖τ‖² ≈ 1e300, inside float64."""
     r = geosmc.simulate("gsmc", inertia=1e150 * np.eye(3), t_final=0.01)
     assert np.isfinite(r.energy).all()
+    res = geosmc.monte_carlo(4, inertia=1e150 * np.eye(3), t_final=0.1, lanes=lanes, progress=False)
+    assert res.failed == 0 and np.isfinite(res["peak_tau"]).all()
 
 
 # ------------------------------------------- 5. values that round to 0 or ∞ in float32
@@ -340,6 +347,10 @@ def test_a_constructor_typo_gets_a_did_you_mean(name):
 def test_a_float32_dt_is_read_exactly_and_the_error_says_so():
     with pytest.raises(ValueError, match=r"is a float32 value, read exactly: pass the float64"):
         geosmc.simulate("gsmc", dt=np.float32(1e-3), t_final=1.0)
+    # An off-grid float64 step that happens to be a float32 value (2**-10) gets no such hint.
+    with pytest.raises(ValueError) as e:
+        geosmc.simulate("gsmc", dt=2.0**-10, t_final=1.0001)
+    assert "float32" not in str(e.value)
     # A float32 step that is exactly its decimal (0.5) is on the grid as given.
     assert len(geosmc.simulate("gsmc", dt=np.float32(0.5), t_final=1.0).t) == 3
 
@@ -435,8 +446,9 @@ def test_a_study_item_is_a_run():
 @pytest.mark.skipif(sys.platform == "win32", reason="resource is POSIX")
 def test_a_batch_record_costs_about_its_size_in_memory():
     """2·10⁵ runs of 2 samples (a 113 MB record): the peak memory grew 5.1× the record
-    before (one buffer per column and run, then stacked); each run now writes its rows in
-    place. The measure is the process's peak RSS, in a fresh interpreter."""
+    before (measured at 3·10⁵ runs: one buffer per column and run, then stacked); each run
+    now writes its rows in place. The measure is the process's peak RSS, in a fresh
+    interpreter."""
     code = (
         "import resource, numpy as np, geosmc\n"
         "q0 = np.tile([1.0, 0, 0, 0], (200000, 1))\n"
@@ -464,3 +476,34 @@ def test_every_result_pickles_and_copies():
     ]
     for r in results:
         assert pickle.loads(pickle.dumps(r)) == r and copy.deepcopy(r) == r
+
+
+def test_a_halt_left_by_a_study_does_not_stop_a_batch():
+    from geosmc import _core
+
+    _core.halt_studies()
+    try:
+        b = geosmc.simulate_batch("gsmc", q0=np.eye(4)[:2], t_final=0.01)
+        assert len(b) == 2
+        # A study's chunk under the halt is not returned as if whole.
+        with pytest.raises(KeyboardInterrupt, match="halted by halt_studies"):
+            _core.monte_carlo(
+                geosmc.GSMC(PAPER_M), start=0, stop=64, inertia=PAPER_M, omega_d=np.zeros(3)
+            )
+    finally:
+        _core.resume_studies()
+
+
+def test_a_bad_start_of_a_batch_is_found_before_any_run():
+    calls = []
+
+    class Counting(geosmc.Controller):
+        def torque(self, q, omega, q_d, omega_d, omega_d_dot=None):
+            calls.append(1)
+            return np.zeros(3)
+
+    q0 = np.tile([1.0, 0, 0, 0], (5000, 1))
+    q0[4500] = np.nan
+    with pytest.raises(ValueError, match=r"^q0\[4500\]: must be finite"):
+        geosmc.simulate_batch(Counting(), q0=q0, t_final=0.01)
+    assert not calls

@@ -400,9 +400,10 @@ impl<T: RealField + Copy> Default for MetricsRecorder<T> {
 
 impl<T: RealField + Copy> MetricsRecorder<T> {
     /// The metrics of a run that ended with `end` ([`run`]'s result) on the grid of
-    /// `options`: [`Failure::Overflow`] at its last step if the peak `‖τ‖` overflowed, which
-    /// the loop's check of the energy does not see when only the last sample's torque
-    /// overflows (it is recorded, not integrated).
+    /// `options`: [`Failure::Overflow`] at its last step if a metric the loop's check of the
+    /// energy does not cover overflowed: the peak `‖τ‖` (the last sample's torque is
+    /// recorded, not integrated), the total variation `Σ‖Δτ‖` (a torque that flips sign
+    /// doubles) or the travel `∫‖ω_e‖dt`.
     ///
     /// # Errors
     /// `end`'s error, or the overflow.
@@ -422,7 +423,7 @@ impl<T: RealField + Copy> MetricsRecorder<T> {
     ) -> Result<Metrics<T>, SimulationError<T>> {
         end?;
         let m = self.metrics();
-        if m.peak_tau.is_finite() {
+        if m.peak_tau.is_finite() && m.tau_variation.is_finite() && m.travel.is_finite() {
             return Ok(m);
         }
         let step = options.steps();

@@ -67,7 +67,7 @@ pub fn options(
 ) -> PyResult<Options<f64>> {
     let every = usize::try_from(record_every.unwrap_or(1)).unwrap_or(usize::MAX);
     let mut options = Options::from_duration(t_final, dt)
-        .map_err(|e| grid_error(e, dt))?
+        .map_err(|e| grid_error(e, t_final, dt))?
         .with_record_every(every)
         .map_err(value_error)?;
     let samples = options.recorded_samples();
@@ -136,8 +136,8 @@ pub fn model_inertia<'py>(
 #[pyfunction]
 pub fn steps(t_final: Real, dt: Real) -> PyResult<u64> {
     let dt = dt.get("dt")?;
-    let options =
-        Options::from_duration(t_final.get("t_final")?, dt).map_err(|e| grid_error(e, dt))?;
+    let t_final = t_final.get("t_final")?;
+    let options = Options::from_duration(t_final, dt).map_err(|e| grid_error(e, t_final, dt))?;
     Ok(options.steps() as u64)
 }
 
@@ -146,13 +146,16 @@ pub fn steps(t_final: Real, dt: Real) -> PyResult<u64> {
 /// not 0.001), so a duration on the grid of the decimal is off the grid of the float32; the
 /// message says so and what to pass instead. (Reading a float32 as the decimal it prints as
 /// would be a second rule for one number type; every other argument takes its exact value.)
-fn grid_error(e: ParamError, dt: f64) -> PyErr {
+/// The hint is given only when `dt` is a float32 value and `t_final` is on the grid of the
+/// decimal it prints as, so an off-grid float64 step is not told it is a float32.
+fn grid_error(e: ParamError, t_final: f64, dt: f64) -> PyErr {
     let mut text = e.to_string();
     if matches!(e.rule, Rule::NotAMultipleOfDt { .. }) {
         #[allow(clippy::cast_possible_truncation)] // the test is whether dt is a float32
         let single = dt as f32;
         let decimal: f64 = single.to_string().parse().unwrap_or(dt);
-        if f64::from(single) == dt && decimal != dt {
+        let meant = Options::<f64>::from_duration(t_final, decimal).is_ok();
+        if f64::from(single) == dt && decimal != dt && meant {
             text.push_str(&format!(
                 " (dt = {dt:?} is a float32 value, read exactly: pass the float64 {decimal:?} \
                  if that is the step you mean)"

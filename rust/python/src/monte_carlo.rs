@@ -3,14 +3,14 @@
 
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{PyArray1, PyArray2, PyArray3};
-use pyo3::exceptions::{PyRuntimeError, PyTypeError};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::args::{noise_pair, options, profile};
 use super::controllers::compiled_law;
-use super::convert::{Count, Real, bad, inertia, quat, real_opt, value_error, vec3};
+use super::convert::{Count, Real, bad, inertia, quat, real_opt, soft, value_error, vec3};
 use geosmc::monte_carlo::{Draw, Metrics, Outcome, Spread, Study};
 use geosmc::precision::Cast;
 use geosmc_batch::parallel::run_batch;
@@ -45,10 +45,13 @@ fn resume_studies() {
 /// (within 1024 steps of each run in flight) and the signal's error is returned.
 pub fn interruptible<R: Send>(
     py: Python<'_>,
+    study: bool,
     work: impl FnOnce(&(dyn Fn() -> bool + Sync)) -> R + Send,
 ) -> PyResult<R> {
     let stop = AtomicBool::new(false);
-    let halt = || stop.load(Ordering::Relaxed) || HALT.load(Ordering::Relaxed);
+    // Only a study obeys `halt_studies()`: `simulate_batch` is not one, and a halt left set by
+    // an interrupted study must not stop it.
+    let halt = || stop.load(Ordering::Relaxed) || (study && HALT.load(Ordering::Relaxed));
     let mut interrupt = None;
     let result = py.detach(|| {
         std::thread::scope(|scope| {
@@ -122,9 +125,11 @@ fn engine<T: Lanes>(
     if is_auto(lanes) {
         return Ok(Engine::auto_on::<T>(isa));
     }
-    let width = lanes
-        .filter(|o| !o.is_instance_of::<pyo3::types::PyBool>())
-        .and_then(|o| o.extract::<usize>().ok());
+    let width = match lanes.filter(|o| !o.is_instance_of::<pyo3::types::PyBool>()) {
+        // Ctrl-C while `__index__` runs stays a KeyboardInterrupt.
+        Some(o) => soft(o.py(), o.extract::<usize>())?,
+        None => None,
+    };
     width
         .and_then(|w| Engine::new::<T>(w, isa).ok())
         .ok_or_else(|| {
@@ -313,7 +318,7 @@ fn monte_carlo<'py>(
     if single {
         study.check::<f32>().map_err(value_error)?;
     }
-    let outcomes = interruptible(py, |halt| {
+    let outcomes = interruptible(py, true, |halt| {
         if single {
             let study = study.cast::<f32>();
             run_batch(&study, start, stop, threads, engine, halt)
@@ -323,6 +328,13 @@ fn monte_carlo<'py>(
         }
     })?
     .map_err(|e| PyRuntimeError::new_err(format!("could not start the thread pool: {e}")))?;
+    // Halted by `halt_studies()` (another study's Ctrl-C), not by a signal of its own: the runs
+    // not begun were skipped, so the chunk is incomplete and is not returned as if whole.
+    if outcomes.len() as u64 != stop - start {
+        return Err(PyKeyboardInterrupt::new_err(
+            "the study was halted by halt_studies() (a Ctrl-C of a study in this process)",
+        ));
+    }
     outcomes_dict(py, &outcomes)
 }
 

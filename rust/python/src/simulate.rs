@@ -50,7 +50,11 @@ pub fn simulation_error(e: &CoreError<f64>) -> PyErr {
              too large",
             e.step, e.t
         ),
-        Failure::State | Failure::Stopped => format!(
+        Failure::Stopped => format!(
+            "the run was stopped at step {} (t = {} s) by an interrupt",
+            e.step, e.t
+        ),
+        Failure::State => format!(
             "the state became non-finite at step {} (t = {} s); try a smaller dt or a torque \
              limit",
             e.step, e.t
@@ -367,6 +371,11 @@ fn simulate_batch<'py>(
         None => Some(Callback::new(controller)?),
     };
     let rows = [q0, omega0, q_d0];
+    // Every start is checked before any run, so that a bad row is reported at once (and not
+    // after the blocks before it have run, or hidden by a failing run).
+    for i in 0..runs {
+        start_of(i, &rows, &seeds, profile, level)?;
+    }
     let mut record = BatchColumns::with_capacity(runs, samples)?;
     for first in (0..runs).step_by(BLOCK) {
         let starts = (first..(first + BLOCK).min(runs))
@@ -375,7 +384,7 @@ fn simulate_batch<'py>(
         let mut views = record.rows(first, starts.len());
         let results: Vec<RunResult<f64>> = match law {
             // The batch engine: a compiled law on the rigid body, on worker threads.
-            Some(law) if plant == "euler" => interruptible(py, |halt| {
+            Some(law) if plant == "euler" => interruptible(py, false, |halt| {
                 let mut recorders: Vec<_> = views
                     .iter_mut()
                     .map(|cols| Halting { cols, halt })
