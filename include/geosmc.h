@@ -70,6 +70,13 @@ typedef enum {
   // A value that rounds to 0 or to infinity in a lower precision (the core's float32
   // study; no C function returns it).
   GEOSMC_STATUS_ROUNDS = 31,
+  // A vector that must give a direction is zero (the core's reaction wheels; no C
+  // function returns it yet).
+  GEOSMC_STATUS_ZERO_VECTOR = 32,
+  // More entries than fixed storage holds (the core's reaction wheels).
+  GEOSMC_STATUS_TOO_MANY = 33,
+  // Wheels whose spin inertia the body's inertia cannot hold (the core's reaction wheels).
+  GEOSMC_STATUS_EXCEEDS_BODY = 34,
 } GeosmcStatus;
 
 // The sign rule of Remark 1 (`geosmc.SignMode`): the value passed as `sign_mode`.

@@ -88,6 +88,16 @@ pub enum Rule {
         /// The precision's numpy name, `"float32"`.
         precision: &'static str,
     },
+    /// A vector that must give a direction (a wheel's spin axis) is zero.
+    ZeroVector,
+    /// More entries than fixed storage holds (a body carries at most `max` wheels).
+    TooMany {
+        /// The most there may be.
+        max: u32,
+    },
+    /// Wheels whose spin inertia the body's inertia cannot hold: `M − Σ J_s ĝ ĝᵀ` is not
+    /// positive definite (a wheel's spin inertia is part of `M`).
+    ExceedsBody,
 }
 
 /// A number in a message, short at any magnitude: as `Display` writes it (to `digits`
@@ -151,6 +161,11 @@ impl fmt::Display for Rule {
             ),
             Self::OnlyWith(other) => write!(f, "applies only with {other}"),
             Self::Rounds { to, precision } => write!(f, "rounds to {to} in {precision}"),
+            Self::ZeroVector => f.write_str("must be a nonzero vector"),
+            Self::TooMany { max } => write!(f, "must hold at most {max} entries"),
+            Self::ExceedsBody => f.write_str(
+                "is more than the body's inertia holds (M - sum J_s g g^T must be positive definite)",
+            ),
             Self::NotOneOf(choices) => {
                 f.write_str("must be one of ")?;
                 for (i, c) in choices.iter().enumerate() {

@@ -63,6 +63,7 @@
 #![warn(missing_docs)]
 #![warn(clippy::missing_errors_doc)]
 
+pub mod actuators;
 pub mod closed_loop;
 pub mod controllers;
 pub mod error;

@@ -82,7 +82,7 @@ pub fn pack<T: SimdRealField + Copy, const A: usize, const B: usize, const N: us
 /// Projects the attitude onto S³; a zero or non-finite `q` is left as it is so that the
 /// failure stays visible to the caller (the closed loop reports it).
 #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
-fn renormalize_q<T: SimdRealField + Copy, const N: usize>(x: &mut SVector<T, N>)
+pub(crate) fn renormalize_q<T: SimdRealField + Copy, const N: usize>(x: &mut SVector<T, N>)
 where
     T::Element: RealField + Copy,
 {

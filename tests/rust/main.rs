@@ -18,3 +18,4 @@ mod so3_props;
 mod standard_laws;
 mod tracking;
 mod ts3_props;
+mod wheels;

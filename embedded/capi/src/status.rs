@@ -67,11 +67,18 @@ pub enum GeosmcStatus {
     /// A value that rounds to 0 or to infinity in a lower precision (the core's float32
     /// study; no C function returns it).
     Rounds = 31,
+    /// A vector that must give a direction is zero (the core's reaction wheels; no C
+    /// function returns it yet).
+    ZeroVector = 32,
+    /// More entries than fixed storage holds (the core's reaction wheels).
+    TooMany = 33,
+    /// Wheels whose spin inertia the body's inertia cannot hold (the core's reaction wheels).
+    ExceedsBody = 34,
 }
 
 impl GeosmcStatus {
     /// Every status, for the lookup from a C `int`.
-    const ALL: [Self; 27] = [
+    const ALL: [Self; 30] = [
         Self::Ok,
         Self::NullPointer,
         Self::NotInitialized,
@@ -99,6 +106,9 @@ impl GeosmcStatus {
         Self::NotOnePerLane,
         Self::OnlyWith,
         Self::Rounds,
+        Self::ZeroVector,
+        Self::TooMany,
+        Self::ExceedsBody,
     ];
 }
 
@@ -127,6 +137,9 @@ impl From<Rule> for GeosmcStatus {
             Rule::NotOnePerLane { .. } => Self::NotOnePerLane,
             Rule::OnlyWith(_) => Self::OnlyWith,
             Rule::Rounds { .. } => Self::Rounds,
+            Rule::ZeroVector => Self::ZeroVector,
+            Rule::TooMany { .. } => Self::TooMany,
+            Rule::ExceedsBody => Self::ExceedsBody,
         }
     }
 }
@@ -256,6 +269,9 @@ impl GeosmcStatus {
         Self::NotOnePerLane => c"must hold one entry per lane",
         Self::OnlyWith => c"applies only with another parameter",
         Self::Rounds => c"rounds to 0 or to infinity in a lower precision",
+        Self::ZeroVector => c"must be a nonzero vector",
+        Self::TooMany => c"holds more entries than fit",
+        Self::ExceedsBody => c"is more than the body's inertia holds",
         }
     }
 }

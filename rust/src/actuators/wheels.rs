@@ -1,0 +1,507 @@
+//! Balanced reaction wheels on a rigid hub: Schaub & Junkins, *Analytical Mechanics of Space
+//! Systems*, §4.5 (the form of Basilisk's `reactionWheelStateEffector` for balanced wheels).
+//!
+//! Notation: `M` is the inertia of the whole spacecraft about its centre of mass, wheels
+//! included (each wheel as a rigid body, its spin inertia `J_s,i` about its axis `ĝᵢ`
+//! included); `Ωᵢ` is wheel `i`'s speed relative to the hub; `uᵢ` the motor torque on wheel
+//! `i` (the hub feels `−uᵢ ĝᵢ`); `L` an external torque. The system's angular momentum in the
+//! body frame is `H = M ω + Σ J_s,i Ωᵢ ĝᵢ = [I_RW] ω + Σ h_s,i ĝᵢ`, with
+//! `[I_RW] = M − Σ J_s,i ĝᵢ ĝᵢᵀ` and the wheel momenta `h_s,i = J_s,i (ĝᵢᵀ ω + Ωᵢ)`.
+
+use nalgebra::{Matrix3, RealField, SVector, Vector3, Vector4, convert};
+
+use crate::error::{ParamError, Rule, finite_all, positive};
+use crate::fixed::{cross, dot, mat_vec};
+use crate::inertia::Inertia;
+use crate::plant::{kinematics, renormalize_q};
+use crate::rk4::{Rk4, System};
+use crate::s3::rotation;
+
+/// The most wheels a body carries (a four-wheel pyramid is the usual redundant set).
+///
+/// # Examples
+/// ```
+/// assert_eq!(geosmc::actuators::wheels::MAX_WHEELS, 4);
+/// ```
+pub const MAX_WHEELS: usize = 4;
+
+/// One wheel: its spin axis in the body frame (normalized by [`Wheels::new`]), its spin
+/// inertia `J_s` (kg m²), its motor torque limit (N m) and its speed limit (rad/s).
+///
+/// # Examples
+/// ```
+/// use geosmc::actuators::wheels::Wheel;
+/// let w = Wheel { axis: nalgebra::Vector3::x(), spin_inertia: 0.01, max_torque: 0.1, max_speed: 600.0 };
+/// assert_eq!(w.spin_inertia, 0.01);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Wheel<T: RealField + Copy> {
+    /// The spin axis `ĝ` (body frame).
+    pub axis: Vector3<T>,
+    /// The spin inertia `J_s` about `ĝ` (kg m²).
+    pub spin_inertia: T,
+    /// The motor torque limit `u_max` (N m).
+    pub max_torque: T,
+    /// The speed limit `Ω_max` (rad/s).
+    pub max_speed: T,
+}
+
+/// Up to [`MAX_WHEELS`] wheels (fixed storage, no allocation); zero wheels is the rigid
+/// body.
+///
+/// # Examples
+/// ```
+/// use geosmc::actuators::wheels::Wheels;
+/// let w = Wheels::<f64>::pyramid(0.5, 0.01, 0.1, 600.0)?;
+/// assert_eq!(w.len(), 4);
+/// assert!((w.wheel(0).unwrap().axis.norm() - 1.0).abs() < 1e-15);
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Wheels<T: RealField + Copy> {
+    wheels: [Wheel<T>; MAX_WHEELS],
+    count: usize,
+}
+
+impl<T: RealField + Copy> Wheels<T> {
+    /// No wheels: the body alone.
+    ///
+    /// # Examples
+    /// ```
+    /// assert_eq!(geosmc::actuators::wheels::Wheels::<f64>::none().len(), 0);
+    /// ```
+    #[must_use]
+    pub fn none() -> Self {
+        let idle = Wheel {
+            axis: Vector3::zeros(),
+            spin_inertia: T::zero(),
+            max_torque: T::zero(),
+            max_speed: T::zero(),
+        };
+        Self {
+            wheels: [idle; MAX_WHEELS],
+            count: 0,
+        }
+    }
+
+    /// The wheels of `list`, each axis normalized.
+    ///
+    /// # Errors
+    /// At most [`MAX_WHEELS`] wheels (`axes`); each axis finite and nonzero (`axes`); each
+    /// spin inertia, torque limit and speed limit finite and positive.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::wheels::{Wheel, Wheels};
+    /// use nalgebra::Vector3;
+    /// let w = Wheel { axis: Vector3::new(0.0, 0.0, 2.0), spin_inertia: 0.01, max_torque: 0.1, max_speed: 600.0 };
+    /// assert_eq!(Wheels::new(&[w])?.wheel(0).unwrap().axis, Vector3::z());
+    /// let flat = Wheel { axis: Vector3::zeros(), ..w };
+    /// assert_eq!(Wheels::new(&[flat]).unwrap_err().to_string(), "axes: must be a nonzero vector");
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn new(list: &[Wheel<T>]) -> Result<Self, ParamError> {
+        if list.len() > MAX_WHEELS {
+            return Err(ParamError::new(
+                "axes",
+                Rule::TooMany {
+                    max: MAX_WHEELS as u32,
+                },
+            ));
+        }
+        let mut out = Self::none();
+        for (slot, w) in out.wheels.iter_mut().zip(list) {
+            let axis = finite_all(&w.axis, "axes")?;
+            let axis = axis
+                .try_normalize(T::zero())
+                .ok_or(ParamError::new("axes", Rule::ZeroVector))?;
+            *slot = Wheel {
+                axis,
+                spin_inertia: positive(w.spin_inertia, "spin_inertia")?,
+                max_torque: positive(w.max_torque, "max_torque")?,
+                max_speed: positive(w.max_speed, "max_speed")?,
+            };
+        }
+        out.count = list.len();
+        Ok(out)
+    }
+
+    /// Three wheels along the body axes x, y, z, alike.
+    ///
+    /// # Errors
+    /// As [`Wheels::new`].
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::wheels::Wheels;
+    /// assert_eq!(Wheels::<f64>::orthogonal(0.01, 0.1, 600.0)?.wheel(2).unwrap().axis, nalgebra::Vector3::z());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn orthogonal(spin_inertia: T, max_torque: T, max_speed: T) -> Result<Self, ParamError> {
+        let wheel = |axis| Wheel {
+            axis,
+            spin_inertia,
+            max_torque,
+            max_speed,
+        };
+        Self::new(&[
+            wheel(Vector3::x()),
+            wheel(Vector3::y()),
+            wheel(Vector3::z()),
+        ])
+    }
+
+    /// Four wheels in a pyramid about the body z axis: wheel `i`'s axis has azimuth
+    /// `45° + i·90°` in the x–y plane and elevation `cant` (rad) above it,
+    /// `ĝᵢ = (cos cant cos αᵢ, cos cant sin αᵢ, sin cant)`, so that any three span 3-D when
+    /// `0 < cant < 90°`.
+    ///
+    /// # Errors
+    /// `cant` finite; the rest as [`Wheels::new`].
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::wheels::Wheels;
+    /// let w = Wheels::<f64>::pyramid(0.6154797087, 0.01, 0.1, 600.0)?; // the 3-axis-equal cant
+    /// let z: f64 = (0..4).map(|i| w.wheel(i).unwrap().axis.z).sum();
+    /// assert!((z - 4.0 / 3f64.sqrt()).abs() < 1e-9);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn pyramid(
+        cant: T,
+        spin_inertia: T,
+        max_torque: T,
+        max_speed: T,
+    ) -> Result<Self, ParamError> {
+        let cant = crate::error::finite(cant, "cant")?;
+        let quarter: T = convert(core::f64::consts::FRAC_PI_2);
+        let eighth: T = convert(core::f64::consts::FRAC_PI_4);
+        let wheel = |i: u8| {
+            let azimuth = eighth + quarter * convert::<f64, T>(f64::from(i));
+            Wheel {
+                axis: Vector3::new(
+                    cant.cos() * azimuth.cos(),
+                    cant.cos() * azimuth.sin(),
+                    cant.sin(),
+                ),
+                spin_inertia,
+                max_torque,
+                max_speed,
+            }
+        };
+        Self::new(&[wheel(0), wheel(1), wheel(2), wheel(3)])
+    }
+
+    /// The number of wheels.
+    ///
+    /// # Examples
+    /// ```
+    /// assert_eq!(geosmc::actuators::wheels::Wheels::<f64>::none().len(), 0);
+    /// ```
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.count
+    }
+
+    /// Whether there are no wheels.
+    ///
+    /// # Examples
+    /// ```
+    /// assert!(geosmc::actuators::wheels::Wheels::<f32>::none().is_empty());
+    /// ```
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.count == 0
+    }
+
+    /// Wheel `i`, if there is one.
+    ///
+    /// # Examples
+    /// ```
+    /// assert!(geosmc::actuators::wheels::Wheels::<f64>::none().wheel(0).is_none());
+    /// ```
+    #[must_use]
+    pub fn wheel(&self, i: usize) -> Option<&Wheel<T>> {
+        self.wheels[..self.count].get(i)
+    }
+
+    /// The present wheels.
+    fn iter(&self) -> impl Iterator<Item = &Wheel<T>> {
+        self.wheels[..self.count].iter()
+    }
+
+    /// `Σ J_s,i Ωᵢ ĝᵢ`, the wheels' momentum relative to the hub (body frame).
+    fn relative_momentum(&self, speeds: &[T; MAX_WHEELS]) -> Vector3<T> {
+        let mut h = Vector3::zeros();
+        for (w, &s) in self.iter().zip(speeds) {
+            h += w.axis * (w.spin_inertia * s);
+        }
+        h
+    }
+
+    /// The wheel momenta `h_s,i = J_s,i (ĝᵢᵀ ω + Ωᵢ)` (0 past the last wheel): what
+    /// Basilisk's `mrpFeedback` reads as the wheels' state.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::wheels::Wheels;
+    /// use nalgebra::Vector3;
+    /// let w = Wheels::<f64>::orthogonal(0.01, 0.1, 600.0)?;
+    /// let h = w.momenta(&Vector3::new(1.0, 0.0, 0.0), &[100.0, 0.0, 0.0, 0.0]);
+    /// assert_eq!(h, [0.01 * 101.0, 0.0, 0.0, 0.0]);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn momenta(&self, omega: &Vector3<T>, speeds: &[T; MAX_WHEELS]) -> [T; MAX_WHEELS] {
+        let mut h = [T::zero(); MAX_WHEELS];
+        for ((out, w), &s) in h.iter_mut().zip(self.iter()).zip(speeds) {
+            *out = w.spin_inertia * (dot(&w.axis, omega) + s);
+        }
+        h
+    }
+}
+
+/// A hub with its wheels: the spacecraft of inertia `M` (wheels included) and the wheels.
+///
+/// # Examples
+/// ```
+/// use geosmc::actuators::wheels::{WheeledBody, Wheels};
+/// use geosmc::Inertia;
+/// use nalgebra::Matrix3;
+/// let m = Inertia::new(Matrix3::from_diagonal(&nalgebra::Vector3::new(3.0, 4.0, 5.0)))?;
+/// let body = WheeledBody::new(m, Wheels::pyramid(0.5, 0.01, 0.1, 600.0)?)?;
+/// assert_eq!(body.wheels().len(), 4);
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WheeledBody<T: RealField + Copy> {
+    inertia: Inertia<T>,
+    hub_inverse: Matrix3<T>,
+    wheels: Wheels<T>,
+    /// The integrator (renormalizes `q` after each step by default).
+    pub rk4: Rk4,
+}
+
+impl<T: RealField + Copy> WheeledBody<T> {
+    /// The body of total inertia `inertia` carrying `wheels`.
+    ///
+    /// # Errors
+    /// `[I_RW] = M − Σ J_s,i ĝᵢ ĝᵢᵀ` must be positive definite (`spin_inertia`,
+    /// [`Rule::ExceedsBody`]): a wheel's spin inertia is part of `M`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::wheels::{WheeledBody, Wheels};
+    /// use geosmc::Inertia;
+    /// let m = Inertia::new(nalgebra::Matrix3::<f64>::identity() * 0.01)?;
+    /// let e = WheeledBody::new(m, Wheels::orthogonal(0.02, 0.1, 600.0)?).unwrap_err();
+    /// assert_eq!(e.param, "spin_inertia");
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn new(inertia: Inertia<T>, wheels: Wheels<T>) -> Result<Self, ParamError> {
+        let mut hub = *inertia.matrix();
+        for w in wheels.iter() {
+            hub -= w.axis * w.axis.transpose() * w.spin_inertia;
+        }
+        let exceeds = || ParamError::new("spin_inertia", Rule::ExceedsBody);
+        let hub_inverse = if wheels.is_empty() {
+            *inertia.inverse()
+        } else {
+            hub.cholesky().ok_or_else(exceeds)?.inverse()
+        };
+        if !hub_inverse.iter().all(|v| v.is_finite()) {
+            return Err(exceeds());
+        }
+        Ok(Self {
+            inertia,
+            hub_inverse,
+            wheels,
+            rk4: Rk4::default(),
+        })
+    }
+
+    /// The wheels.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::wheels::{WheeledBody, Wheels};
+    /// let m = geosmc::Inertia::new(nalgebra::Matrix3::<f64>::identity())?;
+    /// assert!(WheeledBody::new(m, Wheels::none())?.wheels().is_empty());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn wheels(&self) -> &Wheels<T> {
+        &self.wheels
+    }
+
+    /// The equations of motion of a hub with balanced wheels (Schaub & Junkins §4.5):
+    /// `[I_RW] ω̇ = −ω × (M ω + Σ J_s,i Ωᵢ ĝᵢ) − Σ uᵢ ĝᵢ + L` and
+    /// `J_s,i Ω̇ᵢ = uᵢ − J_s,i ĝᵢᵀ ω̇`. Derived here from Euler's law for the whole
+    /// spacecraft, `Ḣ + ω × H = L` with `H = M ω + Σ J_s,i Ωᵢ ĝᵢ`, and each wheel's own
+    /// `J_s,i (ĝᵢᵀ ω̇ + Ω̇ᵢ) = uᵢ`, which eliminates `Ω̇` from the first. Returns `(ω̇, Ω̇)`. With no wheels this is eq:DynB,
+    /// computed as [`crate::plant::euler_dynamics`] computes it.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::wheels::{WheeledBody, Wheels};
+    /// use geosmc::{plant::euler_dynamics, Inertia};
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let m = Inertia::new(Matrix3::from_diagonal(&Vector3::new(3.0, 4.0, 5.0)))?;
+    /// let (w, tau) = (Vector3::new(0.1, -0.2, 0.3), Vector3::new(0.01, 0.0, -0.02));
+    /// let (w_dot, _) = WheeledBody::new(m, Wheels::none())?.rates(&w, &[0.0; 4], &[0.0; 4], &tau);
+    /// assert_eq!(w_dot, euler_dynamics(&m, &w, &tau)); // no wheels: the rigid body, bit for bit
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn rates(
+        &self,
+        omega: &Vector3<T>,
+        speeds: &[T; MAX_WHEELS],
+        u: &[T; MAX_WHEELS],
+        torque: &Vector3<T>,
+    ) -> (Vector3<T>, [T; MAX_WHEELS]) {
+        let mut h = mat_vec(self.inertia.matrix(), omega);
+        let mut applied = *torque;
+        if !self.wheels.is_empty() {
+            h += self.wheels.relative_momentum(speeds);
+            for (w, &ui) in self.wheels.iter().zip(u) {
+                applied -= w.axis * ui;
+            }
+        }
+        let omega_dot = mat_vec(&self.hub_inverse, &(cross(&h, omega) + applied));
+        let mut speed_dot = [T::zero(); MAX_WHEELS];
+        for ((out, w), &ui) in speed_dot.iter_mut().zip(self.wheels.iter()).zip(u) {
+            *out = ui / w.spin_inertia - dot(&w.axis, &omega_dot);
+        }
+        (omega_dot, speed_dot)
+    }
+
+    /// One RK4 step of length `dt` of `(q, ω, Ω)` under held motor torques `u` and external
+    /// torque `torque`; `q` renormalized after the step (as [`crate::RigidBody`] does).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::wheels::{WheeledBody, Wheels};
+    /// use geosmc::{Inertia, RigidBody};
+    /// use nalgebra::{Matrix3, Vector3, Vector4};
+    /// let m = Inertia::new(Matrix3::from_diagonal(&Vector3::new(3.0, 4.0, 5.0)))?;
+    /// let (q, w, tau) = (Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::new(0.1, -0.2, 0.3), Vector3::x());
+    /// let (q1, w1, _) = WheeledBody::new(m, Wheels::none())?.step(&q, &w, &[0.0; 4], &[0.0; 4], &tau, 1e-3);
+    /// assert_eq!((q1, w1), RigidBody::new(m).step(&q, &w, &tau, 1e-3)); // bit for bit
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn step(
+        &self,
+        q: &Vector4<T>,
+        omega: &Vector3<T>,
+        speeds: &[T; MAX_WHEELS],
+        u: &[T; MAX_WHEELS],
+        torque: &Vector3<T>,
+        dt: T,
+    ) -> (Vector4<T>, Vector3<T>, [T; MAX_WHEELS]) {
+        let system = Held {
+            body: self,
+            u,
+            torque,
+        };
+        let mut x = SVector::<T, STATE>::zeros();
+        x.fixed_rows_mut::<4>(0).copy_from(q);
+        x.fixed_rows_mut::<3>(4).copy_from(omega);
+        for (i, &s) in speeds.iter().enumerate() {
+            x[7 + i] = s;
+        }
+        let y = self.rk4.step(&system, T::zero(), &x, dt);
+        let mut out = [T::zero(); MAX_WHEELS];
+        for (i, o) in out.iter_mut().enumerate().take(self.wheels.len()) {
+            *o = y[7 + i];
+        }
+        (
+            y.fixed_rows::<4>(0).into(),
+            y.fixed_rows::<3>(4).into(),
+            out,
+        )
+    }
+
+    /// The system's angular momentum in the inertial frame, `R(q) (M ω + Σ J_s,i Ωᵢ ĝᵢ)`:
+    /// constant without an external torque, whatever the motor torques.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::wheels::{WheeledBody, Wheels};
+    /// use nalgebra::{Matrix3, Vector3, Vector4};
+    /// let m = geosmc::Inertia::new(Matrix3::<f64>::identity())?;
+    /// let body = WheeledBody::new(m, Wheels::orthogonal(0.01, 0.1, 600.0)?)?;
+    /// let h = body.momentum(&Vector4::new(1.0, 0.0, 0.0, 0.0), &Vector3::zeros(), &[100.0, 0.0, 0.0, 0.0]);
+    /// assert_eq!(h, Vector3::new(1.0, 0.0, 0.0));
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn momentum(
+        &self,
+        q: &Vector4<T>,
+        omega: &Vector3<T>,
+        speeds: &[T; MAX_WHEELS],
+    ) -> Vector3<T> {
+        let h = mat_vec(self.inertia.matrix(), omega) + self.wheels.relative_momentum(speeds);
+        mat_vec(&rotation(q), &h)
+    }
+
+    /// The kinetic energy `½ ωᵀ [I_RW] ω + ½ Σ J_s,i (ĝᵢᵀ ω + Ωᵢ)²`, whose rate is the motor
+    /// work `Σ uᵢ Ωᵢ` plus `ωᵀ L`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::wheels::{WheeledBody, Wheels};
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let m = geosmc::Inertia::new(Matrix3::<f64>::identity())?;
+    /// let body = WheeledBody::new(m, Wheels::orthogonal(0.01, 0.1, 600.0)?)?;
+    /// assert!((body.energy(&Vector3::zeros(), &[100.0, 0.0, 0.0, 0.0]) - 50.0).abs() < 1e-12);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn energy(&self, omega: &Vector3<T>, speeds: &[T; MAX_WHEELS]) -> T {
+        let half: T = convert(0.5);
+        let mut hub = *self.inertia.matrix();
+        let mut wheels = T::zero();
+        for (w, &s) in self.wheels.iter().zip(speeds) {
+            hub -= w.axis * w.axis.transpose() * w.spin_inertia;
+            let spin = dot(&w.axis, omega) + s;
+            wheels += w.spin_inertia * spin * spin;
+        }
+        half * (dot(omega, &mat_vec(&hub, omega)) + wheels)
+    }
+}
+
+/// The state `(q, ω, Ω)`: 4 + 3 + [`MAX_WHEELS`].
+const STATE: usize = 7 + MAX_WHEELS;
+
+/// The body under held torques, as an ODE for RK4.
+struct Held<'a, T: RealField + Copy> {
+    body: &'a WheeledBody<T>,
+    u: &'a [T; MAX_WHEELS],
+    torque: &'a Vector3<T>,
+}
+
+impl<T: RealField + Copy> System<T, STATE> for Held<'_, T> {
+    fn rhs(&self, _t: T, x: &SVector<T, STATE>) -> SVector<T, STATE> {
+        let q: Vector4<T> = x.fixed_rows::<4>(0).into();
+        let omega: Vector3<T> = x.fixed_rows::<3>(4).into();
+        let mut speeds = [T::zero(); MAX_WHEELS];
+        for (i, s) in speeds.iter_mut().enumerate() {
+            *s = x[7 + i];
+        }
+        let (omega_dot, speed_dot) = self.body.rates(&omega, &speeds, self.u, self.torque);
+        let mut dx = SVector::<T, STATE>::zeros();
+        dx.fixed_rows_mut::<4>(0).copy_from(&kinematics(&q, &omega));
+        dx.fixed_rows_mut::<3>(4).copy_from(&omega_dot);
+        for (i, d) in speed_dot.iter().enumerate() {
+            dx[7 + i] = *d;
+        }
+        dx
+    }
+
+    fn renormalize(&self, x: &mut SVector<T, STATE>) {
+        renormalize_q(x);
+    }
+}
