@@ -34,6 +34,8 @@ def test_result_shapes_dtypes_and_time_grid(controller):
         "q_err": (n,),
         "q_err_measured": (n,),
         "energy": (n,),
+        "wheel_speed": None,  # on reaction wheels only (tests/test_wheels.py)
+        "wheel_torque": None,
     }
     assert set(shapes) == set(SimulationResult.columns())
     for name, shape in shapes.items():
@@ -115,6 +117,9 @@ def test_record_every_takes_every_kth_row(every):
     assert len(r.t) == n_steps // every + 1 + (n_steps % every != 0)
     assert r.t[-1] == 1.0
     for name in SimulationResult.columns():
+        if getattr(full, name) is None:  # the wheel columns of a run without wheels
+            assert getattr(r, name) is None, name
+            continue
         np.testing.assert_array_equal(getattr(r, name), getattr(full, name)[rows], name)
 
 

@@ -14,6 +14,8 @@ A Rust core with numpy bindings. Public API:
 - :func:`simulate` — the paper's sampled-data closed loop, scenarios of Table 1, for a
   controller object, a name, or a controller written in Python; :func:`simulate_batch`
   runs it from N initial conditions at once (SIMD lanes, threads);
+- :class:`ReactionWheels` — the actuator that flies (``simulate(..., actuator=wheels)``):
+  allocation, torque and speed limits, failures (:mod:`geosmc.actuators`);
 - :func:`monte_carlo` — batch studies in parallel (rayon, or any executor / dask);
 - :func:`benchmark` — every controller on every scenario, one set of metrics (the module
   ``geosmc.benchmark`` holds its scenarios, controllers and metrics);
@@ -24,6 +26,7 @@ Quaternions are Hamilton, scalar first.
 
 from geosmc import controllers, dynamics, lie
 from geosmc._core import RigidBody, SimulationError, __version__
+from geosmc.actuators import ReactionWheels
 from geosmc.benchmark import benchmark
 from geosmc.controllers import *  # noqa: F403 — every law's class, by controllers.__all__
 from geosmc.monte_carlo import MonteCarloResult, monte_carlo
@@ -42,6 +45,7 @@ __all__ = [
     "SCENARIOS",
     "TABLE1",
     "MonteCarloResult",
+    "ReactionWheels",
     "RigidBody",
     "SimulationError",
     "SimulationBatch",

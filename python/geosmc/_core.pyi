@@ -22,6 +22,7 @@ __all__ = [
     "__version__",
     "attitude_error",
     "body_torque",
+    "check_wheels",
     "coriolis_matrix",
     "euler_rhs",
     "from_rotation",
@@ -33,6 +34,7 @@ __all__ = [
     "lagrange_qddot",
     "model_inertia",
     "monte_carlo",
+    "pyramid_axes",
     "qexp",
     "qinv",
     "qlog",
@@ -189,7 +191,18 @@ def simulate(
     dt: float = 1e-3,
     record_every: int = 1,
     plant: _Plant = "euler",
+    actuator: tuple[Any, ...] | None = None,
 ) -> dict[str, Any]: ...
+
+# reaction wheels
+def check_wheels(
+    axes: ArrayLike,
+    spin_inertia: ArrayLike,
+    max_torque: ArrayLike,
+    max_speed: ArrayLike,
+    speed0: ArrayLike,
+) -> _F: ...
+def pyramid_axes(cant: float) -> _F: ...
 def simulate_batch(
     controller: Any,
     *,

@@ -32,6 +32,7 @@ from numpy.typing import NDArray
 
 from geosmc import _core
 from geosmc._keywords import did_you_mean
+from geosmc.actuators import ReactionWheels
 from geosmc.controllers import REGISTRY, gain_names
 from geosmc.controllers import name as controller_name
 
@@ -77,6 +78,9 @@ CONTROLLERS = tuple(REGISTRY)
 
 #: Each record column's width (0: a 1-D array), from the core.
 _WIDTHS = dict(zip(_core.RECORD_COLUMNS, _core.RECORD_WIDTHS, strict=True))
+
+#: The columns with one entry per wheel (the core records four; a result keeps N).
+_PER_WHEEL = ("wheel_speed", "wheel_torque")
 
 
 def npz_path(path: str | Path) -> Path:
@@ -149,6 +153,10 @@ class SimulationResult:
     without noise). ``s`` is the controller's sliding variable (the GSMC's eq:s1, the
     baseline's eq:s0) and ``h`` its sign; each is ``None`` for a controller without one.
     ``q_e = q_d⁻¹ ⊗ q`` (eq:qErr) and ``ω_e = ω − Rᵀ(q_e) ω_d`` are the true tracking errors.
+    On reaction wheels (``actuator=``), ``wheel_speed`` and ``wheel_torque`` are
+    ``(samples, N)``: each wheel's speed relative to the body (rad/s) and its motor torque
+    held over the step (N m); ``tau`` is then the torque the motors deliver to the body,
+    ``−Σ uᵢ ĝᵢ``. Both are ``None`` without wheels.
     """
 
     controller: str
@@ -167,6 +175,8 @@ class SimulationResult:
     q_err: NDArray[np.float64]
     q_err_measured: NDArray[np.float64]
     energy: NDArray[np.float64]
+    wheel_speed: NDArray[np.float64] | None = None
+    wheel_torque: NDArray[np.float64] | None = None
 
     @classmethod
     def columns(cls) -> tuple[str, ...]:
@@ -179,7 +189,8 @@ class SimulationResult:
 
     @classmethod
     def optional(cls) -> tuple[str, ...]:
-        """The columns that are None for a controller without them (s, s_measured, h)."""
+        """The columns that are None for a controller without them (s, s_measured, h) or a
+        run without wheels (wheel_speed, wheel_torque)."""
         return tuple(f.name for f in fields(cls) if "None" in str(f.type))
 
     def __eq__(self, other: object) -> bool:
@@ -270,6 +281,8 @@ def _checked_record(
             out[name] = None
             continue
         width = _WIDTHS[name]
+        if name in _PER_WHEEL and a.ndim == len(lead) + 1 and 1 <= a.shape[-1] <= width:
+            width = a.shape[-1]  # one column per wheel, up to the core's four
         shape = lead if width == 0 else (*lead, width)
         if a.shape != shape:
             raise bad(f"{name} must have shape {shape}, got {a.shape}")
@@ -490,6 +503,7 @@ def simulate(
     dt: float = 1e-3,
     record_every: int = 1,
     seed: int = 0,
+    actuator: ReactionWheels | None = None,
     **overrides: Any,
 ) -> SimulationResult:
     """Runs the sampled-data closed loop of a Table 1 scenario.
@@ -506,6 +520,10 @@ def simulate(
         dt: the sample time (s), > 0.
         record_every: record every k-th sample (k ≥ 1).
         seed: the seed of the measurement noise.
+        actuator: ``None`` (the paper's loop: the command is the body torque) or a
+            :class:`geosmc.ReactionWheels`: the command is allocated over the wheels, within
+            their limits (``inertia`` is then the whole spacecraft's, wheels included; see
+            :mod:`geosmc.actuators`). The record gains ``wheel_speed`` and ``wheel_torque``.
         **overrides: any key of :data:`TABLE1` (``inertia`` is the plant's M; ``omega_d`` is
             constant, or the offset of ``omega_d + omega_d_amplitude * sin(omega_d_frequency
             t)``; ``noise`` is None, a number or ``(n1_max, n2_max)``; ``tau_max`` the |τ_i|
@@ -523,6 +541,10 @@ def simulate(
     )
     check_seed(seed)
     record_every = check_count(record_every, "record_every", low=1, high=2**64 - 1)
+    if actuator is not None and not isinstance(actuator, ReactionWheels):
+        raise TypeError(
+            f"actuator: must be None or a geosmc.ReactionWheels, got {type(actuator).__name__}"
+        )
     out = _core.simulate(
         ctrl,
         t_final=t_final,
@@ -530,8 +552,12 @@ def simulate(
         # Any value above the step count records only t = 0; 2**62 exceeds every valid count.
         record_every=int(min(record_every, 2**62)),
         seed=int(seed),
+        actuator=None if actuator is None else actuator._spec(),
         **plant,
     )
+    for name in _PER_WHEEL:
+        if out[name] is not None and actuator is not None:
+            out[name] = np.ascontiguousarray(out[name][:, : len(actuator)])
     return SimulationResult(controller=controller_name(ctrl), scenario=scenario, **out)
 
 

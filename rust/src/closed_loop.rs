@@ -15,11 +15,11 @@ use crate::error::{ParamError, Rule, finite, finite_all, positive};
 use crate::fixed::{dot, norm};
 use crate::lanes::{self, clamp, extract, replace};
 use crate::noise::{Noise, NoiseLevel};
-use crate::plant::Plant;
 use crate::precision::{Cast, kept, round};
 use crate::reference::Reference;
 use crate::s3::{conj, identity, qmul};
 use crate::tracking::TrackingError;
+use crate::vehicle::{Vehicle, WheelSample};
 
 /// What the loop does besides the plant and the controller: the time grid, the record rate,
 /// the measurement noise, a disturbance and an actuator limit. Built by [`Options::new`] and
@@ -362,7 +362,8 @@ pub struct Sample<T: SimdRealField + Copy> {
     pub q_d: Vector4<T>,
     /// The desired rate `ω_d(t_k)` (rad/s).
     pub omega_d: Vector3<T>,
-    /// The torque applied over `[t_k, t_k + dt)` (after the limit; without the disturbance).
+    /// The body torque applied over `[t_k, t_k + dt)`, without the disturbance: the command
+    /// after the limit, or with wheels the torque `−Σ uᵢ ĝᵢ` their motors deliver.
     pub tau: Vector3<T>,
     /// The controller's diagnostics at the true state (after this sample's update).
     pub diagnostics: Diagnostics<T>,
@@ -378,6 +379,8 @@ pub struct Sample<T: SimdRealField + Copy> {
     pub q_err_measured: T,
     /// `E(t_k) = (Σ_{j<k} τ_jᵀ τ_j dt)^½`.
     pub energy: T,
+    /// The wheel speeds and motor torques, when the body carries wheels.
+    pub wheels: Option<WheelSample<T>>,
 }
 
 impl<W: SimdRealField + Copy> Sample<W>
@@ -402,6 +405,7 @@ where
             q_err: self.q_err.extract(lane),
             q_err_measured: self.q_err_measured.extract(lane),
             energy: self.energy.extract(lane),
+            wheels: self.wheels.map(|w| w.lane(lane)),
         }
     }
 }
@@ -502,7 +506,7 @@ fn attitude_error<T: SimdRealField + Copy>(q: &Vector4<T>, q_d: &Vector4<T>) -> 
 /// ```
 #[allow(clippy::too_many_arguments)]
 pub fn run<T, P, C, R>(
-    plant: &P,
+    vehicle: &P,
     controller: &mut C,
     reference: &Reference<T>,
     q0: &Vector4<T>,
@@ -512,7 +516,7 @@ pub fn run<T, P, C, R>(
 ) -> Result<(Vector4<T>, Vector3<T>), SimulationError<T>>
 where
     T: RealField + Copy,
-    P: Plant<T> + ?Sized,
+    P: Vehicle<T> + ?Sized,
     C: Controller<T> + ?Sized,
     R: Recorder<T> + ?Sized,
 {
@@ -527,7 +531,7 @@ where
         results: &mut result,
     };
     // One lane of one reference, one recorder and one result cannot be refused.
-    let _ = run_lanes(plant, controller, q0, omega0, options, lanes);
+    let _ = run_lanes(vehicle, controller, q0, omega0, options, lanes);
     let [result] = result;
     result
 }
@@ -677,7 +681,7 @@ pub struct Lanes<'a, T: RealField + Copy, R> {
 /// ```
 #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
 pub fn run_lanes<W, P, C, R>(
-    plant: &P,
+    vehicle: &P,
     controller: &mut C,
     q0: &Vector4<W>,
     omega0: &Vector3<W>,
@@ -687,7 +691,7 @@ pub fn run_lanes<W, P, C, R>(
 where
     W: SimdRealField + Copy,
     W::Element: RealField + Copy,
-    P: Plant<W> + ?Sized,
+    P: Vehicle<W> + ?Sized,
     C: Controller<W> + ?Sized,
     R: LaneRecorders<W>,
 {
@@ -713,6 +717,7 @@ where
     let disturbance = options.disturbance.map(W::splat);
     let limit = options.tau_max.map(W::splat);
     let (mut q, mut omega) = (*q0, *omega0);
+    let mut extra = vehicle.start();
     let mut energy_sq = W::zero();
     // Bit `i` set: lane `i` still runs.
     let mut active: u32 = u32::MAX >> (32 - n.min(32));
@@ -744,11 +749,15 @@ where
         } else {
             (q, omega)
         };
-        let cmd = controller.command(&q_m, &omega_m, &desired);
+        let cmd = match vehicle.momentum(&omega, &extra) {
+            Some(h) => controller.command_with_momentum(&q_m, &omega_m, &h, &desired),
+            None => controller.command(&q_m, &omega_m, &desired),
+        };
         let mut tau = cmd.tau;
         if let Some(limit) = limit {
             tau = tau.map(|v| clamp(v, -limit, limit));
         }
+        let (tau, drive) = vehicle.actuate(&tau, &omega, &extra, k);
         let finite_tau = lanes::finite(&tau).bitmask() as u32;
         let failed = active & !finite_tau;
         for lane in (0..n).filter(|l| failed >> l & 1 == 1) {
@@ -789,14 +798,17 @@ where
                     q_err
                 },
                 energy: energy_sq.simd_sqrt(),
+                wheels: vehicle.wheels(&extra, &drive),
             };
             recorders.record(&sample, active);
         }
         if k == options.steps {
             break;
         }
-        (q, omega) = plant.advance(&q, &omega, &(tau + disturbance), W::splat(dt));
-        let finite_state = (lanes::finite(&q) & lanes::finite(&omega)).bitmask() as u32;
+        (q, omega, extra) =
+            vehicle.advance(&q, &omega, &extra, &tau, &drive, &disturbance, W::splat(dt));
+        let finite_state =
+            (lanes::finite(&q) & lanes::finite(&omega)).bitmask() as u32 & vehicle.finite(&extra);
         let failed = active & !finite_state;
         for lane in (0..n).filter(|l| failed >> l & 1 == 1) {
             results[lane] = Err(stopped(Failure::State, k + 1));

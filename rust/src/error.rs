@@ -98,6 +98,11 @@ pub enum Rule {
     /// Wheels whose spin inertia the body's inertia cannot hold: `M − Σ J_s ĝ ĝᵀ` is not
     /// positive definite (a wheel's spin inertia is part of `M`).
     ExceedsBody,
+    /// An index that must name one of the wheels does not.
+    NoSuchWheel {
+        /// The number of wheels.
+        count: u32,
+    },
 }
 
 /// A number in a message, short at any magnitude: as `Display` writes it (to `digits`
@@ -166,6 +171,9 @@ impl fmt::Display for Rule {
             Self::ExceedsBody => f.write_str(
                 "is more than the body's inertia holds (M - sum J_s g g^T must be positive definite)",
             ),
+            Self::NoSuchWheel { count } => {
+                write!(f, "must name a wheel: an index from 0 to {}", count.saturating_sub(1))
+            }
             Self::NotOneOf(choices) => {
                 f.write_str("must be one of ")?;
                 for (i, c) in choices.iter().enumerate() {

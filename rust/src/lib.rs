@@ -81,6 +81,7 @@ pub mod s3;
 pub mod so3;
 pub mod tracking;
 pub mod ts3;
+pub mod vehicle;
 
 pub use closed_loop::{Options, Recorder, Sample, SimulationError};
 pub use controllers::sign::SignMode;

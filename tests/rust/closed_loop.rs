@@ -7,6 +7,7 @@ use geosmc::closed_loop::{Options, Recorder, Sample, run};
 use geosmc::plant::{euler_dynamics, kinematics, pack};
 use geosmc::rk4::{System, rk4_step};
 use geosmc::s3::{exp, identity, qmul};
+use geosmc::vehicle::Vehicle;
 use geosmc::*;
 use nalgebra::{Matrix4, SVector, Vector3, Vector4};
 
@@ -52,7 +53,7 @@ fn options(dt: f64, t_final: f64) -> Options<f64> {
 }
 
 /// Runs the sampled-data loop (NOTES) of Table 1 from `(q0, ω0)` with `q_d(0) = 1̄`.
-fn sampled<C: Controller<f64> + ?Sized, P: Plant<f64>>(
+fn sampled<C: Controller<f64> + ?Sized, P: Vehicle<f64>>(
     plant: &P,
     c: &mut C,
     q0: &Vector4<f64>,

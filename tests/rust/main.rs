@@ -18,4 +18,5 @@ mod so3_props;
 mod standard_laws;
 mod tracking;
 mod ts3_props;
+mod wheel_loop;
 mod wheels;

@@ -74,11 +74,13 @@ pub enum GeosmcStatus {
     TooMany = 33,
     /// Wheels whose spin inertia the body's inertia cannot hold (the core's reaction wheels).
     ExceedsBody = 34,
+    /// An index that does not name one of the wheels (the core's reaction wheels).
+    NoSuchWheel = 35,
 }
 
 impl GeosmcStatus {
     /// Every status, for the lookup from a C `int`.
-    const ALL: [Self; 30] = [
+    const ALL: [Self; 31] = [
         Self::Ok,
         Self::NullPointer,
         Self::NotInitialized,
@@ -109,6 +111,7 @@ impl GeosmcStatus {
         Self::ZeroVector,
         Self::TooMany,
         Self::ExceedsBody,
+        Self::NoSuchWheel,
     ];
 }
 
@@ -140,6 +143,7 @@ impl From<Rule> for GeosmcStatus {
             Rule::ZeroVector => Self::ZeroVector,
             Rule::TooMany { .. } => Self::TooMany,
             Rule::ExceedsBody => Self::ExceedsBody,
+            Rule::NoSuchWheel { .. } => Self::NoSuchWheel,
         }
     }
 }
@@ -272,6 +276,7 @@ impl GeosmcStatus {
         Self::ZeroVector => c"must be a nonzero vector",
         Self::TooMany => c"holds more entries than fit",
         Self::ExceedsBody => c"is more than the body's inertia holds",
+        Self::NoSuchWheel => c"does not name a wheel",
         }
     }
 }

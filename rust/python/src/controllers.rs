@@ -562,6 +562,18 @@ impl Controller<f64> for Callback<'_> {
         }
     }
 
+    /// A Python controller's torque is used as it returns it, on wheels too: no wheel term
+    /// is added behind its back (it does not see the wheels' momentum yet).
+    fn command_with_momentum(
+        &mut self,
+        q: &Vector4<f64>,
+        omega: &Vector3<f64>,
+        _momentum: &Vector3<f64>,
+        d: &Desired<f64>,
+    ) -> Command<f64> {
+        self.command(q, omega, d)
+    }
+
     fn diagnostics(
         &self,
         q: &Vector4<f64>,

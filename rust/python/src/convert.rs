@@ -236,7 +236,12 @@ fn asarray(py: Python<'_>) -> PyResult<&Bound<'_, PyAny>> {
 }
 
 /// Reads `obj` as a float64 array of exactly `shape` into `out` (row-major order).
-fn read_into(obj: &Bound<'_, PyAny>, name: &str, shape: &[usize], out: &mut [f64]) -> PyResult<()> {
+pub fn read_into(
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+    shape: &[usize],
+    out: &mut [f64],
+) -> PyResult<()> {
     let py = obj.py();
     let converted;
     let arr = match obj.cast::<PyArrayDyn<f64>>() {

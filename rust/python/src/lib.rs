@@ -11,6 +11,7 @@
 //! | `controllers` | `Controller` and one class per law of the registry |
 //! | `simulate`, `monte_carlo` | the two runners |
 //! | `lie`, `dynamics` | S³, TS³, the Lagrangian model, the plant, the tracking error |
+//! | `wheels` | the reaction wheels of `simulate`'s `actuator` |
 
 mod args;
 mod controllers;
@@ -20,6 +21,7 @@ mod lie;
 mod monte_carlo;
 mod record;
 mod simulate;
+mod wheels;
 
 use pyo3::prelude::*;
 
@@ -34,5 +36,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     monte_carlo::register(m)?;
     m.add_function(wrap_pyfunction!(args::model_inertia, m)?)?;
     m.add_function(wrap_pyfunction!(args::steps, m)?)?;
+    m.add_function(wrap_pyfunction!(wheels::check_wheels, m)?)?;
+    m.add_function(wrap_pyfunction!(wheels::pyramid_axes, m)?)?;
     Ok(())
 }

@@ -239,4 +239,6 @@ columns! {
     q_err[0] = |x| Some([x.q_err]),
     q_err_measured[0] = |x| Some([x.q_err_measured]),
     energy[0] = |x| Some([x.energy]),
+    wheel_speed[4] = |x| x.wheels.map(|w| w.speed),
+    wheel_torque[4] = |x| x.wheels.map(|w| w.torque),
 }

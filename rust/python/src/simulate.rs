@@ -16,6 +16,7 @@ use super::convert::{
 };
 use super::monte_carlo::{MAX_THREADS, interruptible, isa_arg};
 use super::record::{self, BatchColumns, Columns, Rows};
+use super::wheels;
 use geosmc::closed_loop::{
     self, Failure, Recorder, RunResult, Sample, SimulationError as CoreError,
 };
@@ -101,10 +102,10 @@ impl<R: Recorder<f64>> Recorder<f64> for Interruptible<'_, R> {
     controller, *, inertia, q0, omega0, q_d0, omega_d, omega_d_amplitude=None,
     omega_d_frequency=Real::of(0.0), noise=None, seed=Count::of(0), tau_max=None,
     disturbance=None, t_final=Real::of(100.0), dt=Real::of(1e-3), record_every=Count::of(1),
-    plant=Text::of("euler")
+    plant=Text::of("euler"), actuator=None
 ), text_signature = "(controller, *, inertia, q0, omega0, q_d0, omega_d, \
     omega_d_amplitude=None, omega_d_frequency=0.0, noise=None, seed=0, tau_max=None, \
-    disturbance=None, t_final=100.0, dt=0.001, record_every=1, plant='euler')")]
+    disturbance=None, t_final=100.0, dt=0.001, record_every=1, plant='euler', actuator=None)")]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
@@ -124,6 +125,7 @@ fn simulate<'py>(
     dt: Real,
     record_every: Count,
     plant: Text,
+    actuator: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let plant = plant.get("plant")?;
     let m = self::inertia(inertia, "inertia")?;
@@ -148,14 +150,25 @@ fn simulate<'py>(
         real_opt(tau_max, "tau_max")?,
         disturbance,
     )?;
+    let drive = match actuator {
+        Some(spec) if plant == "euler" => Some(wheels::drive(m, spec, &options)?),
+        Some(_) => {
+            return Err(bad(
+                "plant",
+                "must be 'euler' with reaction wheels (actuator)",
+            ));
+        }
+        None => None,
+    };
     let mut cols = Columns::with_capacity(options.recorded_samples())?;
     let mut rec = Interruptible {
         cols: &mut cols,
         interrupt: None,
     };
     let outcome = match compiled_law(controller)? {
-        Some(mut law) => py.detach(|| {
-            closed_loop::run(
+        Some(mut law) => py.detach(|| match &drive {
+            Some(d) => closed_loop::run(d, &mut law, &reference, &q0, &omega0, &options, &mut rec),
+            None => closed_loop::run(
                 body.as_ref(),
                 &mut law,
                 &reference,
@@ -163,19 +176,30 @@ fn simulate<'py>(
                 &omega0,
                 &options,
                 &mut rec,
-            )
+            ),
         }),
         None => {
             let mut callback = Callback::new(controller)?;
-            let outcome = closed_loop::run(
-                body.as_ref(),
-                &mut callback,
-                &reference,
-                &q0,
-                &omega0,
-                &options,
-                &mut rec,
-            );
+            let outcome = match &drive {
+                Some(d) => closed_loop::run(
+                    d,
+                    &mut callback,
+                    &reference,
+                    &q0,
+                    &omega0,
+                    &options,
+                    &mut rec,
+                ),
+                None => closed_loop::run(
+                    body.as_ref(),
+                    &mut callback,
+                    &reference,
+                    &q0,
+                    &omega0,
+                    &options,
+                    &mut rec,
+                ),
+            };
             if let Some(e) = callback.take_error() {
                 return Err(e);
             }

@@ -1,5 +1,7 @@
 //! The actuators between a controller's torque command and the body: reaction wheels
-//! ([`wheels`]). The closed loop still applies an ideal body torque; the wheel model is the
-//! plant of the issue "Reaction wheels", checked on its own first (`tests/rust/wheels.rs`).
+//! ([`wheels`]: the wheeled body), their allocation ([`allocation`]) and the actuator stage
+//! the closed loop runs ([`drive`]).
 
+pub mod allocation;
+pub mod drive;
 pub mod wheels;

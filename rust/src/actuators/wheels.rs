@@ -226,7 +226,7 @@ impl<T: RealField + Copy> Wheels<T> {
     }
 
     /// The present wheels.
-    fn iter(&self) -> impl Iterator<Item = &Wheel<T>> {
+    pub(crate) fn iter(&self) -> impl Iterator<Item = &Wheel<T>> {
         self.wheels[..self.count].iter()
     }
 

@@ -195,6 +195,50 @@ pub trait Controller<T: SimdRealField + Copy> {
     /// state (a sign `h`), so it is called once per control sample.
     fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, desired: &Desired<T>) -> Command<T>;
 
+    /// The torque when the body carries reaction wheels whose measured momentum is
+    /// `momentum = Σ h_s,i ĝᵢ`, `h_s,i = J_s,i (ĝᵢᵀ ω + Ωᵢ)` (body frame, N m s).
+    ///
+    /// **The wheels' term.** With wheels, Euler's equation of the hub becomes
+    /// `[I_RW] ω̇ = ([I_RW] ω + Σ h_s,i ĝᵢ) × ω + τ` (Schaub & Junkins §4.5;
+    /// [`WheeledBody::rates`](crate::actuators::wheels::WheeledBody::rates)): the
+    /// wheels add the known torque `(Σ h_s,i ĝᵢ) × ω` to the rigid body's, and `[I_RW]` takes
+    /// the place of `M`. Adding `ω × Σ h_s,i ĝᵢ` to any law's torque cancels that term
+    /// exactly, so the closed loop's error dynamics are the law's own. For the laws with
+    /// the shared feed-forward this turns its gyroscopic term into Basilisk's
+    /// `ω × (M̂ω + [G_s] h_s)` ([`feedforward`]). For the GSMC and the baseline the torque
+    /// enters the error model on S³ only through `τ = 2Jᵀ(q_e) τ̄_c` (eq:ER-model), so the
+    /// cancelled term leaves eq:ER-model, and with it thm1's argument, as the paper writes
+    /// them, with `M̂` standing for `[I_RW]`.
+    ///
+    /// The default adds `ω × momentum` to [`Controller::command`]'s torque; a law whose
+    /// gyroscopic term is not `ω × M̂ω` (MRP feedback) writes its own.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{AnyController, Controller, Desired, Inertia};
+    /// use nalgebra::{Matrix3, Vector3, Vector4};
+    /// let mut c = AnyController::table1("gsmc", Inertia::new(Matrix3::identity() * 6.0)?).unwrap();
+    /// let q = Vector4::new(1.0, 0.0, 0.0, 0.0);
+    /// let d = Desired::new(q, Vector3::zeros(), Vector3::zeros(), 0.0);
+    /// let (w, h) = (Vector3::new(0.0, 0.0, 0.1), Vector3::new(0.5, 0.0, 0.0));
+    /// let plain = c.command(&q, &w, &d).tau;
+    /// let wheeled = c.command_with_momentum(&q, &w, &h, &d).tau;
+    /// assert!((wheeled - plain - w.cross(&h)).norm() < 1e-15);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+    fn command_with_momentum(
+        &mut self,
+        q: &Vector4<T>,
+        omega: &Vector3<T>,
+        momentum: &Vector3<T>,
+        desired: &Desired<T>,
+    ) -> Command<T> {
+        let mut cmd = self.command(q, omega, desired);
+        cmd.tau += crate::fixed::cross(omega, momentum);
+        cmd
+    }
+
     /// The diagnostics at `(q, ω)` with the current internal state, without changing it
     /// (the closed loop evaluates the true state beside the measured one).
     fn diagnostics(

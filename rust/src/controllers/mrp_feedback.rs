@@ -236,6 +236,49 @@ impl<T: SimdRealField + Copy> Controller<T> for MrpFeedback<T> {
     /// `τ = −Kσ − P(ω_e + K_i z) + FF − (ω_e − K_i z) × (M̂ω)`.
     #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Command<T> {
+        self.torque(q, omega, None, d)
+    }
+
+    /// With wheels, Basilisk's gyroscopic term `(v + K_i z) × (M̂ω + [G_s] h_s)`: the law's
+    /// torque plus `(v + K_i z) × momentum` (not `ω × momentum`, the other laws' term).
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+    fn command_with_momentum(
+        &mut self,
+        q: &Vector4<T>,
+        omega: &Vector3<T>,
+        momentum: &Vector3<T>,
+        d: &Desired<T>,
+    ) -> Command<T> {
+        self.torque(q, omega, Some(momentum), d)
+    }
+
+    /// The MRP set in use (`h = −1`: the shadow set); the law has no sliding variable.
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+    fn diagnostics(&self, _q: &Vector4<T>, _omega: &Vector3<T>, _d: &Desired<T>) -> Diagnostics<T> {
+        Diagnostics {
+            s: None,
+            h: Some(self.sign.h()),
+        }
+    }
+
+    /// Back to the primary set, a zero integral and no previous sample.
+    fn reset(&mut self) {
+        self.sign.reset();
+        self.integral = Vector3::zeros();
+        self.t_prev = None;
+    }
+}
+
+impl<T: SimdRealField + Copy> MrpFeedback<T> {
+    /// The law's torque, with the wheels' momentum if the body carries wheels.
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+    fn torque(
+        &mut self,
+        q: &Vector4<T>,
+        omega: &Vector3<T>,
+        momentum: Option<&Vector3<T>>,
+        d: &Desired<T>,
+    ) -> Command<T> {
         let e = TrackingError::new(q, omega, &d.q_d, &d.omega_d);
         let h = self.sign.update(e.q_e[0]);
         let sigma = Self::sigma(&e, h);
@@ -256,30 +299,17 @@ impl<T: SimdRealField + Copy> Controller<T> for MrpFeedback<T> {
             None => Vector3::new(T::zero(), T::zero(), T::zero()),
         };
         self.t_prev = Some(d.t);
-        let tau = -sigma * self.k - mat_vec(&self.p, &(e.omega_e + ki_z))
+        let mut tau = -sigma * self.k - mat_vec(&self.p, &(e.omega_e + ki_z))
             + feed_forward(&self.inertia, omega, &e, &d.omega_d_dot)
             - cross(&(e.omega_e - ki_z), &m_omega);
+        if let Some(wheels) = momentum {
+            tau += cross(&(e.v + ki_z), wheels);
+        }
         Command {
             tau,
             diagnostics: Some(Diagnostics { s: None, h: Some(h) }),
             error: Some(e),
         }
-    }
-
-    /// The MRP set in use (`h = −1`: the shadow set); the law has no sliding variable.
-    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
-    fn diagnostics(&self, _q: &Vector4<T>, _omega: &Vector3<T>, _d: &Desired<T>) -> Diagnostics<T> {
-        Diagnostics {
-            s: None,
-            h: Some(self.sign.h()),
-        }
-    }
-
-    /// Back to the primary set, a zero integral and no previous sample.
-    fn reset(&mut self) {
-        self.sign.reset();
-        self.integral = Vector3::zeros();
-        self.t_prev = None;
     }
 }
 

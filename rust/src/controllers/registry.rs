@@ -402,6 +402,19 @@ macro_rules! dispatch_controller {
             }
 
             #[$inline]
+            fn command_with_momentum(
+                &mut self,
+                q: &Vector4<$t>,
+                omega: &Vector3<$t>,
+                momentum: &Vector3<$t>,
+                desired: &Desired<$t>,
+            ) -> Command<$t> {
+                match self {
+                    $( Self::$law(c) => c.command_with_momentum(q, omega, momentum, desired), )+
+                }
+            }
+
+            #[$inline]
             fn diagnostics(
                 &self,
                 q: &Vector4<$t>,

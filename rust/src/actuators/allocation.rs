@@ -1,0 +1,108 @@
+//! Allocation of a commanded body torque over the wheels: the minimum-norm solution of Basilisk's
+//! `rwMotorTorque`.
+//!
+//! The hub feels `−[G_s] u` from motor torques `u` (`[G_s]` = the spin axes as columns), so the
+//! motor torques that deliver `τ_c` with the least `‖u‖` are `u = −[G_s]ᵀ([G_s][G_s]ᵀ)⁻¹ τ_c`
+//! when the wheels span 3-D. A failed wheel is a zero column: the rest share the command.
+//! When the healthy wheels do not span 3-D, `([G_s][G_s]ᵀ)⁻¹` does not exist, and
+//! `u = −[G_s]⁺ τ_c` (the pseudo-inverse) delivers the least-squares part of `τ_c`, its
+//! projection on the axes the wheels still span; [`Allocation::spans`] says so.
+
+use nalgebra::{Matrix3x4, Matrix4x3, RealField, Vector3};
+
+use super::wheels::{MAX_WHEELS, Wheels};
+use crate::fixed::mat_vec;
+
+/// The map from a commanded body torque to motor torques, for one set of healthy wheels.
+///
+/// # Examples
+/// ```
+/// use geosmc::actuators::{allocation::Allocation, wheels::Wheels};
+/// use nalgebra::Vector3;
+/// let wheels = Wheels::<f64>::pyramid(0.5, 0.01, 0.1, 600.0)?;
+/// let all = Allocation::new(&wheels, 0b1111);
+/// let tau_c = Vector3::new(0.01, -0.02, 0.005);
+/// let u = all.motor_torques(&tau_c);
+/// // The hub feels −Σ uᵢ ĝᵢ = τ_c.
+/// let delivered: Vector3<f64> = (0..4).map(|i| -wheels.wheel(i).unwrap().axis * u[i]).sum();
+/// assert!((delivered - tau_c).norm() < 1e-15);
+/// // Without wheels 0 and 1 the other two span a plane only.
+/// assert!(all.spans() && !Allocation::new(&wheels, 0b1100).spans());
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Allocation<T: RealField + Copy> {
+    /// `[G_s]ᵀ([G_s][G_s]ᵀ)⁻¹`, or `[G_s]⁺`; zero rows for absent or failed wheels.
+    map: Matrix4x3<T>,
+    spans: bool,
+}
+
+impl<T: RealField + Copy> Allocation<T> {
+    /// The allocation over the wheels whose bit is set in `healthy` (bit `i`: wheel `i`).
+    /// They span 3-D when the smallest eigenvalue of `[G_s][G_s]ᵀ` exceeds `√ε` times the
+    /// largest (`ε` the precision's epsilon): a conditioning far beyond any real layout's.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::{allocation::Allocation, wheels::Wheels};
+    /// let wheels = Wheels::<f32>::orthogonal(0.01, 0.1, 600.0)?;
+    /// assert!(Allocation::new(&wheels, 0b111).spans());
+    /// assert!(!Allocation::new(&wheels, 0b011).spans()); // no z wheel
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn new(wheels: &Wheels<T>, healthy: u32) -> Self {
+        let mut g = Matrix3x4::<T>::zeros();
+        for i in 0..wheels.len().min(MAX_WHEELS) {
+            if let Some(w) = wheels.wheel(i).filter(|_| healthy >> i & 1 == 1) {
+                g.set_column(i, &w.axis);
+            }
+        }
+        let ggt = g * g.transpose();
+        let eigen = ggt.symmetric_eigenvalues();
+        let (lo, hi) = (eigen.min(), eigen.max());
+        let spans = hi > T::zero() && lo > hi * T::default_epsilon().sqrt();
+        let map = if spans {
+            ggt.try_inverse().map(|inv| g.transpose() * inv)
+        } else {
+            g.pseudo_inverse(hi * T::default_epsilon().sqrt()).ok()
+        };
+        Self {
+            map: map.unwrap_or_else(Matrix4x3::zeros),
+            spans,
+        }
+    }
+
+    /// Whether these wheels span 3-D (every commanded torque can be delivered, up to the
+    /// motors' limits).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::{allocation::Allocation, wheels::Wheels};
+    /// let wheels = Wheels::<f64>::pyramid(0.5, 0.01, 0.1, 600.0)?;
+    /// assert!(Allocation::new(&wheels, 0b0111).spans()); // any three of the pyramid
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn spans(&self) -> bool {
+        self.spans
+    }
+
+    /// The minimum-norm motor torques `u = −[G_s]ᵀ([G_s][G_s]ᵀ)⁻¹ τ_c` (`−[G_s]⁺ τ_c` when the
+    /// wheels do not span 3-D), before any limit.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::{allocation::Allocation, wheels::Wheels};
+    /// use nalgebra::Vector3;
+    /// let wheels = Wheels::<f64>::orthogonal(0.01, 0.1, 600.0)?;
+    /// let u = Allocation::new(&wheels, 0b111).motor_torques(&Vector3::new(0.1, 0.0, -0.2));
+    /// assert_eq!(u, [-0.1, 0.0, 0.2, 0.0]); // the hub feels −u along each axis
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn motor_torques(&self, tau_c: &Vector3<T>) -> [T; MAX_WHEELS] {
+        let u = -mat_vec(&self.map, tau_c);
+        [u[0], u[1], u[2], u[3]]
+    }
+}

@@ -1,0 +1,245 @@
+//! Reaction wheels as the closed loop's actuator stage: the commanded body torque is allocated
+//! over the healthy wheels ([`Allocation`]), each motor torque is clipped to its limit, a wheel
+//! at its speed limit gets no torque that would spin it faster, and the wheeled body advances
+//! with the wheel speeds in its state ([`WheeledBody::step`]).
+//!
+//! The limits are those of Basilisk's `reactionWheelStateEffector`: `|uᵢ| ≤ u_max,i`, and
+//! `uᵢ = 0` when `|Ωᵢ| ≥ Ω_max,i` and `uᵢ Ωᵢ > 0`. Both are applied once per sample, at the
+//! sample's speeds (the motor torque is held over the step). A failed wheel is unpowered from
+//! its failure step on: its motor torque is zero and it coasts (without friction, at constant
+//! momentum `h_s,i`); the allocation uses the others.
+
+use nalgebra::{RealField, Vector3, Vector4};
+
+use super::allocation::Allocation;
+use super::wheels::{MAX_WHEELS, WheeledBody};
+use crate::error::{ParamError, Rule, finite};
+use crate::vehicle::{Vehicle, WheelSample};
+
+/// One allocation per set of healthy wheels (bit `i` of the index: wheel `i` works).
+const SETS: usize = 1 << MAX_WHEELS;
+
+/// A wheeled body, its wheels' initial speeds, their failures and the allocation.
+///
+/// # Examples
+/// ```
+/// use geosmc::actuators::{drive::WheelDrive, wheels::{WheeledBody, Wheels}};
+/// use geosmc::vehicle::Vehicle;
+/// use geosmc::Inertia;
+/// use nalgebra::{Matrix3, Vector3};
+/// let m = Inertia::new(Matrix3::<f64>::identity() * 6.0)?;
+/// let body = WheeledBody::new(m, Wheels::pyramid(0.5, 0.01, 0.05, 600.0)?)?;
+/// let drive = WheelDrive::new(body, &[0.0; 4])?;
+/// // A command within the motors' limits is delivered exactly.
+/// let tau_c = Vector3::new(0.01, 0.0, -0.02);
+/// let (tau, u) = drive.actuate(&tau_c, &Vector3::zeros(), &[0.0; 4], 0);
+/// assert!((tau - tau_c).norm() < 1e-15 && u.iter().all(|u| u.abs() <= 0.05));
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WheelDrive<T: RealField + Copy> {
+    body: WheeledBody<T>,
+    speeds: [T; MAX_WHEELS],
+    /// The step from which wheel `i` is unpowered (`usize::MAX`: never).
+    fails_at: [usize; MAX_WHEELS],
+    allocations: [Allocation<T>; SETS],
+}
+
+impl<T: RealField + Copy> WheelDrive<T> {
+    /// `body` with its wheels at the initial speeds `speeds` (rad/s, one per wheel), none
+    /// failing.
+    ///
+    /// # Errors
+    /// `wheel_speed0` must hold one finite speed per wheel.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::{drive::WheelDrive, wheels::{WheeledBody, Wheels}};
+    /// let m = geosmc::Inertia::new(nalgebra::Matrix3::<f64>::identity())?;
+    /// let body = WheeledBody::new(m, Wheels::orthogonal(0.01, 0.1, 600.0)?)?;
+    /// assert_eq!(WheelDrive::new(body, &[0.0; 2]).unwrap_err().param, "speed0");
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn new(body: WheeledBody<T>, speeds: &[T]) -> Result<Self, ParamError> {
+        let n = body.wheels().len();
+        if speeds.len() != n {
+            let rule = Rule::NotOnePerLane { lanes: n };
+            return Err(ParamError::new("speed0", rule));
+        }
+        let mut start = [T::zero(); MAX_WHEELS];
+        for (s, &v) in start.iter_mut().zip(speeds) {
+            *s = finite(v, "speed0")?;
+        }
+        let mut allocations = [Allocation::new(body.wheels(), 0); SETS];
+        for (set, a) in allocations.iter_mut().enumerate() {
+            *a = Allocation::new(body.wheels(), set as u32);
+        }
+        Ok(Self {
+            body,
+            speeds: start,
+            fails_at: [usize::MAX; MAX_WHEELS],
+            allocations,
+        })
+    }
+
+    /// The same drive with wheel `wheel` unpowered from step `step` on.
+    ///
+    /// # Errors
+    /// `wheel` must name one of the wheels ([`Rule::NoSuchWheel`]).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::{drive::WheelDrive, wheels::{WheeledBody, Wheels}};
+    /// let m = geosmc::Inertia::new(nalgebra::Matrix3::<f64>::identity() * 6.0)?;
+    /// let body = WheeledBody::new(m, Wheels::pyramid(0.5, 0.01, 0.1, 600.0)?)?;
+    /// let drive = WheelDrive::new(body, &[0.0; 4])?.with_failure(2, 1000)?;
+    /// assert_eq!(drive.healthy(999), 0b1111);
+    /// assert_eq!(drive.healthy(1000), 0b1011);
+    /// assert!(drive.with_failure(4, 0).is_err());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn with_failure(mut self, wheel: usize, step: usize) -> Result<Self, ParamError> {
+        let n = self.body.wheels().len();
+        let slot = self.fails_at[..n].get_mut(wheel).ok_or(ParamError::new(
+            "failures",
+            Rule::NoSuchWheel { count: n as u32 },
+        ))?;
+        *slot = step.min(*slot);
+        Ok(self)
+    }
+
+    /// The wheeled body.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::{drive::WheelDrive, wheels::{WheeledBody, Wheels}};
+    /// let m = geosmc::Inertia::new(nalgebra::Matrix3::<f64>::identity())?;
+    /// let body = WheeledBody::new(m, Wheels::orthogonal(0.01, 0.1, 600.0)?)?;
+    /// assert_eq!(WheelDrive::new(body, &[0.0; 3])?.body().wheels().len(), 3);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn body(&self) -> &WheeledBody<T> {
+        &self.body
+    }
+
+    /// The wheels working at step `step` (bit `i`: wheel `i`).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::{drive::WheelDrive, wheels::{WheeledBody, Wheels}};
+    /// let m = geosmc::Inertia::new(nalgebra::Matrix3::<f64>::identity())?;
+    /// let body = WheeledBody::new(m, Wheels::orthogonal(0.01, 0.1, 600.0)?)?;
+    /// let drive = WheelDrive::new(body, &[0.0; 3])?.with_failure(0, 10)?;
+    /// assert_eq!((drive.healthy(9), drive.healthy(10)), (0b111, 0b110));
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn healthy(&self, step: usize) -> u32 {
+        let n = self.body.wheels().len();
+        (0..n)
+            .filter(|&i| step < self.fails_at[i])
+            .fold(0, |set, i| set | 1 << i)
+    }
+
+    /// The first step at which the working wheels no longer span 3-D, if any: from then on
+    /// the loop delivers only the part of each command they can.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::{drive::WheelDrive, wheels::{WheeledBody, Wheels}};
+    /// let m = geosmc::Inertia::new(nalgebra::Matrix3::<f64>::identity() * 6.0)?;
+    /// let body = WheeledBody::new(m, Wheels::orthogonal(0.01, 0.1, 600.0)?)?;
+    /// let drive = WheelDrive::new(body, &[0.0; 3])?;
+    /// assert_eq!(drive.underactuated_from(), None);
+    /// assert_eq!(drive.with_failure(0, 500)?.underactuated_from(), Some(500));
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn underactuated_from(&self) -> Option<usize> {
+        let starts = core::iter::once(0).chain(self.fails_at.iter().copied());
+        starts
+            .filter(|&k| k != usize::MAX && !self.allocations[self.healthy(k) as usize].spans())
+            .min()
+    }
+}
+
+impl<T: RealField + Copy> Vehicle<T> for WheelDrive<T> {
+    type Extra = [T; MAX_WHEELS];
+    type Drive = [T; MAX_WHEELS];
+
+    fn start(&self) -> [T; MAX_WHEELS] {
+        self.speeds
+    }
+
+    /// `Σ h_s,i ĝᵢ` with `h_s,i = J_s,i (ĝᵢᵀ ω + Ωᵢ)`, over every wheel (a failed one still
+    /// spins).
+    fn momentum(&self, omega: &Vector3<T>, speeds: &[T; MAX_WHEELS]) -> Option<Vector3<T>> {
+        let wheels = self.body.wheels();
+        let h = wheels.momenta(omega, speeds);
+        let mut total = Vector3::zeros();
+        for (i, hi) in h.iter().enumerate().take(wheels.len()) {
+            if let Some(w) = wheels.wheel(i) {
+                total += w.axis * *hi;
+            }
+        }
+        Some(total)
+    }
+
+    /// The allocation of the healthy wheels, each torque clipped to `±u_max`, zero where it
+    /// would spin a wheel at its speed limit faster; the delivered torque `−Σ uᵢ ĝᵢ`.
+    fn actuate(
+        &self,
+        tau_c: &Vector3<T>,
+        _omega: &Vector3<T>,
+        speeds: &[T; MAX_WHEELS],
+        step: usize,
+    ) -> (Vector3<T>, [T; MAX_WHEELS]) {
+        let healthy = self.healthy(step);
+        let mut u = self.allocations[healthy as usize].motor_torques(tau_c);
+        let mut delivered = Vector3::zeros();
+        for (i, ui) in u.iter_mut().enumerate() {
+            let w = match self.body.wheels().wheel(i) {
+                Some(w) if healthy >> i & 1 == 1 => w,
+                _ => {
+                    *ui = T::zero();
+                    continue;
+                }
+            };
+            *ui = ui.clamp(-w.max_torque, w.max_torque);
+            if speeds[i].abs() >= w.max_speed && *ui * speeds[i] > T::zero() {
+                *ui = T::zero();
+            }
+            delivered -= w.axis * *ui;
+        }
+        (delivered, u)
+    }
+
+    fn advance(
+        &self,
+        q: &Vector4<T>,
+        omega: &Vector3<T>,
+        speeds: &[T; MAX_WHEELS],
+        _tau: &Vector3<T>,
+        u: &[T; MAX_WHEELS],
+        disturbance: &Vector3<T>,
+        dt: T,
+    ) -> (Vector4<T>, Vector3<T>, [T; MAX_WHEELS]) {
+        self.body.step(q, omega, speeds, u, disturbance, dt)
+    }
+
+    fn finite(&self, speeds: &[T; MAX_WHEELS]) -> u32 {
+        if speeds.iter().all(|s| s.is_finite()) {
+            u32::MAX
+        } else {
+            0
+        }
+    }
+
+    fn wheels(&self, speeds: &[T; MAX_WHEELS], u: &[T; MAX_WHEELS]) -> Option<WheelSample<T>> {
+        Some(WheelSample {
+            speed: *speeds,
+            torque: *u,
+        })
+    }
+}

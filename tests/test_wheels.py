@@ -1,0 +1,150 @@
+"""Reaction wheels from Python (geosmc.ReactionWheels, simulate(..., actuator=)): the wheel
+set, its bad input, and the record of a run on wheels checked against the wheel model's own
+relations (the core's invariants are tested in tests/rust/wheel_loop.rs)."""
+
+from __future__ import annotations
+
+import doctest
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+import geosmc
+from geosmc import ReactionWheels, simulate
+from geosmc.simulation import SimulationResult
+
+CANT = math.asin(1 / math.sqrt(3))
+
+
+def pyramid(**kw):
+    return ReactionWheels.pyramid(CANT, 0.01, max_torque=0.1, max_speed=600.0, **kw)
+
+
+def test_the_module_doctests_run():
+    assert doctest.testmod(geosmc.actuators).failed == 0
+
+
+def test_layouts_and_per_wheel_values():
+    w = pyramid()
+    assert len(w) == 4 and w.axes.shape == (4, 3)
+    np.testing.assert_allclose(np.linalg.norm(w.axes, axis=1), 1.0, rtol=0, atol=1e-15)
+    # The equal-load cant: every axis has |x| = |y| = |z| = 1/√3.
+    np.testing.assert_allclose(np.abs(w.axes), 1 / math.sqrt(3), rtol=0, atol=1e-15)
+    o = ReactionWheels.orthogonal([0.01, 0.02, 0.03], max_torque=0.1, max_speed=600.0)
+    np.testing.assert_array_equal(o.axes, np.eye(3))
+    np.testing.assert_array_equal(o.spin_inertia, [0.01, 0.02, 0.03])
+    np.testing.assert_array_equal(o.speed0, [0.0, 0.0, 0.0])
+    # Axes are normalized; the properties are copies.
+    x = ReactionWheels([[0.0, 0.0, 2.0]], 0.01, max_torque=0.1, max_speed=600.0)
+    np.testing.assert_array_equal(x.axes, [[0.0, 0.0, 1.0]])
+    x.axes[0, 0] = 5.0
+    assert x.axes[0, 0] == 0.0
+    assert w.fail(2, 1.0).failures == ((2, 1.0),) and w.failures == ()
+
+
+@pytest.mark.parametrize(
+    ("args", "kwargs", "error", "match"),
+    [
+        (([[0, 0, 0]], 0.01), {}, ValueError, "axes: must be a nonzero vector"),
+        (([[1, 0, 0]] * 5, 0.01), {}, ValueError, "axes: must hold 1 to 4 wheels, got 5"),
+        (([], 0.01), {}, ValueError, "axes: must hold 1 to 4 wheels, got 0"),
+        ((5.0, 0.01), {}, ValueError, "axes: must be an"),
+        (([[1, 0]], 0.01), {}, ValueError, r"axes: must have shape \(1, 3\)"),
+        (([[np.nan, 0, 1]], 0.01), {}, ValueError, "axes: must be finite"),
+        (([[1, 0, 0]], -0.01), {}, ValueError, "spin_inertia: must be positive"),
+        (([[1, 0, 0]], 0.0), {}, ValueError, "spin_inertia: must be positive"),
+        (([[1, 0, 0]], True), {}, TypeError, "spin_inertia: must be a number"),
+        (([[1, 0, 0]], [0.01, 0.01]), {}, ValueError, r"spin_inertia: must have shape \(1,\)"),
+        (([[1, 0, 0]], 0.01), {"max_torque": 0.0}, ValueError, "max_torque: must be positive"),
+        (([[1, 0, 0]], 0.01), {"max_speed": np.inf}, ValueError, "max_speed: must be finite"),
+        (([[1, 0, 0]], 0.01), {"speed0": np.nan}, ValueError, "speed0: must be finite"),
+        (([[1, 0, 0]], 0.01), {"failures": [(0,)]}, ValueError, "failures: must hold"),
+        (([[1, 0, 0]], 0.01), {"failures": [(True, 1.0)]}, ValueError, "failures: must hold"),
+        (([[1, 0, 0]], 0.01), {"failures": [(0, "1")]}, ValueError, "failures: must hold"),
+    ],
+)
+def test_bad_wheels_are_refused_by_name(args, kwargs, error, match):
+    kw = {"max_torque": 0.1, "max_speed": 600.0, **kwargs}
+    with pytest.raises(error, match=match):
+        ReactionWheels(*args, **kw)
+
+
+@pytest.mark.parametrize(
+    ("wheels", "kwargs", "match"),
+    [
+        (pyramid().fail(4, 1.0), {}, "failures: must name a wheel: an index from 0 to 3"),
+        (pyramid().fail(0, 0.0005), {}, "failures: must be a whole number of steps"),
+        (pyramid().fail(0, -1.0), {}, "failures: must be non-negative"),
+        (pyramid().fail(0, math.nan), {}, "failures: must be finite"),
+        (
+            ReactionWheels.orthogonal(10.0, max_torque=1.0, max_speed=1.0),
+            {},
+            "spin_inertia: is more than the body's inertia holds",
+        ),
+        (pyramid(), {"plant": "lagrange"}, "plant: must be 'euler' with reaction wheels"),
+    ],
+)
+def test_what_depends_on_the_run_is_refused_by_simulate(wheels, kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        simulate("gsmc", actuator=wheels, t_final=1.0, **kwargs)
+
+
+def test_an_actuator_of_another_type_is_a_type_error():
+    with pytest.raises(TypeError, match="actuator: must be None or a geosmc.ReactionWheels"):
+        simulate("gsmc", actuator="wheels", t_final=1.0)
+
+
+def test_wheels_that_stop_spanning_3d_are_reported():
+    w = ReactionWheels.orthogonal(0.01, max_torque=0.1, max_speed=600.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        simulate("gsmc", actuator=w, t_final=1.0)  # three axes: no warning
+    with pytest.warns(RuntimeWarning, match=r"from t = 0.5 s the working wheels do not span"):
+        r = simulate("gsmc", actuator=w.fail(1, 0.5), t_final=1.0)
+    assert np.all(r.wheel_torque[r.t >= 0.5, 1] == 0.0)
+    # The pyramid without one wheel still spans: no warning.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        simulate("gsmc", actuator=pyramid().fail(3, 0.5), t_final=1.0)
+
+
+@pytest.mark.parametrize("controller", list(geosmc.REGISTRY))
+def test_the_record_on_wheels(controller):
+    w = pyramid(speed0=[10.0, -5.0, 0.0, 2.0])
+    r = simulate(controller, actuator=w, t_final=20.0, record_every=10)
+    n = len(r.t)
+    assert r.wheel_speed.shape == (n, 4) and r.wheel_torque.shape == (n, 4)
+    np.testing.assert_array_equal(r.wheel_speed[0], [10.0, -5.0, 0.0, 2.0])
+    # The motors' limits hold at every sample.
+    assert np.all(np.abs(r.wheel_torque) <= 0.1)
+    # tau is what the motors deliver to the body: −Σ uᵢ ĝᵢ (to the sum's round-off).
+    np.testing.assert_allclose(r.tau, -r.wheel_torque @ w.axes, rtol=0, atol=1e-16)
+    # The wheels absorb the body's momentum: they spin up.
+    assert np.abs(r.wheel_speed - r.wheel_speed[0]).max() > 1.0
+    # Without wheels the columns are absent.
+    plain = simulate(controller, t_final=0.1)
+    assert plain.wheel_speed is None and plain.wheel_torque is None
+
+
+def test_a_python_controller_flies_on_wheels_with_its_own_torque():
+    class Zero:
+        def torque(self, q, omega, q_d, omega_d, omega_d_dot):
+            return np.zeros(3)
+
+    r = simulate(Zero(), actuator=pyramid(speed0=100.0), t_final=1.0, record_every=100)
+    # Nothing is added behind its back: no motor torque, so the wheels keep their speed and
+    # the body, at rest in Table 1's start, stays at rest.
+    np.testing.assert_array_equal(r.wheel_torque, 0.0)
+    np.testing.assert_array_equal(r.tau, 0.0)
+    assert np.abs(r.omega - r.omega[0]).max() < 1e-12
+
+
+def test_a_result_on_three_wheels_saves_and_loads(tmp_path):
+    w = ReactionWheels.orthogonal(0.01, max_torque=0.1, max_speed=600.0)
+    r = simulate("gsmc", actuator=w, t_final=1.0, record_every=100)
+    assert r.wheel_speed.shape == (11, 3)
+    back = SimulationResult.load(r.save(tmp_path / "r"))
+    assert back == r
+    assert set(r.to_pandas().columns) >= {"wheel_speed_0", "wheel_speed_2", "wheel_torque_2"}
