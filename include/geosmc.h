@@ -77,6 +77,8 @@ typedef enum {
   GEOSMC_STATUS_TOO_MANY = 33,
   // Wheels whose spin inertia the body's inertia cannot hold (the core's reaction wheels).
   GEOSMC_STATUS_EXCEEDS_BODY = 34,
+  // An index that does not name one of the wheels (the core's reaction wheels).
+  GEOSMC_STATUS_NO_SUCH_WHEEL = 35,
 } GeosmcStatus;
 
 // The sign rule of Remark 1 (`geosmc.SignMode`): the value passed as `sign_mode`.
