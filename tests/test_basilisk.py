@@ -45,12 +45,12 @@ from Basilisk.simulation import (  # noqa: E402
     simpleNav,
     spacecraft,
 )
+from Basilisk.utilities import RigidBodyKinematics as rbk  # noqa: E402
 from Basilisk.utilities import (  # noqa: E402
     SimulationBaseClass,
     macros,
     simIncludeRW,
 )
-from Basilisk.utilities import RigidBodyKinematics as rbk  # noqa: E402
 
 M = geosmc.PAPER_INERTIA
 CANT = math.asin(1 / math.sqrt(3))
