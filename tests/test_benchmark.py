@@ -164,6 +164,7 @@ def test_files_figures_and_animation(tmp_path):
     want = {f"bench_{sc.name}.png" for sc in bm.SCENARIOS}
     want |= {f"bench_metric_{k}.png" for k in s["tables"]["table1"]["gsmc"]}
     want |= {"bench_random_starts.png", "bench_unwinding.gif"}
+    want |= {f"bench_wheels_{sc.name}.png" for sc in bm.SCENARIOS if "actuator" in sc.kwargs}
     assert {p.rsplit("/", 1)[-1] for p in s["figures"]} == want
     for name in want:
         assert (tmp_path / name).stat().st_size > 1000, name
@@ -176,7 +177,8 @@ def test_cli_writes_the_tables_and_prints_the_verdicts(tmp_path, capsys):
     argv = ["benchmark", "--out", str(out), "--runs", "2", "--controllers", "gsmc,quaternion_pd"]
     assert main([*argv, "--no-plots", "--seed", "1"]) == 0
     printed = capsys.readouterr().out
-    assert "unwinding:" in printed and "2 controllers × 10 scenarios" in printed
+    scenarios = len(bm.SCENARIOS) + 1  # and the random starts
+    assert "unwinding:" in printed and f"2 controllers × {scenarios} scenarios" in printed
     summary = json.loads((out / "benchmark.json").read_text())
     assert summary["meta"]["controllers"] == ["gsmc", "quaternion_pd"]
     assert summary["meta"]["seed"] == 1 and summary["meta"]["runs"] == 2

@@ -20,6 +20,11 @@ Every cell (controller × scenario) reports the same metrics (names of
   over the run's last 50 s (the noise's steady state, the disturbance's offset; the noise run
   lasts 200 s so that every law has settled before that window).
 
+The reaction-wheel scenarios (``rw_*``) fly every law on :data:`WHEELS`, a four-wheel
+pyramid, and add the wheels' metrics: ``wheel_speed_peak`` (rad/s), ``time_at_torque_limit``
+and ``time_at_speed_limit`` (s during which at least one wheel is at its limit) and
+``wheel_energy`` (``∫Σ|uᵢΩᵢ| dt``, J, the mechanical work of the motors in either direction).
+
 The random starts are a Monte Carlo (q(0), q_d(0) uniform on S³, ω(0) uniform in the
 1 rad/s ball, no model error or noise, 200 s): the settling time's p50/p99 (a run that ends
 above 2° counts as 200 s), the final angle's p99 and maximum, the share of runs ending above
@@ -43,6 +48,7 @@ from typing import Any
 import numpy as np
 
 from geosmc import _core
+from geosmc.actuators import ReactionWheels
 from geosmc.controllers import REGISTRY, Controller
 from geosmc.controllers import label as law_label
 from geosmc.metrics import angle_deg, header, json_safe, last_time_above, unit
@@ -84,6 +90,17 @@ _UNWIND_AXIS = np.array([1.0, -2.0, 0.5]) / np.linalg.norm([1.0, -2.0, 0.5])
 _UNWIND = np.concatenate([[-0.9], np.sqrt(1.0 - 0.81) * _UNWIND_AXIS])
 
 
+#: The reaction-wheel scenarios' wheels: a four-wheel pyramid at the cant that loads the three
+#: body axes equally, each wheel J_s = 1.2e-3 kg m², 0.05 N m and 6000 rpm (0.75 N m s): a
+#: 0.75 N m s wheel class for a body of Table 1's inertia. Sized so that the four hold Table
+#: 1's spin, 0.1 rad/s about z (0.93 N m s, 1.73 N m s of z capacity), with a margin that a
+#: disturbance uses up, and so that three are short of it after a failure (1.30 N m s of z
+#: capacity, but unevenly shared).
+WHEELS = ReactionWheels.pyramid(
+    math.asin(1 / math.sqrt(3)), 1.2e-3, max_torque=0.05, max_speed=6000 * math.pi / 30
+)
+
+
 @dataclass(frozen=True)
 class Scenario:
     """One single-run scenario: the :func:`geosmc.simulate` arguments and what it probes."""
@@ -120,6 +137,18 @@ SCENARIOS: tuple[Scenario, ...] = (
         "ω_d(t) = [0, 0, 0.1] + [0.05, −0.05, 0] sin(0.2 t)",
         {"omega_d_amplitude": [0.05, -0.05, 0.0], "omega_d_frequency": 0.2},
     ),
+    Scenario("rw_table1", "Table 1 on reaction wheels (WHEELS)", {"actuator": WHEELS}),
+    Scenario(
+        "rw_saturation",
+        "on WHEELS, a constant disturbance −0.004 N m about z that fills the wheels, 300 s",
+        {"actuator": WHEELS, "disturbance": [0.0, 0.0, -0.004]},
+        t_final=300.0,
+    ),
+    Scenario(
+        "rw_failure",
+        "on WHEELS, wheel 0 unpowered from t = 10 s, mid-slew",
+        {"actuator": WHEELS.fail(0, 10.0)},
+    ),
 )
 
 #: The Monte Carlo scenario of random starts.
@@ -136,9 +165,25 @@ SETTLE_DEG = 2.0
 STEADY_WINDOW = 50.0
 
 
-def run_metrics(r: SimulationResult) -> dict[str, float]:
+def wheel_metrics(r: SimulationResult, wheels: ReactionWheels) -> dict[str, float]:
+    """The wheels' metrics of a run on ``wheels`` (see the module documentation): each
+    sample's motor torque is held over its step, so the times and the work are sums over the
+    steps of the record."""
+    dt = np.diff(r.t)
+    u, speed = r.wheel_torque[:-1], r.wheel_speed[:-1]
+    at_torque = np.any(np.abs(u) >= wheels.max_torque, axis=1)
+    at_speed = np.any(np.abs(speed) >= wheels.max_speed, axis=1)
+    return {
+        "wheel_speed_peak": float(np.abs(r.wheel_speed).max()),
+        "time_at_torque_limit": float(np.sum(dt[at_torque])),
+        "time_at_speed_limit": float(np.sum(dt[at_speed])),
+        "wheel_energy": float(np.sum(np.abs(u * speed).sum(axis=1) * dt)),
+    }
+
+
+def run_metrics(r: SimulationResult, wheels: ReactionWheels | None = None) -> dict[str, float]:
     """The metrics of one run (see the module documentation), under the names of
-    :data:`geosmc.metrics.LABELS`."""
+    :data:`geosmc.metrics.LABELS`; with ``wheels``, the wheels' metrics too."""
     angle = angle_deg(r)
     rate = np.linalg.norm(r.omega_e, axis=1)
     out = {
@@ -152,6 +197,8 @@ def run_metrics(r: SimulationResult) -> dict[str, float]:
     steady = angle[r.t >= r.t[-1] - STEADY_WINDOW]
     out["steady_angle_p99"] = float(np.percentile(steady, 99))
     out["angle_offset"] = float(steady.mean())
+    if wheels is not None:
+        out |= wheel_metrics(r, wheels)
     return out
 
 
@@ -188,6 +235,19 @@ VERDICT_METRICS: dict[str, tuple[str, ...]] = {
     "disturbance": ("angle_offset", "peak_tau", "energy_final"),
     "unwinding": ("travel", "t_last_angle_above_2deg", "energy_final"),
     "near_180": ("t_last_angle_above_2deg", "angle_final_deg", "peak_tau", "energy_final"),
+    "rw_table1": (
+        "t_last_angle_above_2deg",
+        "wheel_speed_peak",
+        "time_at_torque_limit",
+        "wheel_energy",
+    ),
+    "rw_saturation": ("angle_offset", "time_at_speed_limit", "wheel_energy"),
+    "rw_failure": (
+        "angle_final_deg",
+        "t_last_angle_above_2deg",
+        "time_at_speed_limit",
+        "wheel_energy",
+    ),
     RANDOM_STARTS: (
         "t_last_angle_above_2deg_p99",
         "unsettled_share",
@@ -206,7 +266,16 @@ def _fmt(x: float) -> str:
 
 #: Differences below these (in the metric's unit) are ties: the record's 10 ms grid, the
 #: angle resolution that matters for pointing (0.01°), a switch; and 0.5 % of the value.
-RESOLUTION = {"s": 0.01, "°": 0.01, "rad": 2e-4, "N m": 1e-4, "N m s^½": 1e-4, "": 0.5}
+RESOLUTION = {
+    "s": 0.01,
+    "°": 0.01,
+    "rad": 2e-4,
+    "N m": 1e-4,
+    "N m s^½": 1e-4,
+    "": 0.5,
+    "rad/s": 0.01,
+    "J": 1e-4,
+}
 RELATIVE_TIE = 0.005
 
 
@@ -254,7 +323,7 @@ def _thinned(r: SimulationResult, every: int) -> SimulationResult:
 def _cell(c: str, sc: Scenario, seed: int) -> tuple[dict[str, float], SimulationResult]:
     """One controller on one scenario: its metrics (every step) and its thinned record."""
     r = simulate(CONTROLLERS[c](PAPER_INERTIA), t_final=sc.t_final, seed=seed, **sc.kwargs)
-    return run_metrics(r), _thinned(r, FIGURE_EVERY)
+    return run_metrics(r, sc.kwargs.get("actuator")), _thinned(r, FIGURE_EVERY)
 
 
 def _cells(
@@ -391,6 +460,8 @@ HIGHLIGHTS: tuple[tuple[str, str], ...] = (
     ("disturbance", "angle_offset"),
     ("near_180", "angle_final_deg"),
     ("torque_limit", "travel"),
+    ("rw_table1", "wheel_energy"),
+    ("rw_failure", "angle_final_deg"),
 )
 
 

@@ -42,6 +42,10 @@ LABELS: dict[str, tuple[str, str]] = {
     "travel": ("∫‖ω_e‖dt", "rad"),
     "switches": ("switches of h", ""),
     "tau_variation": ("Σ‖Δτ‖", "N m"),
+    "wheel_speed_peak": ("peak wheel |Ω|", "rad/s"),
+    "time_at_torque_limit": ("time a wheel is at its torque limit", "s"),
+    "time_at_speed_limit": ("time a wheel is at its speed limit", "s"),
+    "wheel_energy": ("∫Σ|uᵢΩᵢ|dt", "J"),
 }
 
 

@@ -164,6 +164,7 @@ def benchmark_figures(
 
     - ``bench_<scenario>.png``: the attitude-error angle and ‖τ‖ of every controller;
     - ``bench_metric_<metric>.png``: one grouped bar chart per metric over the scenarios;
+    - ``bench_wheels_<scenario>.png``: each controller's wheel speeds, on the wheel scenarios;
     - ``bench_random_starts.png``: the random starts' settling-time distributions and metrics;
     - ``bench_unwinding.gif``: each controller's body attitude from the unwinding start.
     """
@@ -195,6 +196,10 @@ def benchmark_figures(
         ax_a.set_title(f"{scenario}: {summary['meta']['scenarios'][scenario]}", fontsize=10)
         _save(plt, fig, out / f"bench_{scenario}.png", written)
 
+    for scenario, runs in records.items():
+        if runs[names[0]].wheel_speed is not None:
+            written.append(_wheel_speeds(plt, summary, scenario, runs, names, labels, out))
+
     tables = summary["tables"]
     single = list(records)
     for metric in tables[single[0]][names[0]]:
@@ -221,6 +226,46 @@ def benchmark_figures(
         _unwinding_gif(plt, records["unwinding"], names, labels, out, frames=30 if quick else 120)
     )
     return written
+
+
+def _wheel_speeds(
+    plt: Any,
+    summary: dict[str, Any],
+    scenario: str,
+    runs: dict[str, SimulationResult],
+    names: list[str],
+    labels: dict[str, str],
+    out: Path,
+) -> Path:
+    """``bench_wheels_<scenario>.png``: one panel per controller, its wheel speeds against
+    time, with the speed limit (the wheels' ``max_speed``, dotted)."""
+    from geosmc.benchmark import SCENARIOS
+
+    wheels = next(sc.kwargs["actuator"] for sc in SCENARIOS if sc.name == scenario)
+    cols = 2
+    rows = (len(names) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(10, 2.2 * rows), sharex=True, sharey=True)
+    for ax, c in zip(np.ravel(axes), names, strict=False):
+        r = runs[c]
+        for i in range(r.wheel_speed.shape[1]):
+            ax.plot(
+                r.t, r.wheel_speed[:, i], lw=0.8, color=COLORS[i % len(COLORS)], label=f"wheel {i}"
+            )
+        for sign in (-1, 1):
+            ax.axhline(sign * wheels.max_speed.max(), color="k", lw=0.6, ls=":")
+        ax.set_title(labels[c], fontsize=8)
+        ax.grid(True, alpha=0.3)
+    for ax in np.ravel(axes)[len(names) :]:
+        ax.set_visible(False)
+    np.ravel(axes)[0].legend(fontsize=6, ncol=4)
+    for ax in np.ravel(axes)[-cols:]:
+        ax.set_xlabel("t (s)")
+    fig.supylabel("wheel speed Ω (rad/s)")
+    fig.suptitle(f"{scenario}: {summary['meta']['scenarios'][scenario]}", fontsize=10)
+    path = out / f"bench_wheels_{scenario}.png"
+    written: list[Path] = []
+    _save(plt, fig, path, written)
+    return path
 
 
 def _random_starts(
