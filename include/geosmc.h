@@ -444,9 +444,16 @@ GeosmcStatus geosmc_geometric_so3_init_f64(GeosmcControllerF64 *out,
 // - `k`: K > 0; default matched to Table 1's GSMC, 4λK = 1.2.
 // - `p` (`[9]`, row-major): P, symmetric positive definite (a scalar k is k·I3); default
 //   matched to Table 1's GSMC, K I3 + λ M̂.
-// - `ki` (0: absent): Ki > 0 turns integral action on; absent (C: 0), none.
-// - `integral_limit` (0: absent): the limit of K∫σ dt per axis, > 0, with Ki only; absent
-//   (C: 0), none.
+// - `ki` (0: absent): Ki > 0 turns integral action on; 0 or absent, none (Basilisk's Ki <=
+//   0).
+// - `integral_limit` (INFINITY: none): the limit of K∫σ dt per axis, >= 0, with Ki only; 0
+//   holds the integral at zero (Basilisk's integralLimit = 0); absent or infinity, no
+//   limit.
+// - `gyroscopic` (the index of the name: 0 `reference`, 1 `body`): the rate of the
+//   gyroscopic term: 'reference', (v + Ki z) × (M̂ω + [G_s]h_s), Basilisk's controlLawType
+//   0; 'body', ω × (M̂ω + [G_s]h_s), its controlLawType 1.
+// - `known_torque` (`[3]`; NULL: absent): a known external torque L the law cancels (N m,
+//   body frame; Basilisk's knownTorquePntB_B); default 0.
 //
 // # Safety
 // `out` and `err` are `NULL` or caller-owned; arrays are `NULL` or of the sizes named.
@@ -456,6 +463,8 @@ GeosmcStatus geosmc_mrp_feedback_init_f32(GeosmcControllerF32 *out,
                                           const float *p,
                                           float ki,
                                           float integral_limit,
+                                          int32_t gyroscopic,
+                                          const float *known_torque,
                                           GeosmcError *err);
 
 // As [`geosmc_mrp_feedback_init_f32`], in double precision.
@@ -468,6 +477,8 @@ GeosmcStatus geosmc_mrp_feedback_init_f64(GeosmcControllerF64 *out,
                                           const double *p,
                                           double ki,
                                           double integral_limit,
+                                          int32_t gyroscopic,
+                                          const double *known_torque,
                                           GeosmcError *err);
 
 // The reference `q_d(t) = q_d0 ⊗ exp(ω_d t)` from `q_d0[4]` (normalized) with the constant

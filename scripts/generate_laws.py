@@ -30,13 +30,29 @@ PYTHON = ROOT / "python" / "geosmc" / "_laws.py"
 CAPI = ROOT / "embedded" / "capi" / "src" / "laws.rs"
 
 # A parameter's Python annotation, by kind; `| None` is added when its default is None.
-PY_TYPE = {"real": "float", "optional": "float", "gain3": "Gain", "gain4": "Gain"}
+PY_TYPE = {
+    "real": "float",
+    "optional": "float",
+    "limit": "float",
+    "vector3": "ArrayLike",
+    "gain3": "Gain",
+    "gain4": "Gain",
+}
 # A parameter's C type and how `controller::make` reads it, by kind.
-C_TYPE = {"real": "{t}", "optional": "{t}", "gain3": "*const {t}", "gain4": "*const {t}"}
+C_TYPE = {
+    "real": "{t}",
+    "optional": "{t}",
+    "limit": "{t}",
+    "vector3": "*const {t}",
+    "gain3": "*const {t}",
+    "gain4": "*const {t}",
+}
 C_TYPE["choice"] = "i32"
 C_ARG = {
     "real": "Arg::Real",
     "optional": "Arg::Optional",
+    "limit": "Arg::Limit",
+    "vector3": "Arg::Vector3",
     "gain3": "Arg::Gain3",
     "gain4": "Arg::Gain4",
     "choice": "Arg::Choice",
@@ -44,6 +60,8 @@ C_ARG = {
 C_DOC = {
     "real": "",
     "optional": " (0: absent)",
+    "limit": " (INFINITY: none)",
+    "vector3": " (`[3]`; NULL: absent)",
     "gain3": " (`[9]`, row-major)",
     "gain4": " (`[16]`, row-major)",
     "choice": " (the index of the name: {choices})",

@@ -511,9 +511,31 @@ VALID_CTOR = {
     "GeometricSO3": (GeometricSO3, {"inertia": PAPER_M, "k_R": 0.3, "k_Omega": 3.5 * np.eye(3)}),
     "MRPFeedback": (
         MRPFeedback,
-        {"inertia": PAPER_M, "K": 1.2, "P": 3.5 * np.eye(3), "Ki": 0.01, "integral_limit": 0.5},
+        {
+            "inertia": PAPER_M,
+            "K": 1.2,
+            "P": 3.5 * np.eye(3),
+            "Ki": 0.01,
+            "integral_limit": 0.5,
+            "gyroscopic": "body",
+            "known_torque": [0.01, 0.0, -0.02],
+        },
     ),
 }
+
+
+def bad_ki():
+    """Ki: 0 is no integral action (Basilisk's meaning), so only negatives and non-numbers."""
+    return [b for b in bad_pos() if b[0] not in ("zero", "minus-zero")]
+
+
+def bad_limit():
+    """integral_limit: 0 holds the integral at zero and inf is no limit (Basilisk's)."""
+    return [b for b in bad_ki() if b[0] != "inf"]
+
+
+def bad_gyroscopic():
+    return [("unknown", "omega", "value"), ("upper", "Body", "value"), ("int", 1, "type")]
 CTOR_BADS = {
     "inertia": bad_inertia,
     "m0": bad_m0,
@@ -528,8 +550,10 @@ CTOR_BADS = {
     "k_Omega": bad_gain3,
     "K": bad_pos,
     "P": bad_gain3,
-    "Ki": bad_pos,
-    "integral_limit": bad_pos,
+    "Ki": bad_ki,
+    "integral_limit": bad_limit,
+    "gyroscopic": bad_gyroscopic,
+    "known_torque": lambda: bad_vec(np.zeros(3), zero_bad=False),
 }
 #: The arguments whose None means "the default" (Table 1's, matched, or no integral).
 NONE_IS_DEFAULT = {
@@ -544,6 +568,7 @@ NONE_IS_DEFAULT = {
     "P",
     "Ki",
     "integral_limit",
+    "known_torque",
 }
 #: λ is a scalar of the GSMC and the matrix Λ of the baseline: one spelling, two rules.
 LAM_BADS = {"GSMC": bad_pos, "EuclideanSMC": bad_gain4}

@@ -105,8 +105,16 @@ static void check_refusals(void)
     bad_m[8] = NAN;
     CHECK(geosmc_geometric_so3_init_f64(&c, bad_m, 1.0, kd, &err) == GEOSMC_STATUS_NOT_FINITE);
     CHECK(geosmc_hybrid_quaternion_init_f64(&c, m, 1.0, kd, 0.0, &err) == GEOSMC_STATUS_NOT_IN_OPEN_UNIT_INTERVAL);
-    CHECK(geosmc_mrp_feedback_init_f64(&c, m, 1.0, kd, -0.01, 0.0, &err) == GEOSMC_STATUS_NOT_POSITIVE);
+    /* Ki = 0 is no integral action and INFINITY no limit (Basilisk's meanings); a negative
+       Ki, or a limit without integral action, is refused by name. */
+    CHECK(geosmc_mrp_feedback_init_f64(&c, m, 1.0, kd, 0.0, INFINITY, 0, NULL, &err) == GEOSMC_STATUS_OK);
+    CHECK(geosmc_mrp_feedback_init_f64(&c, m, 1.0, kd, 0.01, 0.0, 1, NULL, &err) == GEOSMC_STATUS_OK);
+    CHECK(geosmc_mrp_feedback_init_f64(&c, m, 1.0, kd, -0.01, INFINITY, 0, NULL, &err) == GEOSMC_STATUS_NEGATIVE);
     CHECK(strcmp(err.param, "Ki") == 0);
+    CHECK(geosmc_mrp_feedback_init_f64(&c, m, 1.0, kd, 0.0, 0.5, 0, NULL, &err) == GEOSMC_STATUS_ONLY_WITH);
+    CHECK(strcmp(err.param, "integral_limit") == 0);
+    CHECK(geosmc_mrp_feedback_init_f64(&c, m, 1.0, kd, 0.0, INFINITY, 2, NULL, &err) == GEOSMC_STATUS_NOT_ONE_OF);
+    CHECK(strcmp(err.param, "gyroscopic") == 0);
     CHECK(geosmc_euclidean_smc_init_f64(&c, m, 6.0, eye4, zero16, &err) == GEOSMC_STATUS_NOT_POSITIVE_DEFINITE);
     CHECK(strcmp(err.param, "k_s") == 0);
     CHECK(geosmc_table1_init_f64(&c, "pid", m, &err) == GEOSMC_STATUS_UNKNOWN && strcmp(err.param, "name") == 0);

@@ -207,9 +207,14 @@ class MRPFeedback(Controller):
     - ``K``: K > 0; default matched to Table 1's GSMC, 4λK = 1.2.
     - ``P``: P, symmetric positive definite (a scalar k is k·I3); default matched to Table
       1's GSMC, K I3 + λ M̂.
-    - ``Ki``: Ki > 0 turns integral action on; absent (C: 0), none.
-    - ``integral_limit``: the limit of K∫σ dt per axis, > 0, with Ki only; absent (C: 0),
-      none.
+    - ``Ki``: Ki > 0 turns integral action on; 0 or absent, none (Basilisk's Ki <= 0).
+    - ``integral_limit``: the limit of K∫σ dt per axis, >= 0, with Ki only; 0 holds the
+      integral at zero (Basilisk's integralLimit = 0); absent or infinity, no limit.
+    - ``gyroscopic``: the rate of the gyroscopic term: 'reference', (v + Ki z) × (M̂ω +
+      [G_s]h_s), Basilisk's controlLawType 0; 'body', ω × (M̂ω + [G_s]h_s), its
+      controlLawType 1.
+    - ``known_torque``: a known external torque L the law cancels (N m, body frame;
+      Basilisk's knownTorquePntB_B); default 0.
     """
 
     __slots__ = ()
@@ -226,5 +231,16 @@ class MRPFeedback(Controller):
         P: Gain | None = None,
         Ki: float | None = None,
         integral_limit: float | None = None,
+        gyroscopic: Literal["reference", "body"] = "reference",
+        known_torque: ArrayLike | None = None,
     ) -> Self:
-        return Controller.__new__(cls, inertia, K=K, P=P, Ki=Ki, integral_limit=integral_limit)
+        return Controller.__new__(
+            cls,
+            inertia,
+            K=K,
+            P=P,
+            Ki=Ki,
+            integral_limit=integral_limit,
+            gyroscopic=gyroscopic,
+            known_torque=known_torque,
+        )

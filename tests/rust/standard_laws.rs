@@ -466,3 +466,47 @@ fn matched_gains_are_the_documented_ones() {
     assert_eq!(mrp.ki(), None);
     assert_eq!(HybridQuaternion::table1(m).delta(), 0.1);
 }
+
+proptest! {
+    /// MRP feedback's Basilisk options mean what they mean in Basilisk (`mrpFeedback.c`),
+    /// each against its own formula at a random state:
+    /// - `Ki = 0` is no integral action: the torque of the law without it, bit for bit;
+    /// - `integral_limit = 0` holds `K∫σ dt` at zero, leaving `z = M̂ω_e`: the torque gains
+    ///   `−P K_i z + (K_i z) × M̂ω` over the law without integral action;
+    /// - `gyroscopic = Body` (controlLawType 1) is `−Kσ − Pω_e + FF`, the shared
+    ///   feed-forward's own gyroscopic term;
+    /// - a known torque `L` is cancelled: `τ(L) = τ(0) − L`, bit for bit.
+    ///
+    /// To 1e-12 N m where the formula reorders the sums.
+    #[test]
+    fn mrp_feedback_options_are_basilisks(
+        q in unit_quat(), w in vec3(0.5), w_d in vec3(0.2), l in vec3(0.1),
+    ) {
+        let m = common::paper_inertia();
+        let d = Desired::new(identity(), w_d, Vector3::zeros(), 0.0);
+        let plain = MrpFeedback::<f64>::table1(m);
+        let tau = |c: MrpFeedback<f64>| {
+            let mut c = c;
+            c.command(&q, &w, &d).tau
+        };
+        prop_assert_eq!(tau(plain.with_integral(0.0, None).unwrap()), tau(plain));
+        let ki = 0.01;
+        let held = plain.with_integral(ki, Some(0.0)).unwrap();
+        let mut c = held;
+        for k in 0..5 {
+            let dk = Desired { t: f64::from(k) * 0.1, ..d };
+            c.command(&q, &w, &dk);
+        }
+        prop_assert_eq!(c.integral(), Vector3::zeros());
+        let e = TrackingError::new(&q, &w, &d.q_d, &d.omega_d);
+        let z = m.matrix() * e.omega_e * ki;
+        let expected = tau(plain) - plain.p() * z + z.cross(&(m.matrix() * w));
+        prop_assert!((tau(held) - expected).norm() < 1e-12);
+        let body = plain.with_gyroscopic(controllers::mrp_feedback::Gyroscopic::Body);
+        let sigma = MrpFeedback::sigma(&e, if e.q_e[0] < 0.0 { -1.0 } else { 1.0 });
+        let expected = -sigma * plain.k() - plain.p() * e.omega_e
+            + feed_forward(&m, &w, &e, &d.omega_d_dot);
+        prop_assert!((tau(body) - expected).norm() < 1e-12);
+        prop_assert_eq!(tau(plain.with_known_torque(l).unwrap()), tau(plain) - l);
+    }
+}

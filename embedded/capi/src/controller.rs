@@ -99,6 +99,10 @@ pub(crate) enum Arg<T> {
     Real(T),
     /// A real number, 0 for absent.
     Optional(T),
+    /// A limit; `INFINITY` is none (the law's rule).
+    Limit(T),
+    /// A 3-vector, 3 values; `NULL` for absent.
+    Vector3(*const T),
     /// A 3×3 gain, 9 values row-major.
     Gain3(*const T),
     /// A 4×4 gain, 16 values row-major.
@@ -120,6 +124,10 @@ impl<T: Real> Arg<T> {
         Ok(match *self {
             Self::Real(x) => Some(Value::Scalar(x)),
             Self::Optional(x) => (x != T::zero()).then_some(Value::Scalar(x)),
+            // The law reads +∞ as no limit (one rule, in the core).
+            Self::Limit(x) => Some(Value::Scalar(x)),
+            Self::Vector3(v) if v.is_null() => None,
+            Self::Vector3(v) => Some(Value::Vector3(arg(unsafe { vector::<T, 3>(v) }, p.name)?)),
             Self::Gain3(m) => Some(Value::Matrix3(arg(unsafe { matrix3(m) }, p.name)?)),
             Self::Gain4(m) => Some(Value::Matrix4(arg(unsafe { matrix4(m) }, p.name)?)),
             Self::Choice(i) => Some(p.index(i)?),

@@ -340,9 +340,16 @@ pub unsafe extern "C" fn geosmc_geometric_so3_init_f64(
 /// - `k`: K > 0; default matched to Table 1's GSMC, 4λK = 1.2.
 /// - `p` (`[9]`, row-major): P, symmetric positive definite (a scalar k is k·I3); default
 ///   matched to Table 1's GSMC, K I3 + λ M̂.
-/// - `ki` (0: absent): Ki > 0 turns integral action on; absent (C: 0), none.
-/// - `integral_limit` (0: absent): the limit of K∫σ dt per axis, > 0, with Ki only; absent
-///   (C: 0), none.
+/// - `ki` (0: absent): Ki > 0 turns integral action on; 0 or absent, none (Basilisk's Ki <=
+///   0).
+/// - `integral_limit` (INFINITY: none): the limit of K∫σ dt per axis, >= 0, with Ki only; 0
+///   holds the integral at zero (Basilisk's integralLimit = 0); absent or infinity, no
+///   limit.
+/// - `gyroscopic` (the index of the name: 0 `reference`, 1 `body`): the rate of the
+///   gyroscopic term: 'reference', (v + Ki z) × (M̂ω + [G_s]h_s), Basilisk's controlLawType
+///   0; 'body', ω × (M̂ω + [G_s]h_s), its controlLawType 1.
+/// - `known_torque` (`[3]`; NULL: absent): a known external torque L the law cancels (N m,
+///   body frame; Basilisk's knownTorquePntB_B); default 0.
 ///
 /// # Safety
 /// `out` and `err` are `NULL` or caller-owned; arrays are `NULL` or of the sizes named.
@@ -354,6 +361,8 @@ pub unsafe extern "C" fn geosmc_mrp_feedback_init_f32(
     p: *const f32,
     ki: f32,
     integral_limit: f32,
+    gyroscopic: i32,
+    known_torque: *const f32,
     err: *mut GeosmcError,
 ) -> GeosmcStatus {
     // SAFETY: forwarded contract.
@@ -367,7 +376,9 @@ pub unsafe extern "C" fn geosmc_mrp_feedback_init_f32(
                 Arg::Real(k),
                 Arg::Gain3(p),
                 Arg::Optional(ki),
-                Arg::Optional(integral_limit),
+                Arg::Limit(integral_limit),
+                Arg::Choice(gyroscopic),
+                Arg::Vector3(known_torque),
             ],
         )
     }
@@ -385,6 +396,8 @@ pub unsafe extern "C" fn geosmc_mrp_feedback_init_f64(
     p: *const f64,
     ki: f64,
     integral_limit: f64,
+    gyroscopic: i32,
+    known_torque: *const f64,
     err: *mut GeosmcError,
 ) -> GeosmcStatus {
     // SAFETY: forwarded contract.
@@ -398,7 +411,9 @@ pub unsafe extern "C" fn geosmc_mrp_feedback_init_f64(
                 Arg::Real(k),
                 Arg::Gain3(p),
                 Arg::Optional(ki),
-                Arg::Optional(integral_limit),
+                Arg::Limit(integral_limit),
+                Arg::Choice(gyroscopic),
+                Arg::Vector3(known_torque),
             ],
         )
     }

@@ -53,7 +53,7 @@ proptest! {
             geosmc_quaternion_pd_init_f64(&mut out, m.as_ptr(), a, k3.as_ptr(), &mut err),
             geosmc_hybrid_quaternion_init_f64(&mut out, m.as_ptr(), a, k3.as_ptr(), b, &mut err),
             geosmc_geometric_so3_init_f64(&mut out, m.as_ptr(), a, k3.as_ptr(), &mut err),
-            geosmc_mrp_feedback_init_f64(&mut out, m.as_ptr(), a, k3.as_ptr(), b, c, &mut err),
+            geosmc_mrp_feedback_init_f64(&mut out, m.as_ptr(), a, k3.as_ptr(), b, c, mode, k3.as_ptr(), &mut err),
             geosmc_gsmc_init_f64(&mut out, null(), a, b, null(), mode, c, &mut err),
             geosmc_gsmc_init_f64(null_mut(), m.as_ptr(), a, b, k4.as_ptr(), mode, c, null_mut()),
         ]};

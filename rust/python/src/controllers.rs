@@ -604,7 +604,8 @@ fn param_value(obj: &Bound<'_, PyAny>, p: &Param) -> PyResult<Option<Value<f64>>
     }
     let real = |o: &Bound<'_, PyAny>| -> PyResult<f64> { o.extract::<Real>()?.get(p.name) };
     Ok(Some(match p.kind {
-        Kind::Real | Kind::Optional => Value::Scalar(real(obj)?),
+        Kind::Real | Kind::Optional | Kind::Limit => Value::Scalar(real(obj)?),
+        Kind::Vector3 => Value::Vector3(super::convert::vec3(obj, p.name)?),
         Kind::Gain3 => match scalar(obj)? {
             Some(k) => Value::Scalar(k),
             None => Value::Matrix3(super::convert::matrix::<3, 3>(obj, p.name)?),

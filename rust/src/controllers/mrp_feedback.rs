@@ -1,6 +1,6 @@
 //! MRP feedback with optional integral action (Schaub & Junkins, *Analytical Mechanics of Space
 //! Systems*, AIAA, 4th ed. 2018, ch. 8, Example 8.14; the law of Basilisk's `mrpFeedback`
-//! module, without reaction wheels and with no known external torque):
+//! module, its `controlLawType` 0 by default):
 //!
 //! `σ = h q⃗_e / (1 + h q0,e)`, `h = sign(q0,e)` (the shadow set: `‖σ‖ ≤ 1`),
 //! `z = K ∫σ dt + M̂ ω_e` (the integral limited entrywise to `integral_limit`),
@@ -13,6 +13,16 @@
 //! `V = ½ ω_eᵀ M ω_e + 2K ln(1 + σᵀσ)` still has `V̇ = −ω_eᵀ P ω_e` without integral action.
 //! The integral term is the only one among the laws here that rejects a constant disturbance.
 //!
+//! Basilisk's other options, with their meaning there:
+//! - `gyroscopic = "body"` is its `controlLawType` 1: the gyroscopic term `ω × M̂ω` (the
+//!   shared feed-forward's own) in place of `(v + K_i z) × M̂ω`;
+//! - `known_torque` is its `knownTorquePntB_B`, a known external torque `L` the law cancels
+//!   (`τ` gains `−L`);
+//! - `Ki = 0` is no integral action (Basilisk: `Ki ≤ 0`), and `integral_limit = 0` holds the
+//!   integral at zero (`z = M̂ ω_e` remains, with `K_i`); no limit is `None` (C: `INFINITY`);
+//! - on wheels, `M̂ω` becomes `M̂ω + [G_s] h_s` in the gyroscopic term
+//!   ([`Controller::command_with_momentum`]).
+//!
 //! The integral advances by `Δt = t − t_prev` between commands (the sample times of
 //! [`Desired::t`]); the first command after a reset only records `t` (Basilisk's `dt = 0` on
 //! its first update).
@@ -23,7 +33,7 @@ use super::feedforward::feed_forward;
 use super::sign::{Sign, SignMode};
 use super::params::{Args, Kind, Param};
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value, matched};
-use crate::error::{ParamError, Rule, finite, finite_all, positive};
+use crate::error::{ParamError, Rule, finite, finite_all, non_negative, positive};
 use crate::fixed::{cross, mat_vec};
 use crate::lanes::{field, clamp, gather, gather_matrix};
 use crate::inertia::{Inertia, check_gain};
@@ -31,8 +41,66 @@ use crate::s3::vec_part;
 use crate::tracking::TrackingError;
 use crate::precision::{Cast, round};
 
+/// Which rate multiplies the angular momentum in the law's gyroscopic term (Basilisk's
+/// `controlLawType`).
+///
+/// # Examples
+/// ```
+/// use geosmc::controllers::mrp_feedback::Gyroscopic;
+/// assert_eq!(Gyroscopic::from_name("body"), Some(Gyroscopic::Body));
+/// assert_eq!(Gyroscopic::Reference.name(), "reference");
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Gyroscopic {
+    /// `(v + K_i z) × M̂ω`, Schaub's law (Basilisk's `controlLawType` 0, the default).
+    Reference,
+    /// `ω × M̂ω` (Basilisk's `controlLawType` 1).
+    Body,
+}
+
+impl Gyroscopic {
+    /// The names, in the order of Basilisk's `controlLawType` (the C API's index).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::controllers::mrp_feedback::Gyroscopic;
+    /// assert_eq!(Gyroscopic::NAMES[1], Gyroscopic::Body.name()); // controlLawType 1
+    /// ```
+    pub const NAMES: &'static [&'static str] = &["reference", "body"];
+
+    /// The option named `name`.
+    ///
+    /// # Examples
+    /// ```
+    /// assert!(geosmc::controllers::mrp_feedback::Gyroscopic::from_name("omega").is_none());
+    /// ```
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "reference" => Some(Self::Reference),
+            "body" => Some(Self::Body),
+            _ => None,
+        }
+    }
+
+    /// Its name.
+    ///
+    /// # Examples
+    /// ```
+    /// assert_eq!(geosmc::controllers::mrp_feedback::Gyroscopic::Body.name(), "body");
+    /// ```
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Reference => "reference",
+            Self::Body => "body",
+        }
+    }
+}
+
 /// The MRP feedback law with its model `M̂`, `K > 0`, `P` (3×3 SPD), an optional integral gain
-/// `K_i > 0` with an optional limit, the shadow-set sign and the integral state.
+/// `K_i > 0` with an optional limit, the gyroscopic option, a known external torque, the
+/// shadow-set sign and the integral state.
 ///
 /// # Examples
 /// ```
@@ -53,6 +121,9 @@ pub struct MrpFeedback<T: SimdRealField + Copy> {
     p: Matrix3<T>,
     ki: Option<T>,
     integral_limit: Option<T>,
+    gyroscopic: Gyroscopic,
+    /// A known external torque the law cancels (N m).
+    known_torque: Vector3<T>,
     sign: Sign<T>,
     /// `K ∫σ dt`, limited entrywise.
     integral: Vector3<T>,
@@ -81,6 +152,8 @@ impl<T: RealField + Copy> MrpFeedback<T> {
             p: check_gain(&p, "P")?,
             ki: None,
             integral_limit: None,
+            gyroscopic: Gyroscopic::Reference,
+            known_torque: Vector3::zeros(),
             sign: Sign::paper().with_mode(SignMode::Memoryless),
             integral: Vector3::zeros(),
             t_prev: None,
@@ -88,32 +161,115 @@ impl<T: RealField + Copy> MrpFeedback<T> {
     }
 
     /// The same law with integral action of gain `K_i` (`Ki`), its integral `K ∫σ dt` limited
-    /// entrywise to `±limit` (`integral_limit`; `None`: no limit), starting from zero.
+    /// entrywise to `±limit` (`integral_limit`; `None` or `+∞`: no limit; `0` holds it at
+    /// zero, as Basilisk's `integralLimit = 0`), starting from zero. `K_i = 0` is no integral
+    /// action (Basilisk's `Ki ≤ 0`), and then no limit may be given.
     ///
     /// # Errors
-    /// `Ki` and `integral_limit` must be finite and positive.
+    /// `Ki` finite and non-negative; `integral_limit` non-negative (not NaN), and only with
+    /// `Ki > 0`.
     ///
     /// # Examples
     /// ```
     /// use geosmc::{controllers::MrpFeedback, ControlLaw, Inertia};
     /// let c = MrpFeedback::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
-    /// assert!(c.with_integral(0.01, Some(0.5)).is_ok());
-    /// assert_eq!(c.with_integral(0.01, Some(0.0)).unwrap_err().param, "integral_limit");
+    /// assert_eq!(c.with_integral(0.01, Some(0.5))?.integral_limit(), Some(0.5));
+    /// assert_eq!(c.with_integral(0.01, Some(f64::INFINITY))?.integral_limit(), None);
+    /// assert_eq!(c.with_integral(0.01, Some(0.0))?.integral_limit(), Some(0.0)); // held at 0
+    /// assert_eq!(c.with_integral(0.0, None)?.ki(), None); // no integral action
+    /// assert_eq!(c.with_integral(-0.01, None).unwrap_err().param, "Ki");
+    /// assert_eq!(c.with_integral(0.0, Some(0.5)).unwrap_err().param, "integral_limit");
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     pub fn with_integral(mut self, ki: T, limit: Option<T>) -> Result<Self, ParamError> {
-        self.ki = Some(positive(ki, "Ki")?);
-        self.integral_limit = limit.map(|l| positive(l, "integral_limit")).transpose()?;
+        let ki = non_negative(ki, "Ki")?;
+        let limit = match limit {
+            Some(l) if l > T::zero() && !l.is_finite() => None,
+            Some(l) => Some(non_negative(l, "integral_limit")?),
+            None => None,
+        };
+        self.ki = (ki > T::zero()).then_some(ki);
+        if self.ki.is_none() && limit.is_some() {
+            let rule = Rule::OnlyWith("integral action (Ki > 0)");
+            return Err(ParamError::new("integral_limit", rule));
+        }
+        self.integral_limit = limit;
         self.integral = Vector3::zeros();
         self.t_prev = None;
         Ok(self)
+    }
+
+    /// The same law with the gyroscopic option `gyroscopic` (Basilisk's `controlLawType`).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::controllers::{mrp_feedback::Gyroscopic, MrpFeedback};
+    /// use geosmc::{ControlLaw, Inertia};
+    /// let c = MrpFeedback::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
+    /// assert_eq!(c.with_gyroscopic(Gyroscopic::Body).gyroscopic(), Gyroscopic::Body);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn with_gyroscopic(mut self, gyroscopic: Gyroscopic) -> Self {
+        self.gyroscopic = gyroscopic;
+        self
+    }
+
+    /// The same law cancelling the known external torque `torque` (N m, body frame;
+    /// Basilisk's `knownTorquePntB_B`).
+    ///
+    /// # Errors
+    /// `known_torque` must be finite.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::controllers::MrpFeedback;
+    /// use geosmc::{ControlLaw, Inertia};
+    /// use nalgebra::Vector3;
+    /// let c = MrpFeedback::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
+    /// assert_eq!(c.with_known_torque(Vector3::x())?.known_torque(), Vector3::x());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn with_known_torque(mut self, torque: Vector3<T>) -> Result<Self, ParamError> {
+        self.known_torque = finite_all(&torque, "known_torque")?;
+        Ok(self)
+    }
+
+    /// The known external torque the law cancels (N m).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::controllers::MrpFeedback;
+    /// use geosmc::{ControlLaw, Inertia};
+    /// let c = MrpFeedback::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
+    /// assert_eq!(c.known_torque(), nalgebra::Vector3::zeros());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn known_torque(&self) -> Vector3<T> {
+        self.known_torque
+    }
+
+    /// The gyroscopic option.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::controllers::{mrp_feedback::Gyroscopic, MrpFeedback};
+    /// use geosmc::{ControlLaw, Inertia};
+    /// let c = MrpFeedback::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
+    /// assert_eq!(c.gyroscopic(), Gyroscopic::Reference);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn gyroscopic(&self) -> Gyroscopic {
+        self.gyroscopic
     }
 
 }
 
 /// The law at any width: at `L` lanes, lane `i` is the controller of run `i`.
 impl<T: SimdRealField + Copy> MrpFeedback<T> {
-    /// `L` controllers side by side, lane `i` holding `lanes[i]` (`M̂`, the gains, `h`, the integral and `t_prev` per lane; whether `K_i`, its limit and `t_prev` are set is shared by all lanes, and the lanes of one batch always agree on it). `None`
+    /// `L` controllers side by side, lane `i` holding `lanes[i]` (`M̂`, the gains, the known torque, `h`, the integral and `t_prev` per lane; whether `K_i`, its limit and `t_prev` are set, and the gyroscopic option, are shared by all lanes, and the lanes of one batch always agree on them). `None`
     /// unless there is one per lane, all with one sign mode.
     ///
     /// # Examples
@@ -135,6 +291,7 @@ impl<T: SimdRealField + Copy> MrpFeedback<T> {
         let same = |l: &MrpFeedback<T::Element>| {
             l.ki.is_some() == first.ki.is_some()
                 && l.integral_limit.is_some() == first.integral_limit.is_some()
+                && l.gyroscopic == first.gyroscopic
                 && l.t_prev.is_some() == first.t_prev.is_some()
         };
         if !lanes.iter().all(same) {
@@ -149,6 +306,8 @@ impl<T: SimdRealField + Copy> MrpFeedback<T> {
             integral_limit: first
                 .integral_limit
                 .map(|_| gather(|i| lanes[i].integral_limit.unwrap_or(zero))),
+            gyroscopic: first.gyroscopic,
+            known_torque: gather_matrix(|i| lanes[i].known_torque),
             sign: Sign::from_lanes(&field::<T, _, _>(lanes, |l| l.sign)?)?,
             integral: gather_matrix(|i| lanes[i].integral),
             t_prev: first.t_prev.map(|_| gather(|i| lanes[i].t_prev.unwrap_or(zero))),
@@ -300,11 +459,19 @@ impl<T: SimdRealField + Copy> MrpFeedback<T> {
         };
         self.t_prev = Some(d.t);
         let mut tau = -sigma * self.k - mat_vec(&self.p, &(e.omega_e + ki_z))
-            + feed_forward(&self.inertia, omega, &e, &d.omega_d_dot)
-            - cross(&(e.omega_e - ki_z), &m_omega);
+            + feed_forward(&self.inertia, omega, &e, &d.omega_d_dot);
+        // The gyroscopic term's rate: FF has ω × M̂ω; Schaub's law uses v + K_i z.
+        let rate = match self.gyroscopic {
+            Gyroscopic::Reference => {
+                tau -= cross(&(e.omega_e - ki_z), &m_omega);
+                e.v + ki_z
+            }
+            Gyroscopic::Body => *omega,
+        };
         if let Some(wheels) = momentum {
-            tau += cross(&(e.v + ki_z), wheels);
+            tau += cross(&rate, wheels);
         }
+        tau -= self.known_torque;
         Command {
             tau,
             diagnostics: Some(Diagnostics { s: None, h: Some(h) }),
@@ -341,27 +508,48 @@ impl<T: RealField + Copy> ControlLaw<T> for MrpFeedback<T> {
             name: "Ki",
             kind: Kind::Optional,
             default: "None",
-            doc: "Ki > 0 turns integral action on; absent (C: 0), none",
+            doc: "Ki > 0 turns integral action on; 0 or absent, none (Basilisk's Ki <= 0)",
         },
         Param {
             name: "integral_limit",
-            kind: Kind::Optional,
+            kind: Kind::Limit,
             default: "None",
-            doc: "the limit of K∫σ dt per axis, > 0, with Ki only; absent (C: 0), none",
+            doc: "the limit of K∫σ dt per axis, >= 0, with Ki only; 0 holds the integral at \
+                  zero (Basilisk's integralLimit = 0); absent or infinity, no limit",
+        },
+        Param {
+            name: "gyroscopic",
+            kind: Kind::Choice(Gyroscopic::NAMES),
+            default: "'reference'",
+            doc: "the rate of the gyroscopic term: 'reference', (v + Ki z) × (M̂ω + [G_s]h_s), \
+                  Basilisk's controlLawType 0; 'body', ω × (M̂ω + [G_s]h_s), its \
+                  controlLawType 1",
+        },
+        Param {
+            name: "known_torque",
+            kind: Kind::Vector3,
+            default: "None",
+            doc: "a known external torque L the law cancels (N m, body frame; Basilisk's \
+                  knownTorquePntB_B); default 0",
         },
     ];
 
     fn from_params(inertia: Inertia<T>, args: &Args<'_, T>) -> Result<Self, ParamError> {
         let d = Self::table1(inertia);
         let (k, p) = (args.real("K")?, args.matrix3("P")?);
-        let law = Self::new(inertia, k.unwrap_or(d.k), p.unwrap_or(d.p))?;
-        match (args.real("Ki")?, args.real("integral_limit")?) {
-            (Some(ki), limit) => law.with_integral(ki, limit),
-            (None, Some(_)) => Err(ParamError::new(
-                "integral_limit",
-                Rule::OnlyWith("integral action (Ki)"),
-            )),
-            (None, None) => Ok(law),
+        let mut law = Self::new(inertia, k.unwrap_or(d.k), p.unwrap_or(d.p))?;
+        let limit = args.real("integral_limit")?;
+        if let Some(ki) = args.real("Ki")?.or(limit.map(|_| T::zero())) {
+            law = law.with_integral(ki, limit)?;
+        }
+        if let Some(name) = args.text("gyroscopic")? {
+            let rule = Rule::NotOneOf(Gyroscopic::NAMES);
+            let g = Gyroscopic::from_name(name).ok_or(ParamError::new("gyroscopic", rule))?;
+            law = law.with_gyroscopic(g);
+        }
+        match args.vector3("known_torque")? {
+            Some(l) => law.with_known_torque(l),
+            None => Ok(law),
         }
     }
 
@@ -374,6 +562,8 @@ impl<T: RealField + Copy> ControlLaw<T> for MrpFeedback<T> {
             p: matched::rate_gain(&inertia),
             ki: None,
             integral_limit: None,
+            gyroscopic: Gyroscopic::Reference,
+            known_torque: Vector3::zeros(),
             sign: Sign::paper().with_mode(SignMode::Memoryless),
             integral: Vector3::zeros(),
             t_prev: None,
@@ -403,6 +593,8 @@ impl<T: RealField + Copy> ControlLaw<T> for MrpFeedback<T> {
         if let Some(limit) = self.integral_limit {
             visit("integral_limit", Value::Scalar(limit));
         }
+        visit("gyroscopic", Value::Text(self.gyroscopic.name()));
+        visit("known_torque", Value::Vector3(self.known_torque));
     }
 
     /// `h`, the integral `K ∫σ dt` and the time of the previous command (NaN: none).
@@ -444,6 +636,8 @@ impl<T: RealField + Copy> Cast for MrpFeedback<T> {
             p: self.p.map(round),
             ki: self.ki.map(round),
             integral_limit: self.integral_limit.map(round),
+            gyroscopic: self.gyroscopic,
+            known_torque: self.known_torque.map(round),
             sign: self.sign.cast(),
             integral: self.integral.map(round),
             t_prev: self.t_prev.map(round),

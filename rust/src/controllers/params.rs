@@ -8,7 +8,7 @@
 //! [`ControlLaw::PARAMS`]: super::ControlLaw::PARAMS
 //! [`ControlLaw::from_params`]: super::ControlLaw::from_params
 
-use nalgebra::{Matrix3, Matrix4, RealField};
+use nalgebra::{Matrix3, Matrix4, RealField, Vector3};
 
 use super::Value;
 use crate::error::{ParamError, Rule};
@@ -26,6 +26,10 @@ pub enum Kind {
     Real,
     /// A real number that may be absent: the feature it sets is then off (Python `None`; C 0).
     Optional,
+    /// A limit that may be absent, meaning no limit (Python `None` or `inf`; C `INFINITY`).
+    Limit,
+    /// A 3-vector (Python an array of 3; C 3 values, `NULL` for absent).
+    Vector3,
     /// A 3×3 gain: a positive scalar `k` for `k I3`, or the matrix (C: 9 values, row-major).
     Gain3,
     /// A 4×4 gain: a positive scalar `k` for `k I4`, or the matrix (C: 16 values, row-major).
@@ -35,8 +39,8 @@ pub enum Kind {
 }
 
 impl Kind {
-    /// The kind's name for the generators (`"real"`, `"optional"`, `"gain3"`, `"gain4"`,
-    /// `"choice"`).
+    /// The kind's name for the generators (`"real"`, `"optional"`, `"limit"`, `"vector3"`,
+    /// `"gain3"`, `"gain4"`, `"choice"`).
     ///
     /// # Examples
     /// ```
@@ -48,6 +52,8 @@ impl Kind {
         match self {
             Self::Real => "real",
             Self::Optional => "optional",
+            Self::Limit => "limit",
+            Self::Vector3 => "vector3",
             Self::Gain3 => "gain3",
             Self::Gain4 => "gain4",
             Self::Choice(_) => "choice",
@@ -250,6 +256,27 @@ impl<'a, T: RealField + Copy> Args<'a, T> {
         match self.get(name) {
             None => Ok(None),
             Some((_, Value::Scalar(x))) => Ok(Some(x)),
+            Some((n, _)) => Err(ParamError::new(n, Rule::WrongKind)),
+        }
+    }
+
+    /// The 3-vector `name`, if given.
+    ///
+    /// # Errors
+    /// [`Rule::WrongKind`] for a value that is not a 3-vector.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::controllers::params::Args;
+    /// use geosmc::Value;
+    /// use nalgebra::Vector3;
+    /// let given = [("known_torque", Some(Value::Vector3(Vector3::x())))];
+    /// assert_eq!(Args::<f64>::new(&given).vector3("known_torque"), Ok(Some(Vector3::x())));
+    /// ```
+    pub fn vector3(&self, name: &str) -> Result<Option<Vector3<T>>, ParamError> {
+        match self.get(name) {
+            None => Ok(None),
+            Some((_, Value::Vector3(v))) => Ok(Some(v)),
             Some((n, _)) => Err(ParamError::new(n, Rule::WrongKind)),
         }
     }
