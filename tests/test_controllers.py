@@ -536,6 +536,8 @@ def bad_limit():
 
 def bad_gyroscopic():
     return [("unknown", "omega", "value"), ("upper", "Body", "value"), ("int", 1, "type")]
+
+
 CTOR_BADS = {
     "inertia": bad_inertia,
     "m0": bad_m0,
