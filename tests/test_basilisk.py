@@ -13,10 +13,13 @@ reference → error → control → allocation → wheels: the wheels take the c
 the state at ``t_k`` and hold it over ``[t_k, t_k+1)``, with their limits applied at ``Ω(t_k)``,
 which is geosmc's loop.
 
-**Units.** ``rwFactory.create`` takes ``Omega`` and ``Omega_max`` in RPM.
+**Units and quirks.** ``rwFactory.create`` takes ``Omega`` and ``Omega_max`` in RPM, and it
+zeroes ``fCoulomb`` unless ``useRWfriction=True`` (it keeps ``cViscous`` either way).
 
 The states agree to 6e-14 (attitude), 4e-15 rad/s (rate) and 6e-14 relative (wheel speeds),
-with and without the torque and speed limits active (measured); the test asks 1e-9.
+with and without the torque and speed limits active, and with bearing friction (Coulomb and
+viscous; Basilisk evaluates it at each integrator stage, as geosmc does) (measured); the test
+asks 1e-9.
 """
 
 from __future__ import annotations
@@ -61,7 +64,7 @@ T_FINAL, DT, EVERY = 100.0, 1e-3, 1.0
 J_S = 0.01
 
 
-def basilisk_run(axes, max_torque, max_speed, k, p):
+def basilisk_run(axes, max_torque, max_speed, k, p, friction):
     """Basilisk's states at every ``EVERY`` s: σ_BN, ω_BN_B and the wheel speeds."""
     sim = SimulationBaseClass.SimBaseClass()
     sim.CreateNewProcess("dynamics").addTask(sim.CreateNewTask("loop", macros.sec2nano(DT)))
@@ -81,6 +84,9 @@ def basilisk_run(axes, max_torque, max_speed, k, p):
             Omega_max=max_speed / macros.RPM,
             Omega=s0 / macros.RPM,
             RWModel=messaging.BalancedWheels,
+            useRWfriction=True,  # without it, create() zeroes fCoulomb (not cViscous)
+            fCoulomb=friction[0],
+            cViscous=friction[1],
         )
     wheels = reactionWheelStateEffector.ReactionWheelStateEffector()
     wheels.ModelTag = "wheels"
@@ -128,18 +134,24 @@ def basilisk_run(axes, max_torque, max_speed, k, p):
 
 @pytest.mark.slow
 @pytest.mark.parametrize(
-    ("max_torque", "max_speed", "k", "p", "limits"),
+    ("max_torque", "max_speed", "k", "p", "friction", "limits"),
     [
-        (1.0, 600.0, 1.0, 3.0, "none active"),
-        (0.02, 600.0, 5.0, 15.0, "the torque limit"),
-        (0.02, 40.0, 5.0, 15.0, "the torque and speed limits"),
+        (1.0, 600.0, 1.0, 3.0, (0.0, 0.0), "none active"),
+        (0.02, 600.0, 5.0, 15.0, (0.0, 0.0), "the torque limit"),
+        (0.02, 40.0, 5.0, 15.0, (0.0, 0.0), "the torque and speed limits"),
+        (0.02, 600.0, 5.0, 15.0, (1e-3, 1e-5), "the torque limit, with friction"),
     ],
 )
-def test_mrp_feedback_on_wheels_flies_as_basilisk(max_torque, max_speed, k, p, limits):
+def test_mrp_feedback_on_wheels_flies_as_basilisk(max_torque, max_speed, k, p, friction, limits):
     wheels = geosmc.ReactionWheels.pyramid(
-        CANT, J_S, max_torque=max_torque, max_speed=max_speed, speed0=SPEED0
+        CANT,
+        J_S,
+        max_torque=max_torque,
+        max_speed=max_speed,
+        speed0=SPEED0,
+        friction=friction if any(friction) else None,
     )
-    sigma, omega, speeds = basilisk_run(wheels.axes, max_torque, max_speed, k, p)
+    sigma, omega, speeds = basilisk_run(wheels.axes, max_torque, max_speed, k, p, friction)
     r = geosmc.simulate(
         geosmc.MRPFeedback(inertia=M, K=k, P=p),
         actuator=wheels,

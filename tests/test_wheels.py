@@ -72,6 +72,48 @@ def test_bad_wheels_are_refused_by_name(args, kwargs, error, match):
 
 
 @pytest.mark.parametrize(
+    ("friction", "error", "match"),
+    [
+        ((-1e-3, 0.0), ValueError, "friction: must be non-negative"),
+        ((0.0, math.nan), ValueError, "friction: must be finite"),
+        ((1e-3, 0.0, 0.0), ValueError, r"friction: must be None or a pair \(coulomb, viscous\)"),
+        ("x", ValueError, "friction: must be None or a pair"),
+        ((True, 0.0), TypeError, "friction: must be a number or one number per wheel"),
+        (([1e-3] * 2, 0.0), ValueError, r"friction: must have shape \(3,\)"),
+    ],
+)
+def test_bad_friction_is_refused_by_name(friction, error, match):
+    with pytest.raises(error, match=match):
+        ReactionWheels.orthogonal(0.01, max_torque=0.1, max_speed=600.0, friction=friction)
+
+
+def test_friction_spins_unpowered_wheels_down():
+    """Coulomb friction alone on wheels the motors do not drive (a Python controller that
+    returns zero): each speed falls by f_C / J_s per second, less the share the hub takes
+    back (its rate changes by the same torque over M), to 1e-3 of the fall over 2 s."""
+
+    class Zero:
+        def torque(self, q, omega, q_d, omega_d, omega_d_dot):
+            return np.zeros(3)
+
+    w = ReactionWheels.orthogonal(
+        0.01, max_torque=0.1, max_speed=600.0, speed0=[50.0, -50.0, 50.0], friction=(1e-3, 0.0)
+    )
+    assert w.friction is not None and list(w.friction[0]) == [1e-3] * 3
+    r = simulate(Zero(), actuator=w, t_final=2.0, record_every=1000)
+    m = geosmc.PAPER_INERTIA
+    hub = m - 0.01 * np.eye(3)
+    # Relative speed: J_s Ω̇ = u_f − J_s ĝᵀω̇, and the hub turns the other way by the same
+    # torque: [I_RW] ω̇ = −ĝ u_f (ω stays small, so the gyroscopic terms are second order).
+    u_f = -1e-3 * np.sign(w.speed0)
+    omega_dot = np.linalg.solve(hub, -np.eye(3) @ u_f)
+    expected = w.speed0 + 2.0 * (u_f / 0.01 - omega_dot)
+    fall = np.abs(expected - w.speed0)
+    assert np.all(np.abs(r.wheel_speed[-1] - expected) < 1e-3 * fall)
+    np.testing.assert_array_equal(r.wheel_torque, 0.0)
+
+
+@pytest.mark.parametrize(
     ("wheels", "kwargs", "match"),
     [
         (pyramid().fail(4, 1.0), {}, "failures: must name a wheel: an index from 0 to 3"),

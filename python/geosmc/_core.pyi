@@ -201,6 +201,7 @@ def check_wheels(
     max_torque: ArrayLike,
     max_speed: ArrayLike,
     speed0: ArrayLike,
+    friction: tuple[ArrayLike, ArrayLike] | None,
 ) -> _F: ...
 def pyramid_axes(cant: float) -> _F: ...
 def simulate_batch(

@@ -48,7 +48,14 @@ class ReactionWheels:
         speed0: the wheels' initial speeds relative to the body (rad/s); default 0.
         failures: ``(wheel, t)`` pairs: wheel ``wheel`` (0-based) is unpowered from time
             ``t`` (s) on, which must be a whole number of steps ``dt`` of the run. An
-            unpowered wheel coasts (no friction is modelled) and the others share the command.
+            unpowered wheel coasts (slowed by its friction, if any) and the others share the
+            command.
+        friction: ``None``, or the bearing friction ``(coulomb, viscous)``: the Coulomb
+            torque f_C (N m) and the viscous coefficient c_v (N m s/rad), ≥ 0, each one number
+            for all wheels or N. The friction torque is ``−(f_C sign Ω + c_v Ω)``, linear below
+            10⁻⁴ rad/s: Basilisk's model without its Stribeck term
+            (``rust/src/actuators/friction.rs``). The record's ``wheel_torque`` is the motors'
+            part.
 
     Raises:
         ValueError: an argument breaks its rule (the message names it): axes that are zero,
@@ -74,6 +81,7 @@ class ReactionWheels:
         max_speed: Any,
         speed0: Any = 0.0,
         failures: Sequence[tuple[int, float]] = (),
+        friction: tuple[Any, Any] | None = None,
     ) -> None:
         try:
             n = len(axes)
@@ -86,9 +94,31 @@ class ReactionWheels:
             "speed0": speed0,
         }
         per = {k: _per_wheel(v, k, n) for k, v in given.items()}
+        if friction is not None:
+            if not isinstance(friction, tuple | list) or len(friction) != 2:
+                raise ValueError(
+                    f"friction: must be None or a pair (coulomb, viscous), got {friction!r}"
+                )
+            friction = (
+                _per_wheel(friction[0], "friction", n),
+                _per_wheel(friction[1], "friction", n),
+            )
         self._axes = np.asarray(
             _core.check_wheels(
-                axes, per["spin_inertia"], per["max_torque"], per["max_speed"], per["speed0"]
+                axes,
+                per["spin_inertia"],
+                per["max_torque"],
+                per["max_speed"],
+                per["speed0"],
+                friction,
+            )
+        )
+        self._friction = (
+            None
+            if friction is None
+            else (
+                np.asarray(friction[0], dtype=np.float64).copy(),
+                np.asarray(friction[1], dtype=np.float64).copy(),
             )
         )
         self._values = {k: np.asarray(v, dtype=np.float64).copy() for k, v in per.items()}
@@ -133,6 +163,7 @@ class ReactionWheels:
             max_speed=self._values["max_speed"],
             speed0=self._values["speed0"],
             failures=(*self._failures, (wheel, t)),
+            friction=self._friction,
         )
 
     def __len__(self) -> int:
@@ -164,6 +195,13 @@ class ReactionWheels:
         return self._values["speed0"].copy()
 
     @property
+    def friction(self) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
+        """The bearing friction ``(coulomb, viscous)`` per wheel, or None."""
+        if self._friction is None:
+            return None
+        return (self._friction[0].copy(), self._friction[1].copy())
+
+    @property
     def failures(self) -> tuple[tuple[int, float], ...]:
         """The ``(wheel, t)`` failures."""
         return self._failures
@@ -178,11 +216,18 @@ class ReactionWheels:
             v["max_speed"],
             v["speed0"],
             list(self._failures),
+            self._friction,
         )
 
     def __repr__(self) -> str:
         return (
             f"ReactionWheels({len(self)} wheels, spin_inertia={self.spin_inertia.tolist()}, "
             f"max_torque={self.max_torque.tolist()}, max_speed={self.max_speed.tolist()}, "
-            f"failures={list(self._failures)})"
+            f"failures={list(self._failures)}"
+            + (
+                ""
+                if self._friction is None
+                else f", friction=({self._friction[0].tolist()}, {self._friction[1].tolist()})"
+            )
+            + ")"
         )

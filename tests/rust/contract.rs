@@ -159,9 +159,14 @@ fn from_params_rebuilds_every_law_from_its_described_parameters() {
             reported.iter().all(|n| in_order.next() == Some(n)),
             "{name}: reported {reported:?}, described {described:?}"
         );
-        // An absent optional parameter (MRP's `Ki`) is the only one a law may leave out.
+        // An absent optional parameter or limit (MRP's `Ki`, `integral_limit`) is the only
+        // one a law may leave out.
         for p in info.params.iter().filter(|p| !reported.contains(&p.name)) {
-            assert_eq!(p.kind, Kind::Optional, "{name}: {} is not reported", p.name);
+            assert!(
+                matches!(p.kind, Kind::Optional | Kind::Limit),
+                "{name}: {} is not reported",
+                p.name
+            );
         }
         let rebuilt = AnyController::from_params(info.name, m, &Args::new(&given));
         assert_eq!(

@@ -1,6 +1,7 @@
 //! Reaction wheels on the hub (`geosmc::actuators::wheels`), Schaub & Junkins §4.5: the
 //! invariants of the equations of motion, and the rigid body when there are no wheels.
 
+use geosmc::actuators::friction::Friction;
 use geosmc::actuators::wheels::{MAX_WHEELS, Wheel, WheeledBody, Wheels};
 use geosmc::{Inertia, RigidBody};
 use nalgebra::{Matrix3, RealField, Vector3, Vector4};
@@ -73,6 +74,62 @@ proptest! {
         let scale = 1.0 + (0..MAX_WHEELS).map(|i| (u[i] * s[i]).abs()).sum::<f64>();
         prop_assert!((rate - work).abs() <= 1e-9 * scale, "{rate} vs {work}");
     }
+}
+
+proptest! {
+    /// With bearing friction the energy's rate gains the friction's power, which only
+    /// dissipates: `Ṫ = Σ (uᵢ + u_f,i) Ωᵢ + ωᵀ L` with `u_f,i Ωᵢ ≤ 0` (1e-9 relative, as
+    /// above).
+    #[test]
+    fn friction_dissipates_the_energy(
+        w in vec3(1.0),
+        s in prop::array::uniform4(-500.0f64..500.0),
+        u in prop::array::uniform4(-0.1f64..0.1),
+        coulomb in 0.0f64..2e-3,
+        viscous in 0.0f64..1e-5,
+    ) {
+        let f = Friction::new(coulomb, viscous).unwrap();
+        let wheels = pyramid::<f64>().with_friction(&[f; 4]).unwrap();
+        let body = WheeledBody::new(paper_inertia(), wheels).unwrap();
+        let (w_dot, s_dot) = body.rates(&w, &s, &u, &Vector3::zeros());
+        let mut hub = *paper_inertia().matrix();
+        let mut rate = 0.0;
+        for i in 0..MAX_WHEELS {
+            let wheel = body.wheels().wheel(i).unwrap();
+            let g = wheel.axis;
+            hub -= g * g.transpose() * wheel.spin_inertia;
+            rate += wheel.spin_inertia * (g.dot(&w) + s[i]) * (g.dot(&w_dot) + s_dot[i]);
+        }
+        rate += w.dot(&(hub * w_dot));
+        let lost: f64 = (0..MAX_WHEELS).map(|i| f.torque(s[i]) * s[i]).sum();
+        prop_assert!(lost <= 0.0);
+        let work: f64 = (0..MAX_WHEELS).map(|i| u[i] * s[i]).sum::<f64>() + lost;
+        let scale = 1.0 + (0..MAX_WHEELS).map(|i| (u[i] * s[i]).abs() + lost.abs()).sum::<f64>();
+        prop_assert!((rate - work).abs() <= 1e-9 * scale, "{rate} vs {work}");
+    }
+}
+
+/// Friction is internal to the spacecraft: the inertial momentum of body and wheels is still
+/// conserved (1e-10 relative over 10⁵ steps, as without friction), while the wheels spin down
+/// (the check is not of a frictionless run).
+#[test]
+fn friction_keeps_the_momentum_and_spins_the_wheels_down() {
+    let f = Friction::new(1e-3, 1e-5).unwrap();
+    let body =
+        WheeledBody::new(paper_inertia(), pyramid().with_friction(&[f; 4]).unwrap()).unwrap();
+    let (mut q, mut w) = (
+        Vector4::new(1.0, 0.0, 0.0, 0.0),
+        Vector3::new(0.01, 0.0, -0.02),
+    );
+    let mut speeds = [100.0, -80.0, 60.0, 40.0];
+    let h0 = body.momentum(&q, &w, &speeds);
+    let mut drift: f64 = 0.0;
+    for _ in 0..100_000 {
+        (q, w, speeds) = body.step(&q, &w, &speeds, &[0.0; 4], &Vector3::zeros(), 1e-3);
+        drift = drift.max((body.momentum(&q, &w, &speeds) - h0).norm() / h0.norm());
+    }
+    assert!(drift <= 1e-10, "relative momentum drift {drift:e}");
+    assert!(speeds[0].abs() < 90.0, "wheel 0 still at {}", speeds[0]);
 }
 
 /// Zero wheels is today's plant, bit for bit, in both precisions, over 1000 steps.

@@ -3,6 +3,7 @@
 
 use geosmc::Inertia;
 use geosmc::actuators::drive::WheelDrive;
+use geosmc::actuators::friction::Friction;
 use geosmc::actuators::wheels::{MAX_WHEELS, Wheel, WheeledBody, Wheels};
 use geosmc::closed_loop::Options;
 use nalgebra::Vector3;
@@ -20,13 +21,15 @@ fn per_wheel(obj: &Bound<'_, PyAny>, name: &str, n: usize) -> PyResult<Vec<f64>>
     Ok(out)
 }
 
-/// The wheels of `axes` (`(N, 3)`) and the per-wheel `spin_inertia`, `max_torque` and
-/// `max_speed` (`(N,)` each), checked by the core.
+/// The wheels of `axes` (`(N, 3)`), the per-wheel `spin_inertia`, `max_torque` and
+/// `max_speed` (`(N,)` each) and `friction` (`None`, or the pair of per-wheel Coulomb and
+/// viscous coefficients), checked by the core.
 fn wheels(
     axes: &Bound<'_, PyAny>,
     spin_inertia: &Bound<'_, PyAny>,
     max_torque: &Bound<'_, PyAny>,
     max_speed: &Bound<'_, PyAny>,
+    friction: &Bound<'_, PyAny>,
 ) -> PyResult<Wheels<f64>> {
     let n = axes
         .len()
@@ -52,7 +55,24 @@ fn wheels(
             max_speed: s[i],
         })
         .collect();
-    Wheels::new(&list).map_err(value_error)
+    let set = Wheels::new(&list).map_err(value_error)?;
+    if friction.is_none() {
+        return Ok(set);
+    }
+    let (coulomb, viscous): (Bound<'_, PyAny>, Bound<'_, PyAny>) = friction
+        .extract()
+        .map_err(|_| bad("friction", "must be None or a pair (coulomb, viscous)"))?;
+    let (c, v) = (
+        per_wheel(&coulomb, "friction", n)?,
+        per_wheel(&viscous, "friction", n)?,
+    );
+    let each: Vec<Friction<f64>> = c
+        .iter()
+        .zip(&v)
+        .map(|(&c, &v)| Friction::new(c, v))
+        .collect::<Result<_, _>>()
+        .map_err(value_error)?;
+    set.with_friction(&each).map_err(value_error)
 }
 
 /// The unit spin axes of a wheel set, `(N, 3)`, after the core's checks of every argument
@@ -65,8 +85,9 @@ pub fn check_wheels<'py>(
     max_torque: &Bound<'py, PyAny>,
     max_speed: &Bound<'py, PyAny>,
     speed0: &Bound<'py, PyAny>,
+    friction: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let w = wheels(axes, spin_inertia, max_torque, max_speed)?;
+    let w = wheels(axes, spin_inertia, max_torque, max_speed, friction)?;
     let n = w.len();
     per_wheel(speed0, "speed0", n)?;
     let rows = Array2::from_shape_fn((n, 3), |(i, j)| w.wheel(i).map_or(0.0, |x| x.axis[j]));
@@ -83,8 +104,9 @@ pub fn pyramid_axes(py: Python<'_>, cant: Real) -> PyResult<Bound<'_, PyArray2<f
 }
 
 /// The actuator stage of `simulate` for the body `m`: `spec` is the tuple
-/// `(axes, spin_inertia, max_torque, max_speed, speed0, failures)` a `geosmc.ReactionWheels`
-/// passes, `failures` a sequence of `(wheel, t)` pairs, each `t` on the run's grid.
+/// `(axes, spin_inertia, max_torque, max_speed, speed0, failures, friction)` a
+/// `geosmc.ReactionWheels` passes, `failures` a sequence of `(wheel, t)` pairs, each `t` on
+/// the run's grid.
 pub fn drive(
     m: Inertia<f64>,
     spec: &Bound<'_, PyAny>,
@@ -93,15 +115,11 @@ pub fn drive(
     let spec = spec
         .cast::<PyTuple>()
         .map_err(|_| bad("actuator", "must be a geosmc.ReactionWheels"))?;
-    if spec.len() != 6 {
+    if spec.len() != 7 {
         return Err(bad("actuator", "must be a geosmc.ReactionWheels"));
     }
-    let w = wheels(
-        &spec.get_item(0)?,
-        &spec.get_item(1)?,
-        &spec.get_item(2)?,
-        &spec.get_item(3)?,
-    )?;
+    let item = |i| spec.get_item(i);
+    let w = wheels(&item(0)?, &item(1)?, &item(2)?, &item(3)?, &item(6)?)?;
     let speeds = per_wheel(&spec.get_item(4)?, "speed0", w.len())?;
     let body = WheeledBody::new(m, w).map_err(value_error)?;
     let mut drive = WheelDrive::new(body, &speeds).map_err(value_error)?;

@@ -10,6 +10,7 @@
 
 use nalgebra::{Matrix3, RealField, SVector, Vector3, Vector4, convert};
 
+use super::friction::Friction;
 use crate::error::{ParamError, Rule, finite_all, positive};
 use crate::fixed::{cross, dot, mat_vec};
 use crate::inertia::Inertia;
@@ -61,6 +62,9 @@ pub struct Wheel<T: RealField + Copy> {
 pub struct Wheels<T: RealField + Copy> {
     wheels: [Wheel<T>; MAX_WHEELS],
     count: usize,
+    friction: [Friction<T>; MAX_WHEELS],
+    /// Whether any wheel has friction (the equations skip it otherwise).
+    rubs: bool,
 }
 
 impl<T: RealField + Copy> Wheels<T> {
@@ -81,6 +85,8 @@ impl<T: RealField + Copy> Wheels<T> {
         Self {
             wheels: [idle; MAX_WHEELS],
             count: 0,
+            friction: [Friction::none(); MAX_WHEELS],
+            rubs: false,
         }
     }
 
@@ -190,6 +196,56 @@ impl<T: RealField + Copy> Wheels<T> {
             }
         };
         Self::new(&[wheel(0), wheel(1), wheel(2), wheel(3)])
+    }
+
+    /// The same wheels with bearing friction, one [`Friction`] per wheel.
+    ///
+    /// # Errors
+    /// One per wheel (`friction`).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::{friction::Friction, wheels::Wheels};
+    /// let w = Wheels::<f64>::orthogonal(0.01, 0.1, 600.0)?;
+    /// let f = Friction::new(1e-3, 1e-6)?;
+    /// assert_eq!(w.with_friction(&[f; 3])?.friction(2), Some(&f));
+    /// assert_eq!(w.with_friction(&[f; 2]).unwrap_err().param, "friction");
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn with_friction(mut self, friction: &[Friction<T>]) -> Result<Self, ParamError> {
+        if friction.len() != self.count {
+            let rule = Rule::NotOnePerLane { lanes: self.count };
+            return Err(ParamError::new("friction", rule));
+        }
+        self.friction[..self.count].copy_from_slice(friction);
+        self.rubs = friction.iter().any(|f| !f.is_none());
+        Ok(self)
+    }
+
+    /// Wheel `i`'s friction, if there is a wheel `i`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::wheels::Wheels;
+    /// assert!(Wheels::<f64>::orthogonal(0.01, 0.1, 600.0)?.friction(0).unwrap().is_none());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn friction(&self, i: usize) -> Option<&Friction<T>> {
+        self.friction[..self.count].get(i)
+    }
+
+    /// The torques about the wheels' axes at speeds `speeds`: the motors' `u` plus the
+    /// bearing friction.
+    fn axial_torques(&self, speeds: &[T; MAX_WHEELS], u: &[T; MAX_WHEELS]) -> [T; MAX_WHEELS] {
+        if !self.rubs {
+            return *u;
+        }
+        let mut out = *u;
+        for ((o, f), &s) in out.iter_mut().zip(&self.friction).zip(speeds) {
+            *o += f.torque(s);
+        }
+        out
     }
 
     /// The number of wheels.
@@ -336,7 +392,8 @@ impl<T: RealField + Copy> WheeledBody<T> {
 
     /// The equations of motion of a hub with balanced wheels (Schaub & Junkins §4.5):
     /// `[I_RW] ω̇ = −ω × (M ω + Σ J_s,i Ωᵢ ĝᵢ) − Σ uᵢ ĝᵢ + L` and
-    /// `J_s,i Ω̇ᵢ = uᵢ − J_s,i ĝᵢᵀ ω̇`. Derived here from Euler's law for the whole
+    /// `J_s,i Ω̇ᵢ = uᵢ − J_s,i ĝᵢᵀ ω̇`, with `uᵢ` the motor torque plus the bearing
+    /// friction at `Ωᵢ` ([`Friction::torque`]) when the wheels have friction. Derived here from Euler's law for the whole
     /// spacecraft, `Ḣ + ω × H = L` with `H = M ω + Σ J_s,i Ωᵢ ĝᵢ`, and each wheel's own
     /// `J_s,i (ĝᵢᵀ ω̇ + Ω̇ᵢ) = uᵢ`, which eliminates `Ω̇` from the first. Returns `(ω̇, Ω̇)`. With no wheels this is eq:DynB,
     /// computed as [`crate::plant::euler_dynamics`] computes it.
@@ -362,6 +419,7 @@ impl<T: RealField + Copy> WheeledBody<T> {
     ) -> (Vector3<T>, [T; MAX_WHEELS]) {
         let mut h = mat_vec(self.inertia.matrix(), omega);
         let mut applied = *torque;
+        let u = &self.wheels.axial_torques(speeds, u);
         if !self.wheels.is_empty() {
             h += self.wheels.relative_momentum(speeds);
             for (w, &ui) in self.wheels.iter().zip(u) {
@@ -448,7 +506,7 @@ impl<T: RealField + Copy> WheeledBody<T> {
     }
 
     /// The kinetic energy `½ ωᵀ [I_RW] ω + ½ Σ J_s,i (ĝᵢᵀ ω + Ωᵢ)²`, whose rate is the motor
-    /// work `Σ uᵢ Ωᵢ` plus `ωᵀ L`.
+    /// work `Σ uᵢ Ωᵢ` plus `ωᵀ L` (plus the friction's, `Σ u_f,i Ωᵢ ≤ 0`).
     ///
     /// # Examples
     /// ```

@@ -1,0 +1,124 @@
+//! Bearing friction of a reaction wheel: Coulomb and viscous, as Basilisk's
+//! `reactionWheelStateEffector` models them without its Stribeck term.
+//!
+//! The friction torque on the wheel about its axis is `−(f_C sign Ω + c_v Ω)`. Below a small
+//! speed `ω_lc` (Basilisk's `omegaLimitCycle`, 10⁻⁴ rad/s by default) it is the straight line
+//! through zero and its value at `ω_lc`, `−(f_C + c_v ω_lc) Ω / ω_lc`, so that a wheel near rest
+//! does not chatter about `Ω = 0` (the limit cycle). It is evaluated at every stage of the RK4
+//! step, at the stage's speed, as Basilisk's effector does.
+
+use nalgebra::{RealField, convert};
+
+use crate::error::{ParamError, non_negative, positive};
+
+/// A wheel's Coulomb friction `f_C` (N m), viscous coefficient `c_v` (N m s/rad) and the speed
+/// `ω_lc` below which the friction is linear (rad/s).
+///
+/// # Examples
+/// ```
+/// use geosmc::actuators::friction::Friction;
+/// let f = Friction::new(1e-3, 1e-5)?;
+/// assert_eq!(f.torque(100.0), -(1e-3 + 1e-5 * 100.0));
+/// assert_eq!(f.torque(-100.0), 1e-3 + 1e-5 * 100.0);
+/// assert_eq!(f.torque(0.0), 0.0);
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Friction<T: RealField + Copy> {
+    coulomb: T,
+    viscous: T,
+    limit_cycle: T,
+}
+
+impl<T: RealField + Copy> Friction<T> {
+    /// Coulomb friction `coulomb` and viscous coefficient `viscous`, with Basilisk's default
+    /// `ω_lc = 10⁻⁴ rad/s`.
+    ///
+    /// # Errors
+    /// Both finite and non-negative (`friction`).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::friction::Friction;
+    /// assert_eq!(Friction::new(-1e-3, 0.0).unwrap_err().param, "friction");
+    /// ```
+    pub fn new(coulomb: T, viscous: T) -> Result<Self, ParamError> {
+        Ok(Self {
+            coulomb: non_negative(coulomb, "friction")?,
+            viscous: non_negative(viscous, "friction")?,
+            limit_cycle: convert(1e-4),
+        })
+    }
+
+    /// No friction.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::friction::Friction;
+    /// assert!(Friction::<f64>::none().is_none());
+    /// ```
+    #[must_use]
+    pub fn none() -> Self {
+        Self {
+            coulomb: T::zero(),
+            viscous: T::zero(),
+            limit_cycle: convert(1e-4),
+        }
+    }
+
+    /// The same friction, linear below `limit_cycle` (rad/s).
+    ///
+    /// # Errors
+    /// `limit_cycle` finite and positive (`friction`).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::friction::Friction;
+    /// let f = Friction::new(1e-3, 0.0)?.with_limit_cycle(0.1)?;
+    /// assert!((f.torque(0.05) + 0.5e-3).abs() < 1e-18); // half of f_C at half of ω_lc
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn with_limit_cycle(mut self, limit_cycle: T) -> Result<Self, ParamError> {
+        self.limit_cycle = positive(limit_cycle, "friction")?;
+        Ok(self)
+    }
+
+    /// Whether there is no friction at all.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::friction::Friction;
+    /// assert!(!Friction::new(0.0, 1e-6)?.is_none());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn is_none(&self) -> bool {
+        self.coulomb == T::zero() && self.viscous == T::zero()
+    }
+
+    /// The friction torque on the wheel about its axis at speed `speed` (rad/s relative to
+    /// the hub): `−(f_C sign Ω + c_v Ω)`, linear below `ω_lc` (see the module documentation).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::friction::Friction;
+    /// let f = Friction::new(1e-3, 1e-5)?;
+    /// let at = |s: f64| f.torque(s);
+    /// assert!((at(0.5e-4) - at(1e-4) / 2.0).abs() < 1e-18); // the line through zero
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn torque(&self, speed: T) -> T {
+        let force = if speed.abs() < self.limit_cycle {
+            (self.coulomb + self.viscous * self.limit_cycle) / self.limit_cycle * speed
+        } else {
+            let sign = if speed > T::zero() {
+                T::one()
+            } else {
+                -T::one()
+            };
+            sign * self.coulomb + self.viscous * speed
+        };
+        -force
+    }
+}
