@@ -41,7 +41,8 @@ def test_layouts_and_per_wheel_values():
     np.testing.assert_array_equal(x.axes, [[0.0, 0.0, 1.0]])
     x.axes[0, 0] = 5.0
     assert x.axes[0, 0] == 0.0
-    assert w.fail(2, 1.0).failures == ((2, 1.0),) and w.failures == ()
+    assert w.fail(2, 1.0).failures == ((2, 1.0, "unpowered"),) and w.failures == ()
+    assert w.fail(2, 1.0, "stuck").failures == ((2, 1.0, "stuck"),)
 
 
 @pytest.mark.parametrize(
@@ -61,6 +62,7 @@ def test_layouts_and_per_wheel_values():
         (([[1, 0, 0]], 0.01), {"max_speed": np.inf}, ValueError, "max_speed: must be finite"),
         (([[1, 0, 0]], 0.01), {"speed0": np.nan}, ValueError, "speed0: must be finite"),
         (([[1, 0, 0]], 0.01), {"failures": [(0,)]}, ValueError, "failures: must hold"),
+        (([[1, 0, 0]], 0.01), {"failures": [(0, 1.0, 2)]}, ValueError, "failures: must hold"),
         (([[1, 0, 0]], 0.01), {"failures": [(True, 1.0)]}, ValueError, "failures: must hold"),
         (([[1, 0, 0]], 0.01), {"failures": [(0, "1")]}, ValueError, "failures: must hold"),
     ],
@@ -120,6 +122,7 @@ def test_friction_spins_unpowered_wheels_down():
         (pyramid().fail(0, 0.0005), {}, "failures: must be a whole number of steps"),
         (pyramid().fail(0, -1.0), {}, "failures: must be non-negative"),
         (pyramid().fail(0, math.nan), {}, "failures: must be finite"),
+        (pyramid().fail(0, 1.0, "jammed"), {}, "failures: must be one of 'unpowered', 'stuck'"),
         (
             ReactionWheels.orthogonal(10.0, max_torque=1.0, max_speed=1.0),
             {},
@@ -190,3 +193,28 @@ def test_a_result_on_three_wheels_saves_and_loads(tmp_path):
     back = SimulationResult.load(r.save(tmp_path / "r"))
     assert back == r
     assert set(r.to_pandas().columns) >= {"wheel_speed_0", "wheel_speed_2", "wheel_torque_2"}
+
+
+def test_a_stuck_wheel_stops_and_stays_stopped():
+    """A seized wheel's speed is 0 from its failure on, its motor is off, the others take
+    over, and the body and wheels keep their angular momentum through the seizure (the
+    inertial H of the record, to 1e-12 relative)."""
+    w = pyramid(speed0=[40.0, -30.0, 20.0, 10.0]).fail(1, 5.0, "stuck")
+    r = simulate("gsmc", actuator=w, t_final=60.0, record_every=100)
+    after = r.t > 5.0
+    assert np.all(r.wheel_speed[after, 1] == 0.0) and np.all(r.wheel_torque[r.t >= 5.0, 1] == 0)
+    assert r.wheel_speed[r.t == 5.0, 1][0] != 0.0  # recorded just before it seizes
+    m = geosmc.PAPER_INERTIA
+    h_body = np.einsum("ij,kj->ki", m, r.omega) + 0.01 * r.wheel_speed @ w.axes
+    h_inertial = np.einsum("kij,kj->ki", np.array([geosmc.lie.rotation(q) for q in r.q]), h_body)
+    drift = np.abs(h_inertial - h_inertial[0]).max() / np.linalg.norm(h_inertial[0])
+    assert drift < 1e-12, drift
+    assert r.q_err[-1] < 1e-2  # the three left still turn the body
+
+
+def test_the_batched_runners_say_they_do_not_fly_wheels_yet():
+    w = pyramid()
+    with pytest.raises(TypeError, match=r"simulate_batch\(\): actuator= \(reaction wheels\)"):
+        geosmc.simulate_batch("gsmc", q0=np.tile([1.0, 0, 0, 0], (2, 1)), actuator=w)
+    with pytest.raises(TypeError, match=r"monte_carlo\(\): actuator= \(reaction wheels\)"):
+        geosmc.monte_carlo(2, actuator=w, progress=False)

@@ -46,10 +46,12 @@ class ReactionWheels:
         max_torque: each motor's torque limit (N m), > 0.
         max_speed: each wheel's speed limit relative to the body (rad/s), > 0.
         speed0: the wheels' initial speeds relative to the body (rad/s); default 0.
-        failures: ``(wheel, t)`` pairs: wheel ``wheel`` (0-based) is unpowered from time
-            ``t`` (s) on, which must be a whole number of steps ``dt`` of the run. An
-            unpowered wheel coasts (slowed by its friction, if any) and the others share the
-            command.
+        failures: ``(wheel, t)`` or ``(wheel, t, mode)``: wheel ``wheel`` (0-based) fails at
+            time ``t`` (s), a whole number of steps ``dt`` of the run. ``mode`` is
+            ``"unpowered"`` (the default: no motor torque, the wheel coasts, slowed by its
+            friction if any) or ``"stuck"`` (its bearing seizes: it stops relative to the
+            body at once, its momentum going to the body, and turns with it from then on).
+            Either way the others share the command.
         friction: ``None``, or the bearing friction ``(coulomb, viscous)``: the Coulomb
             torque f_C (N m) and the viscous coefficient c_v (N m s/rad), ≥ 0, each one number
             for all wheels or N. The friction torque is ``−(f_C sign Ω + c_v Ω)``, linear below
@@ -80,7 +82,7 @@ class ReactionWheels:
         max_torque: Any,
         max_speed: Any,
         speed0: Any = 0.0,
-        failures: Sequence[tuple[int, float]] = (),
+        failures: Sequence[tuple[Any, ...]] = (),
         friction: tuple[Any, Any] | None = None,
     ) -> None:
         try:
@@ -124,18 +126,25 @@ class ReactionWheels:
         self._values = {k: np.asarray(v, dtype=np.float64).copy() for k, v in per.items()}
         self._failures = tuple(self._failure(f) for f in failures)
 
-    def _failure(self, failure: Any) -> tuple[int, float]:
-        """A ``(wheel, t)`` pair; the core checks the index and the time when it runs."""
-        rule = "failures: must hold (wheel, t) pairs, wheel an int index, t a time in s"
+    def _failure(self, failure: Any) -> tuple[int, float, str]:
+        """A ``(wheel, t[, mode])`` failure; the core checks the index, the time and the mode
+        when it runs."""
+        rule = (
+            "failures: must hold (wheel, t) pairs or (wheel, t, mode) triples, wheel an int "
+            "index, t a time in s"
+        )
         try:
-            wheel, t = failure
+            wheel, t, *rest = failure
         except (TypeError, ValueError):
             raise ValueError(f"{rule}, got {failure!r}") from None
+        if len(rest) > 1 or (rest and not isinstance(rest[0], str)):
+            raise ValueError(f"{rule}, got {failure!r}")
+        mode = rest[0] if rest else "unpowered"
         if isinstance(wheel, bool | np.bool_) or not isinstance(wheel, int | np.integer):
             raise ValueError(f"{rule}, got wheel {wheel!r}")
         if isinstance(t, bool | np.bool_) or not isinstance(t, int | float | np.number):
             raise ValueError(f"{rule}, got t {t!r}")
-        return int(wheel), float(t)
+        return int(wheel), float(t), mode
 
     @classmethod
     def pyramid(
@@ -154,15 +163,16 @@ class ReactionWheels:
         """Three wheels along the body axes x, y, z."""
         return cls(np.eye(3), spin_inertia, max_torque=max_torque, max_speed=max_speed, **kwargs)
 
-    def fail(self, wheel: int, t: float) -> ReactionWheels:
-        """The same wheels with wheel ``wheel`` also unpowered from time ``t`` on."""
+    def fail(self, wheel: int, t: float, mode: str = "unpowered") -> ReactionWheels:
+        """The same wheels with wheel ``wheel`` also failing at time ``t``: ``"unpowered"``
+        or ``"stuck"`` (see the class)."""
         return ReactionWheels(
             self._axes,
             self._values["spin_inertia"],
             max_torque=self._values["max_torque"],
             max_speed=self._values["max_speed"],
             speed0=self._values["speed0"],
-            failures=(*self._failures, (wheel, t)),
+            failures=(*self._failures, (wheel, t, mode)),
             friction=self._friction,
         )
 
@@ -202,8 +212,8 @@ class ReactionWheels:
         return (self._friction[0].copy(), self._friction[1].copy())
 
     @property
-    def failures(self) -> tuple[tuple[int, float], ...]:
-        """The ``(wheel, t)`` failures."""
+    def failures(self) -> tuple[tuple[int, float, str], ...]:
+        """The ``(wheel, t, mode)`` failures."""
         return self._failures
 
     def _spec(self) -> tuple[Any, ...]:

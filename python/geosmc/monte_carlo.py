@@ -34,6 +34,7 @@ from geosmc.simulation import (
     check_flag,
     check_real,
     check_seed,
+    no_wheels_yet,
     npz_path,
     read_npz,
     resolve,
@@ -338,6 +339,7 @@ def monte_carlo(
             "monte_carlo() integrates Euler's equations only (there is no plant= argument); "
             "use simulate(..., plant='lagrange') for the Lagrangian form"
         )
+    no_wheels_yet("monte_carlo", overrides)
     ctrl, params = resolve(
         controller,
         scenario,

@@ -495,6 +495,16 @@ def resolve(
     return controller, plant
 
 
+def no_wheels_yet(caller: str, overrides: Mapping[str, Any]) -> None:
+    """A ``TypeError`` that says so when ``actuator=`` is given to a batched runner: the batch
+    engine does not run reaction wheels yet (``simulate`` does)."""
+    if "actuator" in overrides:
+        raise TypeError(
+            f"{caller}(): actuator= (reaction wheels) runs in simulate() only so far; the "
+            "batch engine does not carry the wheels yet"
+        )
+
+
 def simulate(
     controller: Any = "gsmc",
     scenario: str = "ideal",
@@ -721,6 +731,7 @@ def simulate_batch(
         TypeError, ValueError: as :func:`simulate` (an array of the wrong shape names it).
         SimulationError: a run's state became non-finite (the message names the run).
     """
+    no_wheels_yet("simulate_batch", overrides)
     own = tuple(inspect.signature(simulate_batch).parameters)
     plant_keys = tuple(k for k in TABLE1 if k not in _PER_RUN)
     ctrl, plant = resolve(

@@ -805,8 +805,16 @@ where
         if k == options.steps {
             break;
         }
-        (q, omega, extra) =
-            vehicle.advance(&q, &omega, &extra, &tau, &drive, &disturbance, W::splat(dt));
+        (q, omega, extra) = vehicle.advance(
+            &q,
+            &omega,
+            &extra,
+            &tau,
+            &drive,
+            &disturbance,
+            W::splat(dt),
+            k,
+        );
         let finite_state =
             (lanes::finite(&q) & lanes::finite(&omega)).bitmask() as u32 & vehicle.finite(&extra);
         let failed = active & !finite_state;

@@ -80,8 +80,8 @@ pub trait Vehicle<W: SimdRealField + Copy> {
         step: usize,
     ) -> (Vector3<W>, Self::Drive);
 
-    /// One step of length `dt` under the delivered torque `tau`, the drive and the external
-    /// `disturbance`.
+    /// Step `step` (from `t_step` to `t_step+1`, of length `dt`) under the delivered torque
+    /// `tau`, the drive and the external `disturbance`.
     #[allow(clippy::too_many_arguments)]
     fn advance(
         &self,
@@ -92,6 +92,7 @@ pub trait Vehicle<W: SimdRealField + Copy> {
         drive: &Self::Drive,
         disturbance: &Vector3<W>,
         dt: W,
+        step: usize,
     ) -> (Vector4<W>, Vector3<W>, Self::Extra);
 
     /// The lanes (bit `i`: lane `i`) whose `extra` is finite.
@@ -144,6 +145,7 @@ macro_rules! ideal_torque {
                 _drive: &(),
                 disturbance: &Vector3<$w>,
                 dt: $w,
+                _step: usize,
             ) -> (Vector4<$w>, Vector3<$w>, ()) {
                 let (q, omega) = Plant::advance(self, q, omega, &(tau + disturbance), dt);
                 (q, omega, ())

@@ -3,7 +3,7 @@
 //! of the whole loop.
 
 use geosmc::actuators::allocation::Allocation;
-use geosmc::actuators::drive::WheelDrive;
+use geosmc::actuators::drive::{Fault, WheelDrive};
 use geosmc::actuators::wheels::{WheeledBody, Wheels};
 use geosmc::closed_loop::{Options, Recorder, Sample, run};
 use geosmc::vehicle::Vehicle;
@@ -233,7 +233,7 @@ fn a_failed_wheel_coasts_and_the_others_take_over() {
     let fail = 5000;
     let drive = WheelDrive::new(body, &[0.0; 4])
         .unwrap()
-        .with_failure(1, fail)
+        .with_failure(1, fail, Fault::Unpowered)
         .unwrap();
     assert_eq!(drive.underactuated_from(), None);
     let run = fly(&drive, "gsmc", Some(hub_inertia(&wheels)), 80.0);

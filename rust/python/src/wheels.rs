@@ -2,10 +2,11 @@
 //! failures, and builds the core's actuator stage for `simulate`. Every rule is the core's.
 
 use geosmc::Inertia;
-use geosmc::actuators::drive::WheelDrive;
+use geosmc::actuators::drive::{Fault, WheelDrive};
 use geosmc::actuators::friction::Friction;
 use geosmc::actuators::wheels::{MAX_WHEELS, Wheel, WheeledBody, Wheels};
 use geosmc::closed_loop::Options;
+use geosmc::error::Rule;
 use nalgebra::Vector3;
 use numpy::PyArray2;
 use numpy::ndarray::Array2;
@@ -124,12 +125,18 @@ pub fn drive(
     let body = WheeledBody::new(m, w).map_err(value_error)?;
     let mut drive = WheelDrive::new(body, &speeds).map_err(value_error)?;
     for item in spec.get_item(5)?.try_iter()? {
-        let (wheel, t): (usize, f64) = item?
+        let (wheel, t, mode): (usize, f64, String) = item?
             .extract()
-            .map_err(|_| bad("failures", "must hold (wheel, t) pairs"))?;
+            .map_err(|_| bad("failures", "must hold (wheel, t, mode) triples"))?;
+        let fault = Fault::from_name(&mode).ok_or_else(|| {
+            bad(
+                "failures",
+                format!("{}, got {mode:?}", Rule::NotOneOf(Fault::NAMES)),
+            )
+        })?;
         let grid = Options::from_duration(t, options.dt()).map_err(value_error_as("failures"))?;
         drive = drive
-            .with_failure(wheel, grid.steps())
+            .with_failure(wheel, grid.steps(), fault)
             .map_err(value_error)?;
     }
     if let Some(k) = drive.underactuated_from() {

@@ -5,9 +5,11 @@
 //!
 //! The limits are those of Basilisk's `reactionWheelStateEffector`: `|uᵢ| ≤ u_max,i`, and
 //! `uᵢ = 0` when `|Ωᵢ| ≥ Ω_max,i` and `uᵢ Ωᵢ > 0`. Both are applied once per sample, at the
-//! sample's speeds (the motor torque is held over the step). A failed wheel is unpowered from
-//! its failure step on: its motor torque is zero and it coasts (without friction, at constant
-//! momentum `h_s,i`); the allocation uses the others.
+//! sample's speeds (the motor torque is held over the step). A wheel fails from a step on, in
+//! one of two ways ([`Fault`]): unpowered (its motor torque is zero and it coasts, at
+//! constant momentum `h_s,i` without friction), or seized (its bearing locks: its speed drops
+//! to zero at once, its momentum going to the body, and it turns with the hub from then on).
+//! Either way the allocation uses the others.
 
 use nalgebra::{RealField, Vector3, Vector4};
 
@@ -19,11 +21,66 @@ use crate::vehicle::{Vehicle, WheelSample};
 /// One allocation per set of healthy wheels (bit `i` of the index: wheel `i` works).
 const SETS: usize = 1 << MAX_WHEELS;
 
+/// How a wheel fails.
+///
+/// # Examples
+/// ```
+/// use geosmc::actuators::drive::Fault;
+/// assert_eq!(Fault::from_name("stuck"), Some(Fault::Seized));
+/// assert_eq!(Fault::Unpowered.name(), "unpowered");
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fault {
+    /// No motor torque; the wheel spins on (slowed only by its friction).
+    Unpowered,
+    /// The bearing locks: the wheel stops relative to the hub at once and stays stopped.
+    Seized,
+}
+
+impl Fault {
+    /// The names, in the API's spelling (`"stuck"` is [`Fault::Seized`]).
+    ///
+    /// # Examples
+    /// ```
+    /// assert_eq!(geosmc::actuators::drive::Fault::NAMES, ["unpowered", "stuck"]);
+    /// ```
+    pub const NAMES: &'static [&'static str] = &["unpowered", "stuck"];
+
+    /// The fault named `name`.
+    ///
+    /// # Examples
+    /// ```
+    /// assert!(geosmc::actuators::drive::Fault::from_name("broken").is_none());
+    /// ```
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "unpowered" => Some(Self::Unpowered),
+            "stuck" => Some(Self::Seized),
+            _ => None,
+        }
+    }
+
+    /// Its name.
+    ///
+    /// # Examples
+    /// ```
+    /// assert_eq!(geosmc::actuators::drive::Fault::Seized.name(), "stuck");
+    /// ```
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Unpowered => "unpowered",
+            Self::Seized => "stuck",
+        }
+    }
+}
+
 /// A wheeled body, its wheels' initial speeds, their failures and the allocation.
 ///
 /// # Examples
 /// ```
-/// use geosmc::actuators::{drive::WheelDrive, wheels::{WheeledBody, Wheels}};
+/// use geosmc::actuators::{drive::{Fault, WheelDrive}, wheels::{WheeledBody, Wheels}};
 /// use geosmc::vehicle::Vehicle;
 /// use geosmc::Inertia;
 /// use nalgebra::{Matrix3, Vector3};
@@ -40,8 +97,9 @@ const SETS: usize = 1 << MAX_WHEELS;
 pub struct WheelDrive<T: RealField + Copy> {
     body: WheeledBody<T>,
     speeds: [T; MAX_WHEELS],
-    /// The step from which wheel `i` is unpowered (`usize::MAX`: never).
+    /// The step from which wheel `i` has failed (`usize::MAX`: never), and how.
     fails_at: [usize; MAX_WHEELS],
+    faults: [Fault; MAX_WHEELS],
     allocations: [Allocation<T>; SETS],
 }
 
@@ -54,7 +112,7 @@ impl<T: RealField + Copy> WheelDrive<T> {
     ///
     /// # Examples
     /// ```
-    /// use geosmc::actuators::{drive::WheelDrive, wheels::{WheeledBody, Wheels}};
+    /// use geosmc::actuators::{drive::{Fault, WheelDrive}, wheels::{WheeledBody, Wheels}};
     /// let m = geosmc::Inertia::new(nalgebra::Matrix3::<f64>::identity())?;
     /// let body = WheeledBody::new(m, Wheels::orthogonal(0.01, 0.1, 600.0)?)?;
     /// assert_eq!(WheelDrive::new(body, &[0.0; 2]).unwrap_err().param, "speed0");
@@ -78,41 +136,71 @@ impl<T: RealField + Copy> WheelDrive<T> {
             body,
             speeds: start,
             fails_at: [usize::MAX; MAX_WHEELS],
+            faults: [Fault::Unpowered; MAX_WHEELS],
             allocations,
         })
     }
 
-    /// The same drive with wheel `wheel` unpowered from step `step` on.
+    /// The same drive with wheel `wheel` failing at step `step` as `fault` says (a wheel fails
+    /// once: the earliest failure given is kept).
     ///
     /// # Errors
     /// `wheel` must name one of the wheels ([`Rule::NoSuchWheel`]).
     ///
     /// # Examples
     /// ```
-    /// use geosmc::actuators::{drive::WheelDrive, wheels::{WheeledBody, Wheels}};
+    /// use geosmc::actuators::{drive::{Fault, WheelDrive}, wheels::{WheeledBody, Wheels}};
     /// let m = geosmc::Inertia::new(nalgebra::Matrix3::<f64>::identity() * 6.0)?;
     /// let body = WheeledBody::new(m, Wheels::pyramid(0.5, 0.01, 0.1, 600.0)?)?;
-    /// let drive = WheelDrive::new(body, &[0.0; 4])?.with_failure(2, 1000)?;
+    /// let drive = WheelDrive::new(body, &[0.0; 4])?.with_failure(2, 1000, Fault::Unpowered)?;
     /// assert_eq!(drive.healthy(999), 0b1111);
     /// assert_eq!(drive.healthy(1000), 0b1011);
-    /// assert!(drive.with_failure(4, 0).is_err());
+    /// assert!(drive.with_failure(4, 0, Fault::Seized).is_err());
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
-    pub fn with_failure(mut self, wheel: usize, step: usize) -> Result<Self, ParamError> {
+    pub fn with_failure(
+        mut self,
+        wheel: usize,
+        step: usize,
+        fault: Fault,
+    ) -> Result<Self, ParamError> {
         let n = self.body.wheels().len();
-        let slot = self.fails_at[..n].get_mut(wheel).ok_or(ParamError::new(
-            "failures",
-            Rule::NoSuchWheel { count: n as u32 },
-        ))?;
-        *slot = step.min(*slot);
+        if wheel >= n {
+            let rule = Rule::NoSuchWheel { count: n as u32 };
+            return Err(ParamError::new("failures", rule));
+        }
+        if step < self.fails_at[wheel] {
+            self.fails_at[wheel] = step;
+            self.faults[wheel] = fault;
+        }
         Ok(self)
+    }
+
+    /// The wheels seized at step `step` (bit `i`: wheel `i`).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::drive::{Fault, WheelDrive};
+    /// use geosmc::actuators::wheels::{WheeledBody, Wheels};
+    /// let m = geosmc::Inertia::new(nalgebra::Matrix3::<f64>::identity())?;
+    /// let body = WheeledBody::new(m, Wheels::orthogonal(0.01, 0.1, 600.0)?)?;
+    /// let drive = WheelDrive::new(body, &[0.0; 3])?.with_failure(1, 5, Fault::Seized)?;
+    /// assert_eq!((drive.seized(4), drive.seized(5)), (0, 0b010));
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn seized(&self, step: usize) -> u32 {
+        let n = self.body.wheels().len();
+        (0..n)
+            .filter(|&i| self.faults[i] == Fault::Seized && step >= self.fails_at[i])
+            .fold(0, |set, i| set | 1 << i)
     }
 
     /// The wheeled body.
     ///
     /// # Examples
     /// ```
-    /// use geosmc::actuators::{drive::WheelDrive, wheels::{WheeledBody, Wheels}};
+    /// use geosmc::actuators::{drive::{Fault, WheelDrive}, wheels::{WheeledBody, Wheels}};
     /// let m = geosmc::Inertia::new(nalgebra::Matrix3::<f64>::identity())?;
     /// let body = WheeledBody::new(m, Wheels::orthogonal(0.01, 0.1, 600.0)?)?;
     /// assert_eq!(WheelDrive::new(body, &[0.0; 3])?.body().wheels().len(), 3);
@@ -127,10 +215,10 @@ impl<T: RealField + Copy> WheelDrive<T> {
     ///
     /// # Examples
     /// ```
-    /// use geosmc::actuators::{drive::WheelDrive, wheels::{WheeledBody, Wheels}};
+    /// use geosmc::actuators::{drive::{Fault, WheelDrive}, wheels::{WheeledBody, Wheels}};
     /// let m = geosmc::Inertia::new(nalgebra::Matrix3::<f64>::identity())?;
     /// let body = WheeledBody::new(m, Wheels::orthogonal(0.01, 0.1, 600.0)?)?;
-    /// let drive = WheelDrive::new(body, &[0.0; 3])?.with_failure(0, 10)?;
+    /// let drive = WheelDrive::new(body, &[0.0; 3])?.with_failure(0, 10, Fault::Unpowered)?;
     /// assert_eq!((drive.healthy(9), drive.healthy(10)), (0b111, 0b110));
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
@@ -147,12 +235,12 @@ impl<T: RealField + Copy> WheelDrive<T> {
     ///
     /// # Examples
     /// ```
-    /// use geosmc::actuators::{drive::WheelDrive, wheels::{WheeledBody, Wheels}};
+    /// use geosmc::actuators::{drive::{Fault, WheelDrive}, wheels::{WheeledBody, Wheels}};
     /// let m = geosmc::Inertia::new(nalgebra::Matrix3::<f64>::identity() * 6.0)?;
     /// let body = WheeledBody::new(m, Wheels::orthogonal(0.01, 0.1, 600.0)?)?;
     /// let drive = WheelDrive::new(body, &[0.0; 3])?;
     /// assert_eq!(drive.underactuated_from(), None);
-    /// assert_eq!(drive.with_failure(0, 500)?.underactuated_from(), Some(500));
+    /// assert_eq!(drive.with_failure(0, 500, Fault::Seized)?.underactuated_from(), Some(500));
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     #[must_use]
@@ -215,6 +303,8 @@ impl<T: RealField + Copy> Vehicle<T> for WheelDrive<T> {
         (delivered, u)
     }
 
+    /// The wheeled body's step, the seized wheels locked; a wheel that seizes at this step
+    /// first stops ([`WheeledBody::seize`]).
     fn advance(
         &self,
         q: &Vector4<T>,
@@ -224,8 +314,17 @@ impl<T: RealField + Copy> Vehicle<T> for WheelDrive<T> {
         u: &[T; MAX_WHEELS],
         disturbance: &Vector3<T>,
         dt: T,
+        step: usize,
     ) -> (Vector4<T>, Vector3<T>, [T; MAX_WHEELS]) {
-        self.body.step(q, omega, speeds, u, disturbance, dt)
+        let seized = self.seized(step);
+        let (mut omega, mut speeds) = (*omega, *speeds);
+        for i in 0..MAX_WHEELS {
+            if seized >> i & 1 == 1 && self.fails_at[i] == step {
+                (omega, speeds) = self.body.seize(&omega, &speeds, i);
+            }
+        }
+        self.body
+            .step_seized(q, &omega, &speeds, u, disturbance, dt, seized)
     }
 
     fn finite(&self, speeds: &[T; MAX_WHEELS]) -> u32 {

@@ -75,7 +75,7 @@ impl<T: RealField + Copy> Friction<T> {
     /// ```
     /// use geosmc::actuators::friction::Friction;
     /// let f = Friction::new(1e-3, 0.0)?.with_limit_cycle(0.1)?;
-    /// assert!((f.torque(0.05) + 0.5e-3).abs() < 1e-18); // half of f_C at half of ω_lc
+    /// assert!((f.torque(0.05_f64) + 0.5e-3).abs() < 1e-18); // half of f_C at half of ω_lc
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     pub fn with_limit_cycle(mut self, limit_cycle: T) -> Result<Self, ParamError> {

@@ -332,7 +332,8 @@ impl<T: RealField + Copy> Wheels<T> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WheeledBody<T: RealField + Copy> {
     inertia: Inertia<T>,
-    hub_inverse: Matrix3<T>,
+    /// `[I_RW]⁻¹` with the seized wheels of each set (bit `i`: wheel `i`) counted in the hub.
+    hub_inverse: [Matrix3<T>; 1 << MAX_WHEELS],
     wheels: Wheels<T>,
     /// The integrator (renormalizes `q` after each step by default).
     pub rk4: Rk4,
@@ -355,18 +356,24 @@ impl<T: RealField + Copy> WheeledBody<T> {
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     pub fn new(inertia: Inertia<T>, wheels: Wheels<T>) -> Result<Self, ParamError> {
-        let mut hub = *inertia.matrix();
-        for w in wheels.iter() {
-            hub -= w.axis * w.axis.transpose() * w.spin_inertia;
-        }
         let exceeds = || ParamError::new("spin_inertia", Rule::ExceedsBody);
-        let hub_inverse = if wheels.is_empty() {
-            *inertia.inverse()
-        } else {
-            hub.cholesky().ok_or_else(exceeds)?.inverse()
-        };
-        if !hub_inverse.iter().all(|v| v.is_finite()) {
-            return Err(exceeds());
+        let mut hub_inverse = [*inertia.inverse(); 1 << MAX_WHEELS];
+        for (seized, inverse) in hub_inverse.iter_mut().enumerate() {
+            if wheels.is_empty() {
+                break;
+            }
+            let mut hub = *inertia.matrix();
+            for (_, w) in wheels
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| seized >> i & 1 == 0)
+            {
+                hub -= w.axis * w.axis.transpose() * w.spin_inertia;
+            }
+            *inverse = hub.cholesky().ok_or_else(exceeds)?.inverse();
+            if !inverse.iter().all(|v| v.is_finite()) {
+                return Err(exceeds());
+            }
         }
         Ok(Self {
             inertia,
@@ -417,21 +424,95 @@ impl<T: RealField + Copy> WheeledBody<T> {
         u: &[T; MAX_WHEELS],
         torque: &Vector3<T>,
     ) -> (Vector3<T>, [T; MAX_WHEELS]) {
+        self.rates_seized(omega, speeds, u, torque, 0)
+    }
+
+    /// [`WheeledBody::rates`] with the wheels of `seized` (bit `i`: wheel `i`) locked to the
+    /// hub: their speed stays 0 (`Ω̇ᵢ = 0`, whatever torque the bearing then carries, which is
+    /// internal), and they turn with the hub as part of its inertia (`[I_RW]` keeps their
+    /// `J_s,i ĝᵢĝᵢᵀ`). Their motor torques are ignored.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::wheels::{WheeledBody, Wheels};
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let m = geosmc::Inertia::new(Matrix3::<f64>::identity() * 6.0)?;
+    /// let body = WheeledBody::new(m, Wheels::orthogonal(0.01, 0.1, 600.0)?)?;
+    /// let (_, s_dot) = body.rates_seized(&Vector3::x(), &[0.0; 4], &[0.05; 4], &Vector3::zeros(), 0b010);
+    /// assert_eq!(s_dot[1], 0.0);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn rates_seized(
+        &self,
+        omega: &Vector3<T>,
+        speeds: &[T; MAX_WHEELS],
+        u: &[T; MAX_WHEELS],
+        torque: &Vector3<T>,
+        seized: u32,
+    ) -> (Vector3<T>, [T; MAX_WHEELS]) {
         let mut h = mat_vec(self.inertia.matrix(), omega);
         let mut applied = *torque;
         let u = &self.wheels.axial_torques(speeds, u);
+        let free = |i: usize| seized >> i & 1 == 0;
         if !self.wheels.is_empty() {
             h += self.wheels.relative_momentum(speeds);
-            for (w, &ui) in self.wheels.iter().zip(u) {
-                applied -= w.axis * ui;
+            for (i, (w, &ui)) in self.wheels.iter().zip(u).enumerate() {
+                if free(i) {
+                    applied -= w.axis * ui;
+                }
             }
         }
-        let omega_dot = mat_vec(&self.hub_inverse, &(cross(&h, omega) + applied));
+        let hub_inverse = &self.hub_inverse[seized as usize % (1 << MAX_WHEELS)];
+        let omega_dot = mat_vec(hub_inverse, &(cross(&h, omega) + applied));
         let mut speed_dot = [T::zero(); MAX_WHEELS];
-        for ((out, w), &ui) in speed_dot.iter_mut().zip(self.wheels.iter()).zip(u) {
-            *out = ui / w.spin_inertia - dot(&w.axis, &omega_dot);
+        for (i, ((out, w), &ui)) in speed_dot
+            .iter_mut()
+            .zip(self.wheels.iter())
+            .zip(u)
+            .enumerate()
+        {
+            if free(i) {
+                *out = ui / w.spin_inertia - dot(&w.axis, &omega_dot);
+            }
         }
         (omega_dot, speed_dot)
+    }
+
+    /// Wheel `wheel` seizes: its speed relative to the hub drops to 0 at once, and its
+    /// momentum `J_s Ωᵢ ĝᵢ` goes to the whole body (`M ω⁺ = M ω + J_s,i Ωᵢ ĝᵢ`), so the
+    /// system's angular momentum is unchanged (the energy is not: the seizure is inelastic).
+    /// Returns the new `(ω, Ω)`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::wheels::{WheeledBody, Wheels};
+    /// use nalgebra::{Matrix3, Vector3, Vector4};
+    /// let m = geosmc::Inertia::new(Matrix3::<f64>::identity() * 2.0)?;
+    /// let body = WheeledBody::new(m, Wheels::orthogonal(0.01, 0.1, 600.0)?)?;
+    /// let (w, s) = body.seize(&Vector3::zeros(), &[100.0, 0.0, 0.0, 0.0], 0);
+    /// assert_eq!((w, s[0]), (Vector3::new(0.5, 0.0, 0.0), 0.0)); // 1 N m s over 2 kg m²
+    /// let q = Vector4::new(1.0, 0.0, 0.0, 0.0);
+    /// assert_eq!(body.momentum(&q, &w, &s), body.momentum(&q, &Vector3::zeros(), &[100.0, 0.0, 0.0, 0.0]));
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn seize(
+        &self,
+        omega: &Vector3<T>,
+        speeds: &[T; MAX_WHEELS],
+        wheel: usize,
+    ) -> (Vector3<T>, [T; MAX_WHEELS]) {
+        let mut out = *speeds;
+        let Some(w) = self.wheels.wheel(wheel) else {
+            return (*omega, out);
+        };
+        let kick = mat_vec(
+            self.inertia.inverse(),
+            &(w.axis * (w.spin_inertia * speeds[wheel])),
+        );
+        out[wheel] = T::zero();
+        (omega + kick, out)
     }
 
     /// One RK4 step of length `dt` of `(q, ω, Ω)` under held motor torques `u` and external
@@ -458,10 +539,40 @@ impl<T: RealField + Copy> WheeledBody<T> {
         torque: &Vector3<T>,
         dt: T,
     ) -> (Vector4<T>, Vector3<T>, [T; MAX_WHEELS]) {
+        self.step_seized(q, omega, speeds, u, torque, dt, 0)
+    }
+
+    /// [`WheeledBody::step`] with the wheels of `seized` locked to the hub
+    /// ([`WheeledBody::rates_seized`]).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::actuators::wheels::{WheeledBody, Wheels};
+    /// use nalgebra::{Matrix3, Vector3, Vector4};
+    /// let m = geosmc::Inertia::new(Matrix3::<f64>::identity() * 6.0)?;
+    /// let body = WheeledBody::new(m, Wheels::orthogonal(0.01, 0.1, 600.0)?)?;
+    /// let q = Vector4::new(1.0, 0.0, 0.0, 0.0);
+    /// let (_, _, s) = body.step_seized(&q, &Vector3::x(), &[0.0; 4], &[0.05; 4], &Vector3::zeros(), 1e-3, 0b001);
+    /// assert_eq!(s[0], 0.0);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[allow(clippy::too_many_arguments)]
+    #[must_use]
+    pub fn step_seized(
+        &self,
+        q: &Vector4<T>,
+        omega: &Vector3<T>,
+        speeds: &[T; MAX_WHEELS],
+        u: &[T; MAX_WHEELS],
+        torque: &Vector3<T>,
+        dt: T,
+        seized: u32,
+    ) -> (Vector4<T>, Vector3<T>, [T; MAX_WHEELS]) {
         let system = Held {
             body: self,
             u,
             torque,
+            seized,
         };
         let mut x = SVector::<T, STATE>::zeros();
         x.fixed_rows_mut::<4>(0).copy_from(q);
@@ -539,6 +650,7 @@ struct Held<'a, T: RealField + Copy> {
     body: &'a WheeledBody<T>,
     u: &'a [T; MAX_WHEELS],
     torque: &'a Vector3<T>,
+    seized: u32,
 }
 
 impl<T: RealField + Copy> System<T, STATE> for Held<'_, T> {
@@ -549,7 +661,9 @@ impl<T: RealField + Copy> System<T, STATE> for Held<'_, T> {
         for (i, s) in speeds.iter_mut().enumerate() {
             *s = x[7 + i];
         }
-        let (omega_dot, speed_dot) = self.body.rates(&omega, &speeds, self.u, self.torque);
+        let (omega_dot, speed_dot) =
+            self.body
+                .rates_seized(&omega, &speeds, self.u, self.torque, self.seized);
         let mut dx = SVector::<T, STATE>::zeros();
         dx.fixed_rows_mut::<4>(0).copy_from(&kinematics(&q, &omega));
         dx.fixed_rows_mut::<3>(4).copy_from(&omega_dot);

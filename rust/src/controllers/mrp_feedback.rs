@@ -235,6 +235,20 @@ impl<T: RealField + Copy> MrpFeedback<T> {
         Ok(self)
     }
 
+    /// The limit of `K ∫σ dt` per axis, if any (only with integral action).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{controllers::MrpFeedback, ControlLaw, Inertia};
+    /// let c = MrpFeedback::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
+    /// assert_eq!(c.integral_limit(), None);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn integral_limit(&self) -> Option<T> {
+        self.integral_limit
+    }
+
     /// The known external torque the law cancels (N m).
     ///
     /// # Examples

@@ -138,7 +138,7 @@ impl Param {
 /// # Examples
 /// ```
 /// let mrp = geosmc::AnyController::<f64>::LAWS.iter().find(|l| l.class == "MRPFeedback").unwrap();
-/// assert_eq!(mrp.params.iter().map(|p| p.name).collect::<Vec<_>>(), ["K", "P", "Ki", "integral_limit"]);
+/// assert_eq!(mrp.params.iter().map(|p| p.name).collect::<Vec<_>>(), ["K", "P", "Ki", "integral_limit", "gyroscopic", "known_torque"]);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct LawInfo {
