@@ -749,7 +749,9 @@ where
         } else {
             (q, omega)
         };
-        let cmd = match vehicle.momentum(&omega, &extra) {
+        // The wheels' momentum as the controller measures it: its body rate and the wheels'
+        // speeds (tachometers, without noise).
+        let cmd = match vehicle.momentum(&omega_m, &extra) {
             Some(h) => controller.command_with_momentum(&q_m, &omega_m, &h, &desired),
             None => controller.command(&q_m, &omega_m, &desired),
         };

@@ -108,7 +108,7 @@ impl<T: RealField + Copy> WheelDrive<T> {
     /// failing.
     ///
     /// # Errors
-    /// `wheel_speed0` must hold one finite speed per wheel.
+    /// `speed0` must hold one finite speed per wheel.
     ///
     /// # Examples
     /// ```
