@@ -56,8 +56,10 @@ for version in 3.10 3.13; do
         if command -v cargo >/dev/null; then echo "cargo is on PATH" >&2; exit 1; fi
         where=$(python -c 'import geosmc; print(geosmc.__file__)')
         case "$where" in "$env"/*) ;; *) echo "geosmc imported from $where" >&2; exit 1 ;; esac
-        # 3.10 runs every test; 3.13 all but the few marked slow (the figures, the GIF and the
-        # long runs: matplotlib and the loop they drive are what 3.10 and 3.11 ran).
-        if [ "$version" = 3.10 ]; then pytest -q -p no:cacheprovider; else pytest -q -p no:cacheprovider -m "not slow"; fi
+        # The wheel runs every test but the few marked slow (the figures, the GIF, the long
+        # runs and Basilisk side by side: the same Python code and loop, which the README's
+        # test command runs on 3.11 from source). 3.10 ran them too until the reaction
+        # wheels brought .ci/run to its 20 minutes (benches/README.md, "Build and CI times").
+        pytest -q -p no:cacheprovider -m "not slow"
     )
 done

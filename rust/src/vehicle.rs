@@ -3,13 +3,15 @@
 //! A [`Vehicle`] turns the controller's commanded body torque `τ_c` into what acts on the body
 //! over a step, and advances the whole state by one step. Every [`Plant`] is a vehicle with
 //! ideal torque actuation (the paper's loop: the command is the body torque); a plant with
-//! reaction wheels ([`WheelDrive`](crate::actuators::drive::WheelDrive)) allocates the command
+//! reaction wheels ([`WheelDrive`]) allocates the command
 //! over its wheels, applies their limits and failures, and integrates the wheel speeds with the
 //! body. The loop is written once over this trait, so a new actuator is one more
-//! implementation, not one more loop.
+//! implementation, not one more loop; [`AnyVehicle`] holds any of them, so that a caller who
+//! chooses at run time (the Python bindings) compiles the loop once for all of them.
 
 use nalgebra::{RealField, SimdRealField, Vector3, Vector4};
 
+use crate::actuators::drive::WheelDrive;
 use crate::actuators::wheels::MAX_WHEELS;
 use crate::plant::{LagrangeBody, Plant, RigidBody};
 
@@ -169,4 +171,104 @@ ideal_torque! {
     impl<T> for LagrangeBody<T> where T: RealField;
     impl<T> for dyn Plant<T> where T: SimdRealField;
     impl<T> for dyn Plant<T> + Send + Sync where T: SimdRealField;
+}
+
+/// Any vehicle of the core, chosen at run time: the loop is compiled once for all of them
+/// (one `match` per call, as [`AnyController`](crate::AnyController) does for the laws).
+/// Each variant computes exactly what it computes alone.
+///
+/// # Examples
+/// ```
+/// use geosmc::closed_loop::{run, Options, Recorder, Sample};
+/// use geosmc::vehicle::AnyVehicle;
+/// use geosmc::{AnyController, Inertia, Profile, Reference, RigidBody};
+/// use nalgebra::{Matrix3, Vector3, Vector4};
+/// struct Last(Option<Sample<f64>>);
+/// impl Recorder<f64> for Last { fn record(&mut self, s: &Sample<f64>) { self.0 = Some(*s); } }
+/// let m = Inertia::new(Matrix3::identity() * 6.0)?;
+/// let r = Reference::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Profile::constant(Vector3::zeros())?)?;
+/// let (q0, options) = (Vector4::new(0.6, 0.8, 0.0, 0.0), Options::new(1e-2, 100)?);
+/// let (mut a, mut b) = (Last(None), Last(None));
+/// let mut law = AnyController::table1("gsmc", m).unwrap();
+/// run(&AnyVehicle::Rigid(RigidBody::new(m)), &mut law, &r, &q0, &Vector3::zeros(), &options, &mut a).unwrap();
+/// run(&RigidBody::new(m), &mut law, &r, &q0, &Vector3::zeros(), &options, &mut b).unwrap();
+/// assert_eq!(a.0, b.0); // the same run, bit for bit
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AnyVehicle<T: RealField + Copy> {
+    /// The rigid body in Euler's form, ideal torque.
+    Rigid(RigidBody<T>),
+    /// The rigid body in the Lagrangian form, ideal torque.
+    Lagrange(LagrangeBody<T>),
+    /// A body on reaction wheels.
+    Wheels(WheelDrive<T>),
+}
+
+impl<T: RealField + Copy> Vehicle<T> for AnyVehicle<T> {
+    type Extra = [T; MAX_WHEELS];
+    type Drive = [T; MAX_WHEELS];
+
+    fn start(&self) -> [T; MAX_WHEELS] {
+        match self {
+            Self::Wheels(d) => d.start(),
+            _ => [T::zero(); MAX_WHEELS],
+        }
+    }
+
+    fn momentum(&self, omega: &Vector3<T>, extra: &[T; MAX_WHEELS]) -> Option<Vector3<T>> {
+        match self {
+            Self::Wheels(d) => d.momentum(omega, extra),
+            _ => None,
+        }
+    }
+
+    fn actuate(
+        &self,
+        tau_c: &Vector3<T>,
+        omega: &Vector3<T>,
+        extra: &[T; MAX_WHEELS],
+        step: usize,
+    ) -> (Vector3<T>, [T; MAX_WHEELS]) {
+        match self {
+            Self::Wheels(d) => d.actuate(tau_c, omega, extra, step),
+            _ => (*tau_c, [T::zero(); MAX_WHEELS]),
+        }
+    }
+
+    fn advance(
+        &self,
+        q: &Vector4<T>,
+        omega: &Vector3<T>,
+        extra: &[T; MAX_WHEELS],
+        tau: &Vector3<T>,
+        drive: &[T; MAX_WHEELS],
+        disturbance: &Vector3<T>,
+        dt: T,
+        step: usize,
+    ) -> (Vector4<T>, Vector3<T>, [T; MAX_WHEELS]) {
+        let ideal = |plant: &dyn Plant<T>| {
+            let (q, omega) = plant.advance(q, omega, &(tau + disturbance), dt);
+            (q, omega, *extra)
+        };
+        match self {
+            Self::Rigid(p) => ideal(p),
+            Self::Lagrange(p) => ideal(p),
+            Self::Wheels(d) => d.advance(q, omega, extra, tau, drive, disturbance, dt, step),
+        }
+    }
+
+    fn finite(&self, extra: &[T; MAX_WHEELS]) -> u32 {
+        match self {
+            Self::Wheels(d) => d.finite(extra),
+            _ => u32::MAX,
+        }
+    }
+
+    fn wheels(&self, extra: &[T; MAX_WHEELS], drive: &[T; MAX_WHEELS]) -> Option<WheelSample<T>> {
+        match self {
+            Self::Wheels(d) => d.wheels(extra, drive),
+            _ => None,
+        }
+    }
 }

@@ -95,7 +95,9 @@ proptest! {
 }
 
 /// Three orthogonal wheels: the allocation is `u = −τ_c`, bit for bit (the identity's
-/// inverse), and without wheel 0 the x component cannot be delivered at all.
+/// inverse), and without wheel 0 the x component cannot be delivered at all: the damped least
+/// squares gives the others `−τ_c/(1 + δ)`, `δ = √ε tr(GGᵀ) = 2√ε` (its documented accuracy
+/// against the pseudo-inverse), and wheel 0 nothing.
 #[test]
 fn orthogonal_wheels_allocate_axis_by_axis() {
     let wheels = Wheels::<f64>::orthogonal(0.01, 1.0, 600.0).unwrap();
@@ -107,7 +109,9 @@ fn orthogonal_wheels_allocate_axis_by_axis() {
     let two = Allocation::new(&wheels, 0b110);
     assert!(!two.spans());
     let u = two.motor_torques(&tau);
-    assert!(u[0] == 0.0 && (u[1] - 0.2).abs() < 1e-15 && (u[2] + 0.1).abs() < 1e-15);
+    let shrink = 1.0 / (1.0 + 2.0 * f64::EPSILON.sqrt());
+    assert!(u[0] == 0.0);
+    assert!((u[1] - 0.2 * shrink).abs() < 1e-16 && (u[2] + 0.1 * shrink).abs() < 1e-16);
 }
 
 /// Within the motors' limits the wheels deliver exactly what the law commands: the record's

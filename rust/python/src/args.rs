@@ -12,8 +12,9 @@ use geosmc::error::{ParamError, Rule};
 use geosmc::inertia::Inertia;
 use geosmc::lagrange::Lagrangian;
 use geosmc::noise::NoiseLevel;
-use geosmc::plant::{LagrangeBody, Plant, RigidBody};
+use geosmc::plant::{LagrangeBody, RigidBody};
 use geosmc::reference::Profile;
+use geosmc::vehicle::AnyVehicle;
 
 /// The most bytes the record of one call (`simulate`, `simulate_batch`) may take: 2 GiB.
 pub const MAX_RECORD_BYTES: usize = 2 << 30;
@@ -97,10 +98,12 @@ pub fn options(
 /// The plant named `plant` with the body's inertia `m`. The Lagrangian form uses Table 1's
 /// `m0 = 6` clamped into `[λmin(M), λmax(M)]`: its q̈ on S³ does not depend on m0 (NOTES,
 /// checked), so any value in the range is the same plant.
-pub fn plant(name: &str, m: Inertia<f64>) -> PyResult<Box<dyn Plant<f64> + Send + Sync>> {
+pub fn plant(name: &str, m: Inertia<f64>) -> PyResult<AnyVehicle<f64>> {
     match name {
-        "euler" => Ok(Box::new(RigidBody::new(m))),
-        "lagrange" => Ok(Box::new(LagrangeBody::new(Lagrangian::clamped(m, 6.0)))),
+        "euler" => Ok(AnyVehicle::Rigid(RigidBody::new(m))),
+        "lagrange" => Ok(AnyVehicle::Lagrange(LagrangeBody::new(
+            Lagrangian::clamped(m, 6.0),
+        ))),
         other => Err(bad(
             "plant",
             format!("{}, got {other:?}", Rule::NotOneOf(PLANTS)),

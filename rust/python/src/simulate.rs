@@ -23,6 +23,7 @@ use geosmc::closed_loop::{
 use geosmc::noise::{Noise, NoiseLevel};
 use geosmc::reference::{Profile, Reference};
 use geosmc::s3::unit;
+use geosmc::vehicle::AnyVehicle;
 use geosmc_batch::parallel;
 use geosmc_batch::{Batch, Start};
 use nalgebra::{Vector3, Vector4};
@@ -129,7 +130,7 @@ fn simulate<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let plant = plant.get("plant")?;
     let m = self::inertia(inertia, "inertia")?;
-    let body = self::plant(&plant, m)?;
+    let mut body = self::plant(&plant, m)?;
     let q0 = quat(q0, "q0")?;
     let omega0 = vec3(omega0, "omega0")?;
     let reference = Reference::new(
@@ -150,56 +151,41 @@ fn simulate<'py>(
         real_opt(tau_max, "tau_max")?,
         disturbance,
     )?;
-    let drive = match actuator {
-        Some(spec) if plant == "euler" => Some(wheels::drive(m, spec, &options)?),
+    match actuator {
+        Some(spec) if plant == "euler" => {
+            body = AnyVehicle::Wheels(wheels::drive(m, spec, &options)?)
+        }
         Some(_) => {
             return Err(bad(
                 "plant",
                 "must be 'euler' with reaction wheels (actuator)",
             ));
         }
-        None => None,
-    };
+        None => {}
+    }
     let mut cols = Columns::with_capacity(options.recorded_samples())?;
     let mut rec = Interruptible {
         cols: &mut cols,
         interrupt: None,
     };
+    // One copy of the loop per controller kind, for every vehicle (`AnyVehicle`).
     let outcome = match compiled_law(controller)? {
-        Some(mut law) => py.detach(|| match &drive {
-            Some(d) => closed_loop::run(d, &mut law, &reference, &q0, &omega0, &options, &mut rec),
-            None => closed_loop::run(
-                body.as_ref(),
-                &mut law,
+        Some(mut law) => py.detach(|| {
+            closed_loop::run(
+                &body, &mut law, &reference, &q0, &omega0, &options, &mut rec,
+            )
+        }),
+        None => {
+            let mut callback = Callback::new(controller)?;
+            let outcome = closed_loop::run(
+                &body,
+                &mut callback,
                 &reference,
                 &q0,
                 &omega0,
                 &options,
                 &mut rec,
-            ),
-        }),
-        None => {
-            let mut callback = Callback::new(controller)?;
-            let outcome = match &drive {
-                Some(d) => closed_loop::run(
-                    d,
-                    &mut callback,
-                    &reference,
-                    &q0,
-                    &omega0,
-                    &options,
-                    &mut rec,
-                ),
-                None => closed_loop::run(
-                    body.as_ref(),
-                    &mut callback,
-                    &reference,
-                    &q0,
-                    &omega0,
-                    &options,
-                    &mut rec,
-                ),
-            };
+            );
             if let Some(e) = callback.take_error() {
                 return Err(e);
             }
@@ -435,7 +421,7 @@ fn simulate_batch<'py>(
                     let result = match (law, callback.as_mut()) {
                         (Some(mut law), _) => py.detach(|| {
                             closed_loop::run(
-                                body.as_ref(),
+                                &body,
                                 &mut law,
                                 &start.reference,
                                 &start.q0,
@@ -446,7 +432,7 @@ fn simulate_batch<'py>(
                         }),
                         (None, Some(callback)) => {
                             let result = closed_loop::run(
-                                body.as_ref(),
+                                &body,
                                 callback,
                                 &start.reference,
                                 &start.q0,

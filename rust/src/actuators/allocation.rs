@@ -4,11 +4,14 @@
 //! The hub feels `−[G_s] u` from motor torques `u` (`[G_s]` = the spin axes as columns), so the
 //! motor torques that deliver `τ_c` with the least `‖u‖` are `u = −[G_s]ᵀ([G_s][G_s]ᵀ)⁻¹ τ_c`
 //! when the wheels span 3-D. A failed wheel is a zero column: the rest share the command.
-//! When the healthy wheels do not span 3-D, `([G_s][G_s]ᵀ)⁻¹` does not exist, and
-//! `u = −[G_s]⁺ τ_c` (the pseudo-inverse) delivers the least-squares part of `τ_c`, its
-//! projection on the axes the wheels still span; [`Allocation::spans`] says so.
+//! When the healthy wheels do not span 3-D, `([G_s][G_s]ᵀ)⁻¹` does not exist; the damped
+//! least squares `u = −[G_s]ᵀ([G_s][G_s]ᵀ + δI)⁻¹ τ_c` with `δ = √ε tr([G_s][G_s]ᵀ)` then
+//! delivers the part of `τ_c` on the axes the wheels still span (to `δ` relative, against the
+//! pseudo-inverse's exact projection) and nothing on the others; [`Allocation::spans`] says
+//! so. Closed forms only (a 3×3 Cholesky): no SVD or eigen-solver is compiled into the
+//! stage.
 
-use nalgebra::{Matrix3x4, Matrix4x3, RealField, Vector3};
+use nalgebra::{Matrix3, Matrix3x4, Matrix4x3, RealField, Vector3, convert};
 
 use super::wheels::{MAX_WHEELS, Wheels};
 use crate::fixed::mat_vec;
@@ -39,8 +42,9 @@ pub struct Allocation<T: RealField + Copy> {
 
 impl<T: RealField + Copy> Allocation<T> {
     /// The allocation over the wheels whose bit is set in `healthy` (bit `i`: wheel `i`).
-    /// They span 3-D when the smallest eigenvalue of `[G_s][G_s]ᵀ` exceeds `√ε` times the
-    /// largest (`ε` the precision's epsilon): a conditioning far beyond any real layout's.
+    /// They span 3-D when `det([G_s][G_s]ᵀ) > √ε (tr([G_s][G_s]ᵀ)/3)³` (`ε` the precision's
+    /// epsilon; the ratio is 1 for axes that load the body axes equally and 0 when they lie
+    /// in a plane): a conditioning far beyond any real layout's.
     ///
     /// # Examples
     /// ```
@@ -59,14 +63,16 @@ impl<T: RealField + Copy> Allocation<T> {
             }
         }
         let ggt = g * g.transpose();
-        let eigen = ggt.symmetric_eigenvalues();
-        let (lo, hi) = (eigen.min(), eigen.max());
-        let spans = hi > T::zero() && lo > hi * T::default_epsilon().sqrt();
-        let map = if spans {
-            ggt.try_inverse().map(|inv| g.transpose() * inv)
+        let root_eps = T::default_epsilon().sqrt();
+        let mean = ggt.trace() / convert::<f64, T>(3.0);
+        let spans = mean > T::zero() && ggt.determinant() > root_eps * mean * mean * mean;
+        let damping = if spans {
+            T::zero()
         } else {
-            g.pseudo_inverse(hi * T::default_epsilon().sqrt()).ok()
+            root_eps * ggt.trace()
         };
+        let damped = ggt + Matrix3::identity() * damping;
+        let map = damped.cholesky().map(|c| g.transpose() * c.inverse());
         Self {
             map: map.unwrap_or_else(Matrix4x3::zeros),
             spans,
