@@ -4,6 +4,8 @@
 #   scripts/embedded.sh            host C API test, then the firmware on QEMU's MPS2 boards
 #   scripts/embedded.sh --header   regenerate include/geosmc.h from embedded/capi (cbindgen)
 #   scripts/embedded.sh --check    fail if include/geosmc.h is stale, then as without options
+#                                  (cbindgen runs only when the header's sources changed since
+#                                  it was generated: include/geosmc.h.sha256 records them)
 #   scripts/embedded.sh --host     the host C API test only (tests/test_embedded.py runs it)
 #
 # 1. The C API (embedded/capi) is built for the host; the host C test (embedded/host) runs
@@ -31,22 +33,41 @@ steps_f32=100000
 steps_f64=10000
 every=2000
 
+cbindgen_version=0.29.4
 header() {
     if ! command -v cbindgen >/dev/null; then
-        cargo install --quiet --locked cbindgen --version 0.29.4
+        cargo install --quiet --locked cbindgen --version $cbindgen_version
     fi
     (cd embedded/capi && cbindgen --quiet --config cbindgen.toml --crate geosmc-capi --output "$1")
 }
 
+# The header is a function of the C API crate's sources, cbindgen's configuration and its
+# version alone (cbindgen.toml parses no dependency): the hash of those and of the header
+# itself, which --header records. A source or the header changed since then is a different
+# hash, and --check then runs cbindgen and compares; an unchanged one needs no cbindgen (a
+# fresh machine saves its build, about 65 s).
+sources_hash() {
+    { echo "cbindgen $cbindgen_version"; cat embedded/capi/cbindgen.toml embedded/capi/Cargo.toml \
+        embedded/capi/src/*.rs include/geosmc.h; } | sha256sum | cut -d' ' -f1
+}
+
 case $mode in
-    --header) header "$root/include/geosmc.h"; echo "include/geosmc.h regenerated"; exit 0 ;;
+    --header)
+        header "$root/include/geosmc.h"
+        sources_hash > include/geosmc.h.sha256
+        echo "include/geosmc.h regenerated"
+        exit 0 ;;
     --check)
-        header "$out/geosmc.h"
-        if ! diff -u include/geosmc.h "$out/geosmc.h"; then
-            echo "include/geosmc.h is stale: run scripts/embedded.sh --header" >&2
-            exit 1
-        fi
-        echo "include/geosmc.h: up to date" ;;
+        if [ "$(cat include/geosmc.h.sha256 2>/dev/null)" = "$(sources_hash)" ]; then
+            echo "include/geosmc.h: up to date (its sources are those it was generated from)"
+        else
+            header "$out/geosmc.h"
+            if ! diff -u include/geosmc.h "$out/geosmc.h"; then
+                echo "include/geosmc.h is stale: run scripts/embedded.sh --header" >&2
+                exit 1
+            fi
+            echo "include/geosmc.h: up to date (regenerated and compared)"
+        fi ;;
     run | --host) ;;
     *) echo "usage: scripts/embedded.sh [--header | --check | --host]" >&2; exit 2 ;;
 esac
