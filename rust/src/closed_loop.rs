@@ -12,12 +12,14 @@ use nalgebra::{RealField, SimdBool, SimdRealField, Vector3, Vector4, convert};
 
 use crate::controllers::{Controller, Desired, Diagnostics};
 use crate::error::{ParamError, Rule, finite, finite_all, positive};
+use crate::estimation::{EstimateSample, Flight, MekfSettings};
 use crate::fixed::{dot, norm};
 use crate::lanes::{self, clamp, extract, replace};
 use crate::noise::{Noise, NoiseLevel};
 use crate::precision::{Cast, kept, round};
 use crate::reference::Reference;
 use crate::s3::{conj, identity, qmul};
+use crate::sensors::Sensors;
 use crate::tracking::TrackingError;
 use crate::vehicle::{Vehicle, WheelSample};
 
@@ -41,6 +43,7 @@ pub struct Options<T: RealField + Copy> {
     steps: usize,
     record_every: usize,
     noise: Option<NoiseLevel>,
+    flight: Option<Flight>,
     noise_seed: u64,
     noise_stream: u64,
     disturbance: Vector3<T>,
@@ -51,13 +54,14 @@ impl<T: RealField + Copy> Cast for Options<T> {
     type In<U: RealField + Copy> = Options<U>;
 
     /// `dt`, the disturbance and the limit rounded; the step count, the recording and the
-    /// noise (its level and seed) kept.
+    /// noise (its level or the flight sensors, and its seed) kept.
     fn cast<U: RealField + Copy>(&self) -> Options<U> {
         Options {
             dt: round(self.dt),
             steps: self.steps,
             record_every: self.record_every,
             noise: self.noise,
+            flight: self.flight,
             noise_seed: self.noise_seed,
             noise_stream: self.noise_stream,
             disturbance: self.disturbance.map(round),
@@ -92,6 +96,7 @@ impl<T: RealField + Copy> Options<T> {
             steps,
             record_every: 1,
             noise: None,
+            flight: None,
             noise_seed: 0,
             noise_stream: 0,
             disturbance: Vector3::zeros(),
@@ -166,11 +171,51 @@ impl<T: RealField + Copy> Options<T> {
     /// assert_eq!(o.noise(), Some(NoiseLevel::PAPER));
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
+    /// It replaces flight sensors set by [`with_sensors`](Self::with_sensors).
     #[must_use]
     pub fn with_noise(mut self, level: NoiseLevel, seed: u64) -> Self {
         self.noise = Some(level);
+        self.flight = None;
         self.noise_seed = seed;
         self
+    }
+
+    /// Flight sensors in place of the paper's noise: the controller sees the estimate of a
+    /// MEKF ([`estimation`](crate::estimation)) that fuses `sensors` and starts as
+    /// `settings` says, drawn from stream 0 of `seed`. It replaces the paper's noise.
+    ///
+    /// # Errors
+    /// `period`: a whole number of steps `dt`; `latency`: at most the period in samples.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::MekfSettings;
+    /// use geosmc::sensors::{Gyro, Sensors, StarTracker};
+    /// use geosmc::Options;
+    /// let sensors = Sensors {
+    ///     star_tracker: StarTracker::new(2e-5, 1e-4, [0.0, 0.0, 1.0], 0.1)?,
+    ///     gyro: Gyro::new(1e-5, 1e-8, [0.0; 3])?,
+    /// };
+    /// let o = Options::new(1e-3, 10)?.with_sensors(sensors, MekfSettings::new(1e-3, 1e-4)?, 3)?;
+    /// assert_eq!((o.noise(), o.flight().map(|f| f.period_steps())), (None, Some(100)));
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    pub fn with_sensors(
+        mut self,
+        sensors: Sensors,
+        settings: MekfSettings,
+        seed: u64,
+    ) -> Result<Self, ParamError> {
+        self.flight = Some(Flight::new(sensors, settings, self.dt)?);
+        self.noise = None;
+        self.noise_seed = seed;
+        Ok(self)
+    }
+
+    /// The flight sensors and the MEKF's start, if any.
+    #[must_use]
+    pub fn flight(&self) -> Option<&Flight> {
+        self.flight.as_ref()
     }
 
     /// The same options drawing the noise from stream `stream` of the seed (Monte Carlo run
@@ -189,7 +234,8 @@ impl<T: RealField + Copy> Options<T> {
         self
     }
 
-    /// The noise generator of stream `stream` of these options' seed, if they have noise
+    /// The noise generator (the paper's, or the flight stage) of stream `stream` of these
+    /// options' seed, if they have one
     /// (what a run with [`with_noise_stream`](Self::with_noise_stream)`(stream)` draws from).
     ///
     /// # Examples
@@ -202,8 +248,11 @@ impl<T: RealField + Copy> Options<T> {
     /// ```
     #[must_use]
     pub fn noise_source(&self, stream: u64) -> Option<Noise> {
-        self.noise
-            .map(|level| Noise::new(level, self.noise_seed, stream))
+        match (self.noise, self.flight) {
+            (Some(level), _) => Some(Noise::new(level, self.noise_seed, stream)),
+            (None, Some(flight)) => Some(Noise::flight(flight, self.noise_seed, stream)),
+            (None, None) => None,
+        }
     }
 
     /// A constant disturbance torque added to the applied torque (N m), unknown to the
@@ -381,6 +430,8 @@ pub struct Sample<T: SimdRealField + Copy> {
     pub energy: T,
     /// The wheel speeds and motor torques, when the body carries wheels.
     pub wheels: Option<WheelSample<T>>,
+    /// The flight stage's estimate beside the truth, with flight sensors.
+    pub estimate: Option<EstimateSample<T>>,
 }
 
 impl<W: SimdRealField + Copy> Sample<W>
@@ -406,6 +457,7 @@ where
             q_err_measured: self.q_err_measured.extract(lane),
             energy: self.energy.extract(lane),
             wheels: self.wheels.map(|w| w.lane(lane)),
+            estimate: self.estimate.map(|e| estimate_lane(&e, lane)),
         }
     }
 }
@@ -702,7 +754,11 @@ where
         results,
     } = lanes;
     let n = W::LANES;
-    let noise_lanes = if options.noise.is_some() { n } else { 0 };
+    let noise_lanes = if options.noise.is_some() || options.flight.is_some() {
+        n
+    } else {
+        0
+    };
     // The lanes' states are bits of a `u32`.
     if n > 32 || references.len() != n || results.len() != n || noise.len() != noise_lanes {
         return Err(ParamError::new("lanes", Rule::NotOnePerLane { lanes: n }));
@@ -801,6 +857,7 @@ where
                 },
                 energy: energy_sq.simd_sqrt(),
                 wheels: vehicle.wheels(&extra, &drive),
+                estimate: pack_estimate::<W>(noise),
             };
             recorders.record(&sample, active);
         }
@@ -843,6 +900,65 @@ where
         };
     }
     Ok(())
+}
+
+/// The flight stage's samples of the lanes side by side, or `None` without flight sensors.
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+fn pack_estimate<W>(noise: &[Noise]) -> Option<EstimateSample<W>>
+where
+    W: SimdRealField + Copy,
+    W::Element: RealField + Copy,
+{
+    let first = noise.first()?.estimate::<W::Element>()?;
+    let v3 = |v: &Vector3<W::Element>| v.map(W::splat);
+    let mut e = EstimateSample {
+        q_hat: first.q_hat.map(W::splat),
+        omega_hat: v3(&first.omega_hat),
+        omega_gyro: v3(&first.omega_gyro),
+        bias_hat: v3(&first.bias_hat),
+        bias: v3(&first.bias),
+        attitude_error: v3(&first.attitude_error),
+        sigma_attitude: v3(&first.sigma_attitude),
+        sigma_bias: v3(&first.sigma_bias),
+        nees: W::splat(first.nees),
+        nis: W::splat(first.nis),
+    };
+    for (lane, source) in noise.iter().enumerate().skip(1) {
+        let Some(x) = source.estimate::<W::Element>() else {
+            continue;
+        };
+        replace(&mut e.q_hat, lane, &x.q_hat);
+        replace(&mut e.omega_hat, lane, &x.omega_hat);
+        replace(&mut e.omega_gyro, lane, &x.omega_gyro);
+        replace(&mut e.bias_hat, lane, &x.bias_hat);
+        replace(&mut e.bias, lane, &x.bias);
+        replace(&mut e.attitude_error, lane, &x.attitude_error);
+        replace(&mut e.sigma_attitude, lane, &x.sigma_attitude);
+        replace(&mut e.sigma_bias, lane, &x.sigma_bias);
+        e.nees.replace(lane, x.nees);
+        e.nis.replace(lane, x.nis);
+    }
+    Some(e)
+}
+
+/// Lane `lane` of a batched flight-stage sample.
+fn estimate_lane<W>(e: &EstimateSample<W>, lane: usize) -> EstimateSample<W::Element>
+where
+    W: SimdRealField + Copy,
+    W::Element: RealField + Copy,
+{
+    EstimateSample {
+        q_hat: extract(&e.q_hat, lane),
+        omega_hat: extract(&e.omega_hat, lane),
+        omega_gyro: extract(&e.omega_gyro, lane),
+        bias_hat: extract(&e.bias_hat, lane),
+        bias: extract(&e.bias, lane),
+        attitude_error: extract(&e.attitude_error, lane),
+        sigma_attitude: extract(&e.sigma_attitude, lane),
+        sigma_bias: extract(&e.sigma_bias, lane),
+        nees: e.nees.extract(lane),
+        nis: e.nis.extract(lane),
+    }
 }
 
 /// The lanes' desired motions at time `t`, side by side.

@@ -103,6 +103,14 @@ pub enum Rule {
         /// The number of wheels.
         count: u32,
     },
+    /// A sensor latency (in samples) longer than the sensor's period (in samples): a second
+    /// measurement would be taken before the first arrives.
+    LongerThanPeriod {
+        /// The period, in samples of the loop.
+        period: usize,
+    },
+    /// A time window whose end is not after its start.
+    EmptyWindow,
 }
 
 /// A number in a message, short at any magnitude: as `Display` writes it (to `digits`
@@ -174,6 +182,10 @@ impl fmt::Display for Rule {
             Self::NoSuchWheel { count } => {
                 write!(f, "must name a wheel: an index from 0 to {}", count.saturating_sub(1))
             }
+            Self::LongerThanPeriod { period } => {
+                write!(f, "must not exceed the sensor's period ({period} samples)")
+            }
+            Self::EmptyWindow => f.write_str("must end after it starts"),
             Self::NotOneOf(choices) => {
                 f.write_str("must be one of ")?;
                 for (i, c) in choices.iter().enumerate() {

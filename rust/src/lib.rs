@@ -16,7 +16,9 @@
 //! | [`rk4`] | the fixed-step RK4 integrator over a small `System` trait |
 //! | [`controllers`] | the controller interface and the registry of laws: the GSMC (eq:s1, eq:CtrlS1), the Euclidean baseline (eq:s0, a reconstruction), quaternion PD, hybrid quaternion, geometric SO(3), MRP feedback; the shared feed-forward, sign rule and matched gains |
 //! | [`reference`](mod@reference) | desired trajectories `q_d(t)`, `ω_d(t)` |
-//! | [`noise`] | the paper's measurement noise, seeded |
+//! | [`noise`] | what the controller sees: the paper's measurement noise, or the flight stage, seeded |
+//! | [`sensors`] | flight sensors: a star tracker, a gyro with Farrenkopf's noise |
+//! | [`estimation`] | the MEKF of attitude and gyro bias, Farrenkopf's steady state, the loop's flight stage |
 //! | [`actuators`] | reaction wheels: the wheel set, allocation and limits, friction, failures (Schaub & Junkins §4.5) |
 //! | [`vehicle`] | what the loop advances: the plant with its actuator stage (ideal torque, or the wheels) |
 //! | [`closed_loop`] | the sampled-data closed loop |
@@ -69,6 +71,7 @@ pub mod actuators;
 pub mod closed_loop;
 pub mod controllers;
 pub mod error;
+pub mod estimation;
 pub mod fixed;
 pub mod inertia;
 pub mod lagrange;
@@ -80,6 +83,7 @@ pub mod precision;
 pub mod reference;
 pub mod rk4;
 pub mod s3;
+pub mod sensors;
 pub mod so3;
 pub mod tracking;
 pub mod ts3;

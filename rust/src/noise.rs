@@ -1,4 +1,8 @@
-//! The measurement noise of §5: per control sample `n1, n2 ~ U(0, a)`, `ν ~ N(0, I4)`,
+//! What the controller sees of the state. The paper's measurement noise of §5 (the model of
+//! its Table 1 runs), or flight sensors through a MEKF ([`estimation`](crate::estimation)),
+//! drawn from the same per-run generator.
+//!
+//! The paper's noise: per control sample `n1, n2 ~ U(0, a)`, `ν ~ N(0, I4)`,
 //! `u ~ N(0, I3)`, `q_m = (q + n1 ν)/‖q + n1 ν‖`, `ω_m = ω + n2 u` (the paper: `a = 0.1`).
 //!
 //! The generator is ChaCha8 seeded from `(seed, stream)`, so a run's noise depends only on
@@ -11,6 +15,8 @@ use rand_chacha::rand_core::SeedableRng;
 use rand_distr::{Distribution, StandardNormal, StandardUniform};
 
 use crate::error::{ParamError, non_negative};
+use crate::estimation::stage::FlightState;
+use crate::estimation::{EstimateSample, Flight};
 use crate::s3::normalize;
 
 /// The amplitudes of the noise: `n1 ~ U(0, quaternion)`, `n2 ~ U(0, rate)`.
@@ -81,7 +87,7 @@ impl NoiseLevel {
     }
 }
 
-/// A seeded noise source for one run.
+/// A seeded measurement source for one run: the paper's noise or the flight stage.
 ///
 /// # Examples
 /// ```
@@ -94,8 +100,17 @@ impl NoiseLevel {
 /// ```
 #[derive(Clone, Debug)]
 pub struct Noise {
-    level: NoiseLevel,
+    kind: Kind,
     rng: ChaCha8Rng,
+}
+
+/// Which measurement model a [`Noise`] draws. The flight stage holds a MEKF (1 kB); the
+/// core has no heap to box it in, and a run owns one such value.
+#[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)]
+enum Kind {
+    Paper(NoiseLevel),
+    Flight(FlightState),
 }
 
 impl Noise {
@@ -112,9 +127,30 @@ impl Noise {
     /// ```
     #[must_use]
     pub fn new(level: NoiseLevel, seed: u64, stream: u64) -> Self {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        rng.set_stream(stream);
-        Self { level, rng }
+        Self {
+            kind: Kind::Paper(level),
+            rng: generator(seed, stream),
+        }
+    }
+
+    /// The flight stage of run `stream` of the seed `seed`: its sensors' noise, the gyro's
+    /// bias walk and the MEKF's initial error are all drawn from this generator. Each call of
+    /// [`measure`](Self::measure) is the next sample of the loop, the first at `t = 0`.
+    #[must_use]
+    pub fn flight(flight: Flight, seed: u64, stream: u64) -> Self {
+        Self {
+            kind: Kind::Flight(FlightState::new(flight)),
+            rng: generator(seed, stream),
+        }
+    }
+
+    /// The flight stage's view of the last sample (none for the paper's noise), in `T`.
+    #[must_use]
+    pub fn estimate<T: RealField + Copy>(&self) -> Option<EstimateSample<T>> {
+        match &self.kind {
+            Kind::Paper(_) => None,
+            Kind::Flight(f) => Some(f.sample().cast()),
+        }
     }
 
     fn normal(&mut self) -> f64 {
@@ -141,8 +177,16 @@ impl Noise {
         q: &Vector4<T>,
         omega: &Vector3<T>,
     ) -> (Vector4<T>, Vector3<T>) {
-        let n1 = self.uniform(self.level.quaternion);
-        let n2 = self.uniform(self.level.rate);
+        let level = match &mut self.kind {
+            Kind::Paper(level) => *level,
+            Kind::Flight(f) => {
+                let to = |x: T| x.to_subset().unwrap_or(f64::NAN);
+                let (q_hat, omega_hat) = f.measure(&mut self.rng, &q.map(to), &omega.map(to));
+                return (q_hat.map(convert), omega_hat.map(convert));
+            }
+        };
+        let n1 = self.uniform(level.quaternion);
+        let n2 = self.uniform(level.rate);
         let nu = Vector4::new(self.normal(), self.normal(), self.normal(), self.normal());
         let u = Vector3::new(self.normal(), self.normal(), self.normal());
         let qn = q + nu.map(|v| convert::<f64, T>(v * n1));
@@ -151,4 +195,11 @@ impl Noise {
         let w_m = omega + u.map(|v| convert::<f64, T>(v * n2));
         (q_m, w_m)
     }
+}
+
+/// ChaCha8 seeded from `seed`, on stream `stream`.
+fn generator(seed: u64, stream: u64) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(stream);
+    rng
 }

@@ -142,6 +142,42 @@ fn kernels<T: RealField + Copy>() {
     let mut noise = Noise::new(NoiseLevel::PAPER, 7, 0);
     let (_, n) = count(|| black_box(noise.measure(black_box(&q), &omega)));
     assert_eq!(n, 0, "Noise::measure");
+
+    let (sensors, settings) = flight();
+    let mut mekf =
+        geosmc::estimation::Mekf::<T>::new(q, Vector3::zeros(), c(1e-3), c(1e-4), c(2e-5), c(5e-7));
+    let r = sensors.star_tracker.covariance::<T>();
+    let (_, n) = count(|| {
+        mekf.propagate(black_box(&omega), c(1e-3));
+        mekf.capture();
+        mekf.propagate(black_box(&omega), c(1e-3));
+        black_box(mekf.update(black_box(&q), &r))
+    });
+    assert_eq!(n, 0, "Mekf: propagate, capture, update");
+    let flight = geosmc::estimation::Flight::new(sensors, settings, 1e-3).unwrap();
+    let mut stage = Noise::flight(flight, 7, 0);
+    let (_, n) = count(|| {
+        for _ in 0..300 {
+            black_box(stage.measure(black_box(&q), &omega));
+        }
+        black_box(stage.estimate::<T>())
+    });
+    assert_eq!(n, 0, "the flight stage");
+}
+
+/// A star tracker (10 Hz, 5 ms late) and a gyro with a bias, and the MEKF's start.
+fn flight() -> (geosmc::sensors::Sensors, geosmc::estimation::MekfSettings) {
+    use geosmc::sensors::{Gyro, Sensors, StarTracker};
+    let sensors = Sensors {
+        star_tracker: StarTracker::new(3e-5, 2e-4, [0.0, 0.0, 1.0], 0.1)
+            .unwrap()
+            .with_latency(5),
+        gyro: Gyro::new(2e-5, 5e-7, [1e-4, -2e-4, 5e-5]).unwrap(),
+    };
+    (
+        sensors,
+        geosmc::estimation::MekfSettings::new(1e-3, 1e-4).unwrap(),
+    )
 }
 
 #[test]
@@ -150,13 +186,23 @@ fn one_command_and_one_step_do_not_allocate() {
     kernels::<f32>();
 }
 
-/// Table 1 for `steps` steps with the paper's noise, every sample kept.
-fn noisy_run<T: RealField + Copy>(name: &str, controller: &mut AnyController<T>, steps: usize) {
+/// Table 1 for `steps` steps with the paper's noise, or the flight sensors, every sample
+/// kept.
+fn noisy_run<T: RealField + Copy>(
+    name: &str,
+    controller: &mut AnyController<T>,
+    steps: usize,
+    sensors: bool,
+) {
     let body = RigidBody::new(common::paper_inertia_in::<T>());
     let r = reference::<T>();
-    let options = Options::new(c(1e-3), steps)
-        .unwrap()
-        .with_noise(NoiseLevel::PAPER, 1);
+    let options = Options::new(c(1e-3), steps).unwrap();
+    let options = if sensors {
+        let (sensors, settings) = flight();
+        options.with_sensors(sensors, settings, 1).unwrap()
+    } else {
+        options.with_noise(NoiseLevel::PAPER, 1)
+    };
     let samples = options.recorded_samples();
     let mut keep = Keep(Vec::with_capacity(samples));
     let (result, n) = count(|| {
@@ -178,11 +224,13 @@ fn noisy_run<T: RealField + Copy>(name: &str, controller: &mut AnyController<T>,
 
 #[test]
 fn a_noisy_closed_loop_run_does_not_allocate() {
-    for (name, mut law) in common::every_law(common::paper_inertia_in::<f64>()) {
-        noisy_run::<f64>(&name, &mut law, 10_000);
-    }
-    for (name, mut law) in common::every_law(common::paper_inertia_in::<f32>()) {
-        noisy_run::<f32>(&name, &mut law, 10_000);
+    for sensors in [false, true] {
+        for (name, mut law) in common::every_law(common::paper_inertia_in::<f64>()) {
+            noisy_run::<f64>(&name, &mut law, 10_000, sensors);
+        }
+        for (name, mut law) in common::every_law(common::paper_inertia_in::<f32>()) {
+            noisy_run::<f32>(&name, &mut law, 10_000, sensors);
+        }
     }
 }
 

@@ -19,8 +19,8 @@ use geosmc::monte_carlo::{Draw, Spread, Study};
 use geosmc::precision::Cast;
 use geosmc::vehicle::AnyVehicle;
 use geosmc::{
-    AnyController, ControlLaw, Gsmc, Inertia, Noise, NoiseLevel, Options, Profile, Recorder,
-    Reference, RigidBody, Sample, SignMode,
+    AnyController, ControlLaw, Gsmc, Inertia, NoiseLevel, Options, Profile, Recorder, Reference,
+    RigidBody, Sample, SignMode,
 };
 use geosmc_batch::{Batch, Engine, Isa, Lanes, Start, simulate};
 use nalgebra::{Matrix3, RealField, Vector3, Vector4, convert};
@@ -70,15 +70,33 @@ fn study<T: RealField + Copy>(c: AnyController<T>, options: Options<T>) -> Study
 }
 
 /// The option sets: plain; saturated at 0.2 N m (Table 1's laws exceed it at the start of
-/// most runs, not all); noisy.
+/// most runs, not all); noisy; flight sensors through the MEKF.
 fn option_sets<T: RealField + Copy>() -> Vec<(&'static str, Options<T>)> {
+    use geosmc::estimation::MekfSettings;
+    use geosmc::sensors::{Gyro, Sensors, StarTracker};
     let base = Options::new(convert(1e-3), 3000).unwrap();
+    let sensors = Sensors {
+        star_tracker: StarTracker::new(3e-5, 2e-4, [0.0, 0.0, 1.0], 0.05)
+            .unwrap()
+            .with_latency(3)
+            .with_outage(1.0, 1.5)
+            .unwrap(),
+        gyro: Gyro::new(2e-5, 5e-7, [1e-3, -2e-3, 5e-4]).unwrap(),
+    };
+    let settings = MekfSettings::new(1e-2, 1e-3).unwrap();
     vec![
         ("plain", base),
         ("saturated", base.with_tau_max(convert(0.2)).unwrap()),
         (
             "noisy",
             base.with_noise(NoiseLevel::PAPER, 11)
+                .with_record_every(7)
+                .unwrap(),
+        ),
+        (
+            "flight",
+            base.with_sensors(sensors, settings, 12)
+                .unwrap()
                 .with_record_every(7)
                 .unwrap(),
         ),
@@ -148,6 +166,25 @@ impl Recorder<f64> for Trace {
             .extend(s.q.iter().chain(&s.omega).chain(&s.tau).chain(&s.q_d));
         self.0.extend(s.diagnostics.s.iter().flatten());
         self.0.extend(s.diagnostics.h);
+        if let Some(e) = &s.estimate {
+            self.0
+                .extend(e.q_hat.iter().chain(&e.omega_hat).chain(&e.omega_gyro));
+            self.0
+                .extend(e.bias_hat.iter().chain(&e.bias).chain(&e.attitude_error));
+            self.0.extend(e.sigma_attitude.iter().chain(&e.sigma_bias));
+            self.0.extend([e.nees, e.nis]);
+        }
+    }
+}
+
+/// The options of run `i` of the batch: its own seed.
+fn seeded(options: &Options<f64>, i: u64) -> Options<f64> {
+    match options.flight() {
+        Some(f) => options
+            .with_sensors(*f.sensors(), *f.settings(), 100 + i)
+            .unwrap(),
+        None if options.noise().is_some() => options.with_noise(NoiseLevel::PAPER, 100 + i),
+        None => *options,
     }
 }
 
@@ -172,9 +209,7 @@ fn simulate_equals_scalar_runs() {
                     q0,
                     omega0: Vector3::new(0.05 * i as f64, -0.1, 0.02),
                     reference: Reference::new(q_d0, profile).unwrap(),
-                    noise: options
-                        .noise_source(0)
-                        .map(|_| Noise::new(NoiseLevel::PAPER, 100 + i, 0)),
+                    noise: seeded(options, i).noise_source(0),
                 }
             })
             .collect()
@@ -196,8 +231,7 @@ fn simulate_equals_scalar_runs() {
                 let out = simulate(isa, &batch, &starts, &mut traces).unwrap();
                 for (i, s) in starts.iter().enumerate() {
                     let mut alone = Trace::default();
-                    let seeded = options.with_noise(NoiseLevel::PAPER, 100 + i as u64);
-                    let options = if s.noise.is_some() { &seeded } else { &options };
+                    let options = &seeded(&options, i as u64);
                     let end = run(
                         &RigidBody::new(m()),
                         &mut c.clone(),

@@ -12,6 +12,7 @@ mod fuzz;
 mod group_axioms;
 mod internals;
 mod lagrange_props;
+mod mekf;
 mod plant;
 mod s3_props;
 mod so3_props;
