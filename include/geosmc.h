@@ -79,6 +79,12 @@ typedef enum {
   GEOSMC_STATUS_EXCEEDS_BODY = 34,
   // An index that does not name one of the wheels (the core's reaction wheels).
   GEOSMC_STATUS_NO_SUCH_WHEEL = 35,
+  // A sensor's latency longer than its period (the core's flight sensors; no C function
+  // returns it).
+  GEOSMC_STATUS_LONGER_THAN_PERIOD = 36,
+  // A time window whose end is not after its start (the core's star-tracker outages; no
+  // C function returns it).
+  GEOSMC_STATUS_EMPTY_WINDOW = 37,
 } GeosmcStatus;
 
 // The sign rule of Remark 1 (`geosmc.SignMode`): the value passed as `sign_mode`.
@@ -139,6 +145,18 @@ typedef struct {
   uint32_t tag;
   uint64_t storage[72];
 } GeosmcControllerF64;
+
+// Storage for a MEKF in single precision; initialize with `geosmc_mekf_init_f32`.
+typedef struct {
+  uint32_t tag;
+  uint64_t storage[40];
+} GeosmcMekfF32;
+
+// Storage for a MEKF in double precision; initialize with `geosmc_mekf_init_f64`.
+typedef struct {
+  uint32_t tag;
+  uint64_t storage[80];
+} GeosmcMekfF64;
 
 // Storage for a reference in single precision; initialize with
 // `geosmc_reference_init_f32`.
@@ -535,6 +553,143 @@ GeosmcStatus geosmc_mrp_feedback_init_f64(GeosmcControllerF64 *out,
                                           int32_t gyroscopic,
                                           const double *known_torque,
                                           GeosmcError *err);
+
+// A MEKF at the estimate `q0[4]` (a nonzero quaternion, normalized here) and gyro bias
+// `bias0[3]` (rad/s), with `P₀ = diag(attitude_sigma² I, bias_sigma² I)` (rad, rad/s), for a
+// gyro of angle random walk `angle_random_walk` (rad/s^½) and rate random walk
+// `rate_random_walk` (rad/s^{3/2}); all σ ≥ 0.
+//
+// # Safety
+// `out`, `err` `NULL` or caller-owned; `q0` `NULL` or 4 floats, `bias0` `NULL` or 3.
+GeosmcStatus geosmc_mekf_init_f32(GeosmcMekfF32 *out,
+                                  const float *q0,
+                                  const float *bias0,
+                                  float attitude_sigma,
+                                  float bias_sigma,
+                                  float angle_random_walk,
+                                  float rate_random_walk,
+                                  GeosmcError *err);
+
+// As [`geosmc_mekf_init_f32`], in double precision.
+//
+// # Safety
+// As [`geosmc_mekf_init_f32`].
+GeosmcStatus geosmc_mekf_init_f64(GeosmcMekfF64 *out,
+                                  const double *q0,
+                                  const double *bias0,
+                                  double attitude_sigma,
+                                  double bias_sigma,
+                                  double angle_random_walk,
+                                  double rate_random_walk,
+                                  GeosmcError *err);
+
+// Advances the estimate and its covariance over `dt` (s, > 0) with the gyro reading
+// `omega_gyro[3]` (rad/s) held: `q̂ ← q̂ ⊗ exp((ω_m − b̂) dt)`, `P ← Φ P Φᵀ + Q`. A state that
+// would become non-finite is refused and the filter left as it was.
+//
+// # Safety
+// `m` `NULL` or an initialized handle nobody else uses during the call; `omega_gyro`
+// `NULL` or 3 floats.
+GeosmcStatus geosmc_mekf_propagate_f32(GeosmcMekfF32 *m,
+                                       const float *omega_gyro,
+                                       float dt);
+
+// As [`geosmc_mekf_propagate_f32`], in double precision.
+//
+// # Safety
+// As [`geosmc_mekf_propagate_f32`].
+GeosmcStatus geosmc_mekf_propagate_f64(GeosmcMekfF64 *m, const double *omega_gyro, double dt);
+
+// Marks the exposure time of a star-tracker measurement that will arrive later: the next
+// `geosmc_mekf_update_*` applies its measurement at this time, exactly (the filter carries
+// the cross-covariance). Call it after the propagation to that time.
+//
+// # Safety
+// `m` `NULL` or an initialized handle nobody else uses during the call.
+GeosmcStatus geosmc_mekf_capture_f32(GeosmcMekfF32 *m);
+
+// As [`geosmc_mekf_capture_f32`], in double precision.
+//
+// # Safety
+// As [`geosmc_mekf_capture_f32`].
+GeosmcStatus geosmc_mekf_capture_f64(GeosmcMekfF64 *m);
+
+// Applies a star-tracker measurement `q_meas[4]` (`q ⊗ exp(v)`, `v ~ N(0, R)` in the body
+// frame) with covariance `r[9]` (row-major, symmetric; see
+// `geosmc_star_tracker_covariance_*`; positive definite), taken at the last
+// `geosmc_mekf_capture_*` or, with none pending, now. Joseph form, then the reset. Writes
+// the normalized innovation squared to `nis` unless it is `NULL`. Refuses (and changes
+// nothing, the pending capture included) an `r` that is not symmetric positive definite.
+//
+// # Safety
+// `m` `NULL` or an initialized handle nobody else uses during the call; `q_meas` `NULL` or
+// 4 floats, `r` `NULL` or 9, `nis` `NULL` or 1.
+GeosmcStatus geosmc_mekf_update_f32(GeosmcMekfF32 *m,
+                                    const float *q_meas,
+                                    const float *r,
+                                    float *nis);
+
+// As [`geosmc_mekf_update_f32`], in double precision.
+//
+// # Safety
+// As [`geosmc_mekf_update_f32`].
+GeosmcStatus geosmc_mekf_update_f64(GeosmcMekfF64 *m,
+                                    const double *q_meas,
+                                    const double *r,
+                                    double *nis);
+
+// The attitude estimate `q_out[4]`, the bias estimate `bias_out[3]` (rad/s) and, unless
+// `sigma_out` is `NULL`, the filter's 1σ `sigma_out[6]`: attitude (rad) then bias (rad/s).
+//
+// # Safety
+// `m` `NULL` or an initialized handle; `q_out` `NULL` or 4 floats, `bias_out` `NULL` or
+// 3, `sigma_out` `NULL` or 6.
+GeosmcStatus geosmc_mekf_estimate_f32(GeosmcMekfF32 *m,
+                                      float *q_out,
+                                      float *bias_out,
+                                      float *sigma_out);
+
+// As [`geosmc_mekf_estimate_f32`], in double precision.
+//
+// # Safety
+// As [`geosmc_mekf_estimate_f32`].
+GeosmcStatus geosmc_mekf_estimate_f64(GeosmcMekfF64 *m,
+                                      double *q_out,
+                                      double *bias_out,
+                                      double *sigma_out);
+
+// The rate estimate `omega_out[3] = omega_gyro − b̂` (rad/s) for a gyro reading
+// `omega_gyro[3]`: what the controller is given with `geosmc_mekf_estimate_*`'s attitude.
+//
+// # Safety
+// `m` `NULL` or an initialized handle; arrays `NULL` or of 3 floats.
+GeosmcStatus geosmc_mekf_rate_f32(GeosmcMekfF32 *m, const float *omega_gyro, float *omega_out);
+
+// As [`geosmc_mekf_rate_f32`], in double precision.
+//
+// # Safety
+// As [`geosmc_mekf_rate_f32`].
+GeosmcStatus geosmc_mekf_rate_f64(GeosmcMekfF64 *m, const double *omega_gyro, double *omega_out);
+
+// A star tracker's error covariance in the body frame, `r_out[9]` (row-major):
+// `σ_c² I + (σ_b² − σ_c²) b̂ b̂ᵀ` for 1σ errors `cross_boresight` and `about_boresight`
+// (rad, ≥ 0) and the boresight `boresight[3]` (nonzero; normalized here).
+//
+// # Safety
+// `boresight` `NULL` or 3 floats, `r_out` `NULL` or 9.
+GeosmcStatus geosmc_star_tracker_covariance_f32(float cross_boresight,
+                                                float about_boresight,
+                                                const float *boresight,
+                                                float *r_out);
+
+// As [`geosmc_star_tracker_covariance_f32`], in double precision.
+//
+// # Safety
+// As [`geosmc_star_tracker_covariance_f32`].
+GeosmcStatus geosmc_star_tracker_covariance_f64(double cross_boresight,
+                                                double about_boresight,
+                                                const double *boresight,
+                                                double *r_out);
 
 // The reference `q_d(t) = q_d0 ⊗ exp(ω_d t)` from `q_d0[4]` (normalized) with the constant
 // body rate `omega_d[3]` (rad/s), at `t = 0`.

@@ -11,7 +11,9 @@ torque with it, the allocation, the step of body and wheels). It exits 1 if the 
 calibration does not hold, a run exhausts the stack, or a result is farther from the host
 than the tolerance: 1e-5 in f32 (the issue's target), 1e-12 in f64. The last two lines are
 the headline numbers: the GSMC's f32 step on the Cortex-M4F with ideal torque, and on four
-wheels.
+wheels; then the MEKF's f32 propagation on the Cortex-M4F. Rows named `<controller>+mekf` fly
+the law on a MEKF's estimate; the MEKF's calls alone (`mekf` lines: a propagation, a
+star-tracker update) are a table of their own.
 """
 
 from __future__ import annotations
@@ -57,13 +59,16 @@ def parse(path: Path) -> dict:
         raise SystemExit(f"embedded: {path.name} did not finish: {lines[-1:]}")
     rows: dict[tuple[str, str], dict] = {}
     calib = []
+    mekf: dict[tuple[str, str], tuple[int, int]] = {}
     for line in lines:
         f = line.split()
         if f[0] == "calib":
             calib.append((int(f[1]), int(f[2])))
+        elif f[0] == "mekf":
+            mekf[(f[1], f[2])] = (int(f[3]), int(f[4]))
         elif f[0] in ("eval", "step", "stack", "initstack"):
             rows.setdefault((f[1], f[2]), {})[f[0]] = (int(f[3]), int(f[4]))
-    return {"calib": calib, "rows": rows, "states": states(lines)}
+    return {"calib": calib, "rows": rows, "states": states(lines), "mekf": mekf}
 
 
 def size(path: Path) -> tuple[int, int, int]:
@@ -96,6 +101,7 @@ def main(folder: Path) -> int:
     print("|---|---|---|---:|---:|---:|---:|---:|---:|")
     sizes = {}
     estimates = []
+    filters = []
     for board, cpu in BOARDS.items():
         path = folder / f"{board}.txt"
         if not path.exists():
@@ -106,6 +112,8 @@ def main(folder: Path) -> int:
         flight = size(folder / f"{board}.flight.size")[0]
         peak = max(max(r["stack"][1], r["initstack"][1]) for r in run["rows"].values())
         sizes[board] = (cpu, k, flight, text, data, bss, peak)
+        for (precision, call), (calls, t) in sorted(run["mekf"].items()):
+            filters.append((cpu, precision, call, t * k / calls))
         for (precision, name), r in run["rows"].items():
             ev = r["eval"][1] * k / r["eval"][0]
             st = r["step"][1] * k / r["step"][0]
@@ -143,6 +151,14 @@ def main(folder: Path) -> int:
                 headline = st
             if (cpu, name, precision) == ("Cortex-M4F", "gsmc+rw", "f32"):
                 on_wheels = st
+    if filters:
+        print()
+        print("The MEKF's calls alone (embedded/firmware/main.c, mekf_calls):")
+        print()
+        print("| board | precision | call | instructions / call |")
+        print("|---|---|---|---:|")
+        for cpu, precision, call, per in filters:
+            print(f"| {cpu} | {precision} | {call} | {per:,.0f} |")
     print()
     print(
         "| board | instructions per SysTick tick (calibrated) | text, f32 flight image (B) | "
@@ -183,6 +199,12 @@ def main(folder: Path) -> int:
         f"embedded: {on_wheels:,.0f} instructions per closed-loop step on four reaction wheels "
         "(GSMC, f32, Cortex-M4F)"
     )
+    mekf = {(cpu, p, c): per for cpu, p, c, per in filters}
+    if ("Cortex-M4F", "f32", "propagate") in mekf:
+        print(
+            f"embedded: {mekf[('Cortex-M4F', 'f32', 'propagate')]:,.0f} instructions per MEKF "
+            "propagation (f32, Cortex-M4F)"
+        )
     return 1 if failed else 0
 
 

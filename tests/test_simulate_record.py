@@ -36,6 +36,11 @@ def test_result_shapes_dtypes_and_time_grid(controller):
         "energy": (n,),
         "wheel_speed": None,  # on reaction wheels only (tests/test_wheels.py)
         "wheel_torque": None,
+        # with flight sensors only (tests/test_sensors.py)
+        **dict.fromkeys(
+            ["q_hat", "omega_hat", "omega_gyro", "bias_hat", "bias", "estimation_error"]
+            + ["sigma_attitude", "sigma_bias", "nees", "nis"]
+        ),
     }
     assert set(shapes) == set(SimulationResult.columns())
     for name, shape in shapes.items():

@@ -33,18 +33,21 @@ char *table1_append_hex(char *end, unsigned long long v, int digits)
     return end;
 }
 
+static int same(const char *a, const char *b)
+{
+    while (*a && *a == *b)
+        a++, b++;
+    return *a == 0 && *b == 0;
+}
+
 int table1_on_wheels(const char *name)
 {
-    static const char *const on_wheels[2] = {"gsmc", "mrp_feedback"};
-    int i;
-    for (i = 0; i < 2; i++) {
-        const char *a = on_wheels[i], *b = name;
-        while (*a && *a == *b)
-            a++, b++;
-        if (*a == 0 && *b == 0)
-            return 1;
-    }
-    return 0;
+    return same(name, "gsmc") || same(name, "mrp_feedback");
+}
+
+int table1_on_mekf(const char *name)
+{
+    return same(name, "gsmc");
 }
 
 long table1_steps_on_wheels(long steps)

@@ -10,6 +10,12 @@
  *   initstack <precision> <name> 0 <bytes>    peak stack of the run's init (painted stack)
  *   stack <precision> <name> 0 <bytes>        peak stack of its calls after the init
  *   state <precision> <name> <k> ...          samples of the run, as the host prints them
+ *   mekf <precision> <call> <calls> <ticks>   the MEKF's calls alone: "propagate" (one gyro
+ *                                             step) and "update" (a star-tracker update)
+ *
+ * Rows named "<name>+mekf" fly the law on the estimate of a MEKF (table1.h): a step is the
+ * gyro read, the MEKF's propagation, its estimate, the law and the plant, with a star-tracker
+ * update every TABLE1_ST_PERIOD steps (ten of the thousand timed steps).
  *
  * Built with -DMIX it runs only MIX_CALLS evaluations and MIX_STEPS steps per controller and
  * precision, each group between two calls of mix_mark(), for an instruction trace
@@ -152,16 +158,16 @@ __attribute__((noinline)) void mix_mark(void)
 /* One precision: the evaluation count, the timed steps, the run's samples, the peak stack;
  * on wheels if `wheels` (storage for them, in the caller's frame, so that only the runs on
  * wheels count it in their stack) is not NULL. */
-#define MEASURE(SUFFIX, TYPE, WHEELS, PRECISION, STEPS)                                       \
+#define MEASURE(SUFFIX, TYPE, WHEELS, MEKF, REAL, PRECISION, STEPS)                           \
     __attribute__((noinline)) static int run_##SUFFIX(const char *name, const char *label,    \
-                                                      WHEELS *wheels, long steps)             \
+                                                      WHEELS *wheels, MEKF *mekf, long steps) \
     {                                                                                         \
         TYPE run;                                                                             \
         char line[TABLE1_LINE];                                                               \
         uint32_t t0 = 0, t1;                                                                  \
         long i;                                                                               \
         stack_paint();                                                                        \
-        if (table1_init_##SUFFIX(&run, name, wheels))                                         \
+        if (table1_init_##SUFFIX(&run, name, wheels, mekf))                                   \
             return 1;                                                                         \
         emit("initstack", PRECISION, label, 0, stack_peak());                                 \
         stack_paint();                                                                        \
@@ -175,7 +181,7 @@ __attribute__((noinline)) void mix_mark(void)
         t1 = now();                                                                           \
         MARK();                                                                               \
         emit("eval", PRECISION, label, EVALS, ticks(t0, t1));                                 \
-        if (table1_init_##SUFFIX(&run, name, wheels))                                         \
+        if (table1_init_##SUFFIX(&run, name, wheels, mekf))                                   \
             return 1;                                                                         \
         stack_paint();                                                                        \
         for (;;) {                                                                            \
@@ -206,21 +212,65 @@ __attribute__((noinline)) void mix_mark(void)
     __attribute__((noinline)) static int on_wheels_##SUFFIX(const char *name, const char *label) \
     {                                                                                         \
         WHEELS storage;                                                                       \
-        return run_##SUFFIX(name, label, &storage, table1_steps_on_wheels(STEPS));            \
+        return run_##SUFFIX(name, label, &storage, NULL, table1_steps_on_wheels(STEPS));      \
     }                                                                                         \
-    static int measure_##SUFFIX(const char *name, const char *label, int wheeled)             \
+    __attribute__((noinline)) static int on_mekf_##SUFFIX(const char *name, const char *label) \
     {                                                                                         \
-        return wheeled ? on_wheels_##SUFFIX(name, label) : run_##SUFFIX(name, label, NULL, STEPS); \
+        MEKF storage;                                                                         \
+        return run_##SUFFIX(name, label, NULL, &storage, table1_steps_on_wheels(STEPS));      \
+    }                                                                                         \
+    static int measure_##SUFFIX(const char *name, const char *label, int wheeled, int estimated) \
+    {                                                                                         \
+        if (estimated)                                                                        \
+            return on_mekf_##SUFFIX(name, label);                                             \
+        return wheeled ? on_wheels_##SUFFIX(name, label) : run_##SUFFIX(name, label, NULL, NULL, STEPS); \
+    }                                                                                         \
+    /* The MEKF's calls alone, from the state of a Table 1 run's filter: EVALS propagations \
+     * at a rate of 0.1 rad/s, then EVALS / 10 star-tracker updates (each after a capture   \
+     * and one propagation, so that it applies the delayed measurement). */                 \
+    __attribute__((noinline, unused)) static int mekf_calls_##SUFFIX(void)                    \
+    {                                                                                         \
+        static const REAL q[4] = {1, 0, 0, 0}, z3[3] = {0, 0, 0}, b[3] = {0, 0, 1};           \
+        static const REAL w[3] = {0.01, -0.02, 0.1};                                          \
+        MEKF f;                                                                               \
+        REAL r[9];                                                                            \
+        uint32_t t0, total = 0;                                                               \
+        long i;                                                                               \
+        if (geosmc_star_tracker_covariance_##SUFFIX((REAL)2.4240684055476800e-05,             \
+                                                    (REAL)1.9392547244381440e-04, b, r) ||   \
+            geosmc_mekf_init_##SUFFIX(&f, q, z3, (REAL)1e-3, (REAL)1e-2, (REAL)1e-5,          \
+                                      (REAL)1e-7, NULL))                                      \
+            return 1;                                                                         \
+        t0 = now();                                                                           \
+        for (i = 0; i < EVALS; i++)                                                           \
+            geosmc_mekf_propagate_##SUFFIX(&f, w, (REAL)TABLE1_DT);                           \
+        emit("mekf", PRECISION, "propagate", EVALS, ticks(t0, now()));                        \
+        for (i = 0; i < EVALS / 10; i++) {                                                    \
+            REAL q_hat[4], bias[3];                                                           \
+            geosmc_mekf_capture_##SUFFIX(&f);                                                 \
+            geosmc_mekf_propagate_##SUFFIX(&f, w, (REAL)TABLE1_DT);                           \
+            geosmc_mekf_estimate_##SUFFIX(&f, q_hat, bias, NULL);                             \
+            t0 = now();                                                                       \
+            if (geosmc_mekf_update_##SUFFIX(&f, q_hat, r, NULL))                              \
+                return 1;                                                                     \
+            total += ticks(t0, now());                                                        \
+        }                                                                                     \
+        emit("mekf", PRECISION, "update", EVALS / 10, total);                                 \
+        return 0;                                                                             \
     }
 
-MEASURE(f32, Table1F32, GeosmcWheelsF32, "f32", STEPS_F32)
+MEASURE(f32, Table1F32, GeosmcWheelsF32, GeosmcMekfF32, float, "f32", STEPS_F32)
 #ifndef F32_ONLY
-MEASURE(f64, Table1F64, GeosmcWheelsF64, "f64", STEPS_F64)
+MEASURE(f64, Table1F64, GeosmcWheelsF64, GeosmcMekfF64, double, "f64", STEPS_F64)
 #else
 /* The single-precision flight image: built only for its size (scripts/embedded.sh). */
-static int measure_f64(const char *name, const char *label, int wheeled)
+static int measure_f64(const char *name, const char *label, int wheeled, int estimated)
 {
-    (void)name, (void)label, (void)wheeled;
+    (void)name, (void)label, (void)wheeled, (void)estimated;
+    return 0;
+}
+__attribute__((unused)) static int mekf_calls_f64(void)
+{
     return 0;
 }
 #endif
@@ -229,7 +279,7 @@ int main(void)
 {
     size_t i, n = geosmc_controller_count();
     char name[32], label[40];
-    int wheeled;
+    int wheeled, estimated;
     SYST_RVR = 0xFFFFFFu;
     SYST_CVR = 0;
     SYST_CSR = 5; /* enabled, processor clock, no interrupt */
@@ -241,12 +291,25 @@ int main(void)
             return 1;
         for (wheeled = 0; wheeled <= table1_on_wheels(name); wheeled++) {
             table1_append(table1_append(label, name), wheeled ? "+rw" : "");
-            if (measure_f32(name, label, wheeled) || measure_f64(name, label, wheeled)) {
+            if (measure_f32(name, label, wheeled, 0) || measure_f64(name, label, wheeled, 0)) {
                 semihost_write("error: a Table 1 run failed\n");
                 return 1;
             }
         }
+        for (estimated = 1; estimated <= table1_on_mekf(name); estimated++) {
+            table1_append(table1_append(label, name), "+mekf");
+            if (measure_f32(name, label, 0, 1) || measure_f64(name, label, 0, 1)) {
+                semihost_write("error: a Table 1 run on the MEKF failed\n");
+                return 1;
+            }
+        }
     }
+#ifndef MIX
+    if (mekf_calls_f32() || mekf_calls_f64()) {
+        semihost_write("error: the MEKF's calls failed\n");
+        return 1;
+    }
+#endif
     semihost_write("done\n");
     return 0;
 }

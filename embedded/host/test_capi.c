@@ -26,13 +26,14 @@ static int failures = 0;
     } while (0)
 
 /* The Table 1 run of `name` in one precision, its samples printed (embedded/c/table1.h). */
-#define RUN(SUFFIX, TYPE, WHEELS)                                            \
-    static int run_##SUFFIX(const char *name, int wheeled, long steps, long every) \
+#define RUN(SUFFIX, TYPE, WHEELS, MEKF)                                      \
+    static int run_##SUFFIX(const char *name, int wheeled, int estimated, long steps, long every) \
     {                                                                        \
         TYPE run;                                                            \
         WHEELS storage;                                                      \
+        MEKF filter;                                                         \
         char line[TABLE1_LINE];                                              \
-        if (table1_init_##SUFFIX(&run, name, wheeled ? &storage : NULL))     \
+        if (table1_init_##SUFFIX(&run, name, wheeled ? &storage : NULL, estimated ? &filter : NULL)) \
             return 1;                                                        \
         for (;;) {                                                           \
             if (table1_command_##SUFFIX(&run) != GEOSMC_STATUS_OK)           \
@@ -48,8 +49,71 @@ static int failures = 0;
         }                                                                    \
     }
 
-RUN(f32, Table1F32, GeosmcWheelsF32)
-RUN(f64, Table1F64, GeosmcWheelsF64)
+RUN(f32, Table1F32, GeosmcWheelsF32, GeosmcMekfF32)
+RUN(f64, Table1F64, GeosmcWheelsF64, GeosmcMekfF64)
+
+/* The MEKF: refusals by name, a propagation at rest, the delayed update, the estimate. */
+static void check_mekf(void)
+{
+    const double q[4] = {1, 0, 0, 0}, zero4[4] = {0, 0, 0, 0}, z3[3] = {0, 0, 0}, b[3] = {0, 0, 1};
+    const double w[3] = {0.01, -0.02, 0.1};
+    double r[9], qq[4], bb[3], sigma[6], ww[3], nis = -1, bad_r[9];
+    GeosmcMekfF64 f;
+    GeosmcMekfF32 f32;
+    GeosmcError err;
+    int i;
+
+    memset(&f, 0, sizeof f);
+    CHECK(geosmc_mekf_propagate_f64(&f, w, 1e-3) == GEOSMC_STATUS_NOT_INITIALIZED);
+    CHECK(geosmc_mekf_init_f64(&f, zero4, z3, 1e-3, 1e-4, 1e-5, 1e-7, &err) == GEOSMC_STATUS_ZERO_QUATERNION);
+    CHECK(strcmp(err.param, "q0") == 0);
+    CHECK(geosmc_mekf_init_f64(&f, q, z3, -1e-3, 1e-4, 1e-5, 1e-7, &err) == GEOSMC_STATUS_NEGATIVE);
+    CHECK(strcmp(err.param, "attitude_sigma") == 0);
+    CHECK(geosmc_mekf_init_f64(&f, q, NULL, 1e-3, 1e-4, 1e-5, 1e-7, &err) == GEOSMC_STATUS_NULL_POINTER);
+    CHECK(strcmp(err.param, "bias0") == 0);
+    CHECK(geosmc_mekf_init_f64(&f, q, z3, 1e-3, 1e-4, 1e-5, NAN, &err) == GEOSMC_STATUS_NOT_FINITE);
+    CHECK(strcmp(err.param, "rate_random_walk") == 0);
+    CHECK(geosmc_mekf_init_f64(&f, q, z3, 1e-3, 1e-4, 1e-5, 1e-7, &err) == GEOSMC_STATUS_OK);
+    CHECK(geosmc_mekf_init_f32(&f32, NULL, NULL, 0, 0, 0, 0, &err) == GEOSMC_STATUS_NULL_POINTER);
+
+    /* The star tracker's covariance: 1 and 9 on a +z boresight. */
+    CHECK(geosmc_star_tracker_covariance_f64(1.0, 3.0, b, r) == GEOSMC_STATUS_OK);
+    CHECK(r[0] == 1 && r[4] == 1 && r[8] == 9 && r[1] == 0 && r[2] == 0);
+    CHECK(geosmc_star_tracker_covariance_f64(1.0, 3.0, z3, r) == GEOSMC_STATUS_ZERO_VECTOR);
+    CHECK(geosmc_star_tracker_covariance_f64(-1.0, 3.0, b, r) == GEOSMC_STATUS_NEGATIVE);
+    CHECK(geosmc_star_tracker_covariance_f64(2.4e-5, 1.9e-4, b, r) == GEOSMC_STATUS_OK);
+
+    /* Propagation: refusals leave the filter alone; at rest the attitude sigma grows. */
+    CHECK(geosmc_mekf_propagate_f64(&f, w, 0.0) == GEOSMC_STATUS_NOT_POSITIVE);
+    ww[0] = NAN, ww[1] = 0, ww[2] = 0;
+    CHECK(geosmc_mekf_propagate_f64(&f, ww, 1e-3) == GEOSMC_STATUS_NOT_FINITE);
+    CHECK(geosmc_mekf_estimate_f64(&f, qq, bb, sigma) == GEOSMC_STATUS_OK);
+    CHECK(sigma[0] == 1e-3 && sigma[3] == 1e-4 && qq[0] == 1);
+    for (i = 0; i < 100; i++)
+        CHECK(geosmc_mekf_propagate_f64(&f, w, 1e-3) == GEOSMC_STATUS_OK);
+    CHECK(geosmc_mekf_estimate_f64(&f, qq, bb, sigma) == GEOSMC_STATUS_OK);
+    CHECK(sigma[0] > 1e-3 && qq[3] > 0 && fabs(qq[3] - sin(0.005)) < 1e-3);
+
+    /* A measurement taken at the capture and applied 5 steps later: the filter's sigma
+       falls to the star tracker's, and the NIS is written. */
+    CHECK(geosmc_mekf_capture_f64(&f) == GEOSMC_STATUS_OK);
+    for (i = 0; i < 5; i++)
+        CHECK(geosmc_mekf_propagate_f64(&f, w, 1e-3) == GEOSMC_STATUS_OK);
+    memcpy(bad_r, r, sizeof bad_r);
+    bad_r[1] = 1e-9; /* not symmetric */
+    CHECK(geosmc_mekf_update_f64(&f, qq, bad_r, &nis) == GEOSMC_STATUS_NOT_SYMMETRIC && nis == -1);
+    for (i = 0; i < 9; i++)
+        bad_r[i] = -r[i];
+    CHECK(geosmc_mekf_update_f64(&f, qq, bad_r, &nis) == GEOSMC_STATUS_NOT_POSITIVE_DEFINITE && nis == -1);
+    CHECK(geosmc_mekf_update_f64(&f, zero4, r, &nis) == GEOSMC_STATUS_ZERO_QUATERNION);
+    CHECK(geosmc_mekf_update_f64(&f, qq, r, &nis) == GEOSMC_STATUS_OK && nis >= 0);
+    CHECK(geosmc_mekf_estimate_f64(&f, qq, bb, sigma) == GEOSMC_STATUS_OK);
+    CHECK(sigma[0] < 3e-5 && sigma[0] > 1e-5);
+    CHECK(geosmc_mekf_estimate_f64(&f, qq, bb, NULL) == GEOSMC_STATUS_OK);
+    CHECK(geosmc_mekf_rate_f64(&f, w, ww) == GEOSMC_STATUS_OK);
+    CHECK(ww[0] == w[0] - bb[0] && ww[2] == w[2] - bb[2]);
+    CHECK(geosmc_mekf_capture_f64(NULL) == GEOSMC_STATUS_NULL_POINTER);
+}
 
 /* The wheels: refusals by name, the allocation's limits, a failure, the law's wheel term. */
 static void check_wheels(void)
@@ -229,6 +293,7 @@ static void check_refusals(void)
     CHECK(qq[0] != q[0]);
 
     check_wheels();
+    check_mekf();
 }
 
 int main(int argc, char **argv)
@@ -241,12 +306,19 @@ int main(int argc, char **argv)
     for (i = 0; i < n; i++) {
         if (geosmc_controller_name(i, name, sizeof name) != GEOSMC_STATUS_OK)
             return 1;
-        int wheeled;
+        int wheeled, estimated;
         for (wheeled = 0; wheeled <= table1_on_wheels(name); wheeled++) {
             long n32 = wheeled ? table1_steps_on_wheels(steps_f32) : steps_f32;
             long n64 = wheeled ? table1_steps_on_wheels(steps_f64) : steps_f64;
-            if (run_f32(name, wheeled, n32, every) || run_f64(name, wheeled, n64, every)) {
+            if (run_f32(name, wheeled, 0, n32, every) || run_f64(name, wheeled, 0, n64, every)) {
                 fprintf(stderr, "the Table 1 run of %s%s failed\n", name, wheeled ? " on wheels" : "");
+                return 1;
+            }
+        }
+        for (estimated = 1; estimated <= table1_on_mekf(name); estimated++) {
+            long n32 = table1_steps_on_wheels(steps_f32), n64 = table1_steps_on_wheels(steps_f64);
+            if (run_f32(name, 0, 1, n32, every) || run_f64(name, 0, 1, n64, every)) {
+                fprintf(stderr, "the Table 1 run of %s on the MEKF failed\n", name);
                 return 1;
             }
         }

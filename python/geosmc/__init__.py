@@ -16,6 +16,9 @@ A Rust core with numpy bindings. Public API:
   runs it from N initial conditions at once (SIMD lanes, threads);
 - :class:`ReactionWheels` — the actuator that flies (``simulate(..., actuator=wheels)``):
   allocation, torque and speed limits, failures (:mod:`geosmc.actuators`);
+- :class:`Sensors` (:class:`StarTracker`, :class:`Gyro`) and :class:`Mekf` — the sensors
+  and the estimator that fly (``simulate(..., sensors=..., estimator="mekf")``; the
+  controller sees the estimate; :mod:`geosmc.sensors`);
 - :func:`monte_carlo` — batch studies in parallel (rayon, or any executor / dask);
 - :func:`benchmark` — every controller on every scenario, one set of metrics (the module
   ``geosmc.benchmark`` holds its scenarios, controllers and metrics);
@@ -30,6 +33,7 @@ from geosmc.actuators import ReactionWheels
 from geosmc.benchmark import benchmark
 from geosmc.controllers import *  # noqa: F403 — every law's class, by controllers.__all__
 from geosmc.monte_carlo import MonteCarloResult, monte_carlo
+from geosmc.sensors import Gyro, Mekf, Sensors, StarTracker
 from geosmc.simulation import (
     PAPER_INERTIA,
     SCENARIOS,
@@ -44,12 +48,16 @@ __all__ = [
     "PAPER_INERTIA",
     "SCENARIOS",
     "TABLE1",
+    "Gyro",
+    "Mekf",
     "MonteCarloResult",
     "ReactionWheels",
     "RigidBody",
     "SimulationError",
     "SimulationBatch",
     "SimulationResult",
+    "Sensors",
+    "StarTracker",
     "__version__",
     "benchmark",
     "dynamics",

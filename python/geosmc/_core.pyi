@@ -22,6 +22,7 @@ __all__ = [
     "__version__",
     "attitude_error",
     "body_torque",
+    "check_sensor",
     "check_wheels",
     "coriolis_matrix",
     "euler_rhs",
@@ -194,7 +195,11 @@ def simulate(
     record_every: int = 1,
     plant: _Plant = "euler",
     actuator: tuple[Any, ...] | None = None,
+    sensors: tuple[Any, ...] | None = None,
 ) -> dict[str, Any]: ...
+
+# flight sensors and the MEKF
+def check_sensor(kind: str, spec: tuple[Any, ...]) -> None: ...
 
 # reaction wheels
 def check_wheels(
@@ -225,6 +230,7 @@ def simulate_batch(
     record_every: int = 1,
     plant: _Plant = "euler",
     actuator: tuple[Any, ...] | None = None,
+    sensors: tuple[Any, ...] | None = None,
     threads: int | None = None,
     isa: str | None = None,
 ) -> dict[str, Any]: ...
@@ -250,6 +256,7 @@ def monte_carlo(
     t_final: float = 100.0,
     dt: float = 1e-3,
     actuator: tuple[Any, ...] | None = None,
+    sensors: tuple[Any, ...] | None = None,
     lanes: int | str = "auto",
     isa: str = "auto",
     precision: str = "f64",

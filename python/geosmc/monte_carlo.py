@@ -26,6 +26,7 @@ from geosmc import _core
 from geosmc._core import SimulationError
 from geosmc.actuators import ReactionWheels
 from geosmc.controllers import name as controller_name
+from geosmc.sensors import Mekf, Sensors, estimation_spec
 from geosmc.simulation import (
     TABLE1,
     _noise_pair,
@@ -254,6 +255,8 @@ def monte_carlo(
     isa: str = "auto",
     precision: str = "f64",
     actuator: ReactionWheels | None = None,
+    sensors: Sensors | None = None,
+    estimator: str | Mekf | None = None,
     **overrides: Any,
 ) -> MonteCarloResult:
     """Runs a Monte Carlo study of the closed loop of a Table 1 scenario.
@@ -311,6 +314,10 @@ def monte_carlo(
             these wheels (the same initial speeds and failures; ``inertia`` is the whole
             spacecraft's), in the lanes as on ideal torque. The draws are the same, so run
             ``i`` on wheels and run ``i`` without them start alike.
+        sensors, estimator: as for :func:`geosmc.simulate`: every run flies the same star
+            tracker and gyro through the MEKF, drawn from stream ``i`` of ``seed``, in place
+            of the paper's noise (give ``noise=None`` with a noisy scenario). The metrics
+            are the truth's.
         **overrides: the keys of :data:`geosmc.TABLE1` except ``plant``, ``q0``, ``q_d0`` and
             ``noise`` (arguments above); the model (``inertia_model`` or ``inertia_scale``);
             with a controller name, that law's gains.
@@ -379,6 +386,7 @@ def monte_carlo(
         isa=isa,
         precision=precision,
         actuator=actuator_spec(actuator),
+        sensors=estimation_spec(sensors, estimator),
     )
     if threads is not None:
         threads = check_count(threads, "threads", low=1, high=MAX_THREADS)

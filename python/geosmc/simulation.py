@@ -35,6 +35,7 @@ from geosmc._keywords import did_you_mean
 from geosmc.actuators import ReactionWheels
 from geosmc.controllers import REGISTRY, gain_names
 from geosmc.controllers import name as controller_name
+from geosmc.sensors import Mekf, Sensors, estimation_spec
 
 #: The inertia of the paper's simulations, eq:M (kg m²).
 PAPER_INERTIA = np.array(
@@ -157,6 +158,12 @@ class SimulationResult:
     ``(samples, N)``: each wheel's speed relative to the body (rad/s) and its motor torque
     held over the step (N m); ``tau`` is then the torque the motors deliver to the body,
     ``−Σ uᵢ ĝᵢ``. Both are ``None`` without wheels.
+    With flight sensors (``sensors=``), the controller sees the MEKF's estimate and the
+    record keeps it beside the truth: ``q_hat``, ``omega_hat``, ``bias_hat``, the gyro's
+    reading ``omega_gyro`` and true ``bias``, the true ``estimation_error`` (rad), the
+    filter's ``sigma_attitude`` and ``sigma_bias``, and ``nees`` / ``nis``
+    (:mod:`geosmc.sensors`); ``q_err_measured`` is then the estimate's error. All are
+    ``None`` without sensors.
     """
 
     controller: str
@@ -177,6 +184,16 @@ class SimulationResult:
     energy: NDArray[np.float64]
     wheel_speed: NDArray[np.float64] | None = None
     wheel_torque: NDArray[np.float64] | None = None
+    q_hat: NDArray[np.float64] | None = None
+    omega_hat: NDArray[np.float64] | None = None
+    omega_gyro: NDArray[np.float64] | None = None
+    bias_hat: NDArray[np.float64] | None = None
+    bias: NDArray[np.float64] | None = None
+    estimation_error: NDArray[np.float64] | None = None
+    sigma_attitude: NDArray[np.float64] | None = None
+    sigma_bias: NDArray[np.float64] | None = None
+    nees: NDArray[np.float64] | None = None
+    nis: NDArray[np.float64] | None = None
 
     @classmethod
     def columns(cls) -> tuple[str, ...]:
@@ -189,8 +206,9 @@ class SimulationResult:
 
     @classmethod
     def optional(cls) -> tuple[str, ...]:
-        """The columns that are None for a controller without them (s, s_measured, h) or a
-        run without wheels (wheel_speed, wheel_torque)."""
+        """The columns that are None for a controller without them (s, s_measured, h), a
+        run without wheels (wheel_speed, wheel_torque) or without flight sensors (q_hat …
+        nis)."""
         return tuple(f.name for f in fields(cls) if "None" in str(f.type))
 
     def __eq__(self, other: object) -> bool:
@@ -524,6 +542,8 @@ def simulate(
     record_every: int = 1,
     seed: int = 0,
     actuator: ReactionWheels | None = None,
+    sensors: Sensors | None = None,
+    estimator: str | Mekf | None = None,
     **overrides: Any,
 ) -> SimulationResult:
     """Runs the sampled-data closed loop of a Table 1 scenario.
@@ -544,6 +564,11 @@ def simulate(
             :class:`geosmc.ReactionWheels`: the command is allocated over the wheels, within
             their limits (``inertia`` is then the whole spacecraft's, wheels included; see
             :mod:`geosmc.actuators`). The record gains ``wheel_speed`` and ``wheel_torque``.
+        sensors: ``None`` (the scenario's measurement: exact, or the paper's noise) or a
+            :class:`geosmc.Sensors`: a star tracker and a gyro, in place of the paper's noise
+            (a scenario with noise is refused), drawn from ``seed``.
+        estimator: with ``sensors``, ``"mekf"`` (the default) or a :class:`geosmc.Mekf`: the
+            controller sees its estimate (:mod:`geosmc.sensors`).
         **overrides: any key of :data:`TABLE1` (``inertia`` is the plant's M; ``omega_d`` is
             constant, or the offset of ``omega_d + omega_d_amplitude * sin(omega_d_frequency
             t)``; ``noise`` is None, a number or ``(n1_max, n2_max)``; ``tau_max`` the ``|τ_i|``
@@ -570,6 +595,7 @@ def simulate(
         record_every=int(min(record_every, 2**62)),
         seed=int(seed),
         actuator=spec,
+        sensors=estimation_spec(sensors, estimator),
         **plant,
     )
     per_wheel_columns(out, actuator)
@@ -703,6 +729,8 @@ def simulate_batch(
     threads: int | None = None,
     isa: str = "auto",
     actuator: ReactionWheels | None = None,
+    sensors: Sensors | None = None,
+    estimator: str | Mekf | None = None,
     **overrides: Any,
 ) -> SimulationBatch:
     """Runs the closed loop of :func:`simulate` from N given initial conditions at once.
@@ -730,6 +758,8 @@ def simulate_batch(
         isa: the lanes' instruction set, ``"auto"``, ``"baseline"`` or ``"avx2"``.
         actuator: as for :func:`simulate`: every run flies the same wheels (their initial
             speeds and failures); ``wheel_speed`` and ``wheel_torque`` gain the run axis.
+        sensors, estimator: as for :func:`simulate`: every run has the same sensors and
+            estimator, its noise drawn from its own seed.
 
     Returns:
         A :class:`SimulationBatch`: ``r.q`` has shape ``(N, samples, 4)``; ``r[i]`` is run
@@ -773,6 +803,7 @@ def simulate_batch(
         threads=threads,
         isa=isa,
         actuator=spec,
+        sensors=estimation_spec(sensors, estimator),
         **plant,
     )
     per_wheel_columns(out, actuator)

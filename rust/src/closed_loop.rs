@@ -171,6 +171,7 @@ impl<T: RealField + Copy> Options<T> {
     /// assert_eq!(o.noise(), Some(NoiseLevel::PAPER));
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
+    ///
     /// It replaces flight sensors set by [`with_sensors`](Self::with_sensors).
     #[must_use]
     pub fn with_noise(mut self, level: NoiseLevel, seed: u64) -> Self {
@@ -213,9 +214,30 @@ impl<T: RealField + Copy> Options<T> {
     }
 
     /// The flight sensors and the MEKF's start, if any.
+    ///
+    /// # Examples
+    /// ```
+    /// assert!(geosmc::Options::<f64>::new(1e-3, 10)?.flight().is_none());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn flight(&self) -> Option<&Flight> {
         self.flight.as_ref()
+    }
+
+    /// The same options drawing their noise (or flight sensors) from `seed`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{NoiseLevel, Options};
+    /// let o = Options::new(1e-3, 10)?.with_noise(NoiseLevel::PAPER, 3);
+    /// assert_eq!(o.with_seed(4), o.with_noise(NoiseLevel::PAPER, 4));
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn with_seed(mut self, seed: u64) -> Self {
+        self.noise_seed = seed;
+        self
     }
 
     /// The same options drawing the noise from stream `stream` of the seed (Monte Carlo run

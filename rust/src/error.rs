@@ -111,6 +111,8 @@ pub enum Rule {
     },
     /// A time window whose end is not after its start.
     EmptyWindow,
+    /// A standard deviation so large that its square, the variance, overflows.
+    SquareOverflows,
 }
 
 /// A number in a message, short at any magnitude: as `Display` writes it (to `digits`
@@ -186,6 +188,7 @@ impl fmt::Display for Rule {
                 write!(f, "must not exceed the sensor's period ({period} samples)")
             }
             Self::EmptyWindow => f.write_str("must end after it starts"),
+            Self::SquareOverflows => f.write_str("is so large that its square overflows"),
             Self::NotOneOf(choices) => {
                 f.write_str("must be one of ")?;
                 for (i, c) in choices.iter().enumerate() {
@@ -411,5 +414,27 @@ pub fn finite_all<T: RealField + Copy, const R: usize, const C: usize>(
         Ok(*v)
     } else {
         Err(ParamError::new(param, Rule::NotFinite))
+    }
+}
+
+/// `σ` if it is a standard deviation the filter can hold: finite, non-negative, and its
+/// square (the variance in `P`) finite in `T`.
+///
+/// # Errors
+/// [`Rule::NotFinite`], [`Rule::Negative`] or [`Rule::SquareOverflows`].
+///
+/// # Examples
+/// ```
+/// use geosmc::error::sigma;
+/// assert_eq!(sigma(1e-3_f64, "attitude_sigma"), Ok(1e-3));
+/// assert_eq!(sigma(1e200_f64, "bias_sigma").unwrap_err().to_string(), "bias_sigma: is so large that its square overflows, got 1e200");
+/// assert!(sigma(1e20_f32, "bias_sigma").is_err());
+/// ```
+pub fn sigma<T: RealField + Copy>(x: T, name: &'static str) -> Result<T, ParamError> {
+    let x = non_negative(x, name)?;
+    if (x * x).is_finite() {
+        Ok(x)
+    } else {
+        Err(ParamError::new(name, Rule::SquareOverflows).got(x.to_subset().unwrap_or(f64::NAN)))
     }
 }

@@ -136,6 +136,23 @@ impl Noise {
     /// The flight stage of run `stream` of the seed `seed`: its sensors' noise, the gyro's
     /// bias walk and the MEKF's initial error are all drawn from this generator. Each call of
     /// [`measure`](Self::measure) is the next sample of the loop, the first at `t = 0`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::{Flight, MekfSettings};
+    /// use geosmc::sensors::{Gyro, Sensors, StarTracker};
+    /// use geosmc::Noise;
+    /// use nalgebra::{Vector3, Vector4};
+    /// let sensors = Sensors {
+    ///     star_tracker: StarTracker::new(2e-5, 1e-4, [0.0, 0.0, 1.0], 0.1)?,
+    ///     gyro: Gyro::new(1e-5, 1e-8, [0.0; 3])?,
+    /// };
+    /// let flight = Flight::new(sensors, MekfSettings::new(1e-3, 1e-4)?, 1e-3)?;
+    /// let q = Vector4::new(1.0, 0.0, 0.0, 0.0);
+    /// let (q_hat, _) = Noise::flight(flight, 1, 0).measure(&q, &Vector3::zeros());
+    /// assert!((q_hat - q).norm() < 1e-3); // within the filter's start σ, after an update
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn flight(flight: Flight, seed: u64, stream: u64) -> Self {
         Self {
@@ -145,6 +162,12 @@ impl Noise {
     }
 
     /// The flight stage's view of the last sample (none for the paper's noise), in `T`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{Noise, NoiseLevel};
+    /// assert!(Noise::new(NoiseLevel::PAPER, 0, 0).estimate::<f64>().is_none());
+    /// ```
     #[must_use]
     pub fn estimate<T: RealField + Copy>(&self) -> Option<EstimateSample<T>> {
         match &self.kind {

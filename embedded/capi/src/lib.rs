@@ -5,7 +5,8 @@
 //! the gains of Table 1), its torque (with or without the wheels' momentum) and reset; the
 //! rigid-body step (RK4 + renormalization); a body on reaction wheels (the wheels' momentum,
 //! the allocation of a commanded torque over the working wheels, the step of body and
-//! wheels); and the constant-rate reference of the paper's §5. The header `include/geosmc.h` is
+//! wheels); the MEKF of attitude and gyro bias (propagate, capture, update, estimate); and
+//! the constant-rate reference of the paper's §5. The header `include/geosmc.h` is
 //! generated from this crate by cbindgen (`scripts/embedded.sh --header`).
 //!
 //! Conventions, for every function:
@@ -27,6 +28,7 @@ mod body;
 mod controller;
 mod ffi;
 mod laws;
+mod mekf;
 mod reference;
 mod status;
 mod wheels;
@@ -34,6 +36,7 @@ mod wheels;
 pub use body::*;
 pub use controller::*;
 pub use laws::*;
+pub use mekf::*;
 pub use reference::*;
 pub use status::*;
 pub use wheels::*;

@@ -76,11 +76,19 @@ pub enum GeosmcStatus {
     ExceedsBody = 34,
     /// An index that does not name one of the wheels (the core's reaction wheels).
     NoSuchWheel = 35,
+    /// A sensor's latency longer than its period (the core's flight sensors; no C function
+    /// returns it).
+    LongerThanPeriod = 36,
+    /// A time window whose end is not after its start (the core's star-tracker outages; no
+    /// C function returns it).
+    EmptyWindow = 37,
+    /// A standard deviation whose square overflows (the MEKF's σ).
+    SquareOverflows = 38,
 }
 
 impl GeosmcStatus {
     /// Every status, for the lookup from a C `int`.
-    const ALL: [Self; 31] = [
+    const ALL: [Self; 34] = [
         Self::Ok,
         Self::NullPointer,
         Self::NotInitialized,
@@ -112,6 +120,9 @@ impl GeosmcStatus {
         Self::TooMany,
         Self::ExceedsBody,
         Self::NoSuchWheel,
+        Self::LongerThanPeriod,
+        Self::EmptyWindow,
+        Self::SquareOverflows,
     ];
 }
 
@@ -144,6 +155,9 @@ impl From<Rule> for GeosmcStatus {
             Rule::TooMany { .. } => Self::TooMany,
             Rule::ExceedsBody => Self::ExceedsBody,
             Rule::NoSuchWheel { .. } => Self::NoSuchWheel,
+            Rule::LongerThanPeriod { .. } => Self::LongerThanPeriod,
+            Rule::EmptyWindow => Self::EmptyWindow,
+            Rule::SquareOverflows => Self::SquareOverflows,
         }
     }
 }
@@ -277,6 +291,9 @@ impl GeosmcStatus {
         Self::TooMany => c"holds more entries than fit",
         Self::ExceedsBody => c"is more than the body's inertia holds",
         Self::NoSuchWheel => c"does not name a wheel",
+        Self::LongerThanPeriod => c"must not exceed the sensor's period",
+        Self::EmptyWindow => c"must end after it starts",
+        Self::SquareOverflows => c"is so large that its square overflows",
         }
     }
 }

@@ -172,4 +172,48 @@ proptest! {
             prop_assert!(s1[n..].iter().all(|x| *x == 7.0));
         }
     }
+
+    #[test]
+    fn a_mekf_is_finite_or_refused(
+        q0 in prop_oneof![Just([1.0, 0.0, 0.0, 0.0]), arr::<4>()],
+        b0 in prop_oneof![Just([0.0; 3]), arr::<3>()],
+        sigmas in prop_oneof![Just([1e-3, 1e-2, 1e-5, 1e-7]), arr::<4>()],
+        w in arr::<3>(), dt in prop_oneof![Just(1e-3), common::any_f64()],
+        q_m in arr::<4>(), r in prop_oneof![Just(diag::<9>(1e-9)), arr::<9>()],
+        capture in any::<bool>(),
+    ) {
+        let mut f: GeosmcMekfF64 = unsafe { core::mem::zeroed() };
+        let (mut q, mut b, mut sigma, mut w1, mut nis) = ([7.0; 4], [7.0; 3], [7.0; 6], [7.0; 3], 7.0);
+        unsafe {
+            let [a, bs, v, u] = sigmas;
+            let made = geosmc_mekf_init_f64(&mut f, q0.as_ptr(), b0.as_ptr(), a, bs, v, u, null_mut());
+            prop_assert!(known(made));
+            let cap = if capture { geosmc_mekf_capture_f64(&mut f) } else { geosmc_mekf_estimate_f64(&mut f, null_mut(), null_mut(), null_mut()) };
+            let step = geosmc_mekf_propagate_f64(&mut f, w.as_ptr(), dt);
+            let update = geosmc_mekf_update_f64(&mut f, q_m.as_ptr(), r.as_ptr(), &mut nis);
+            let est = geosmc_mekf_estimate_f64(&mut f, q.as_mut_ptr(), b.as_mut_ptr(), sigma.as_mut_ptr());
+            let rate = geosmc_mekf_rate_f64(&mut f, w.as_ptr(), w1.as_mut_ptr());
+            for s in [cap, step, update, est, rate] {
+                prop_assert!(known(s));
+                if made != GeosmcStatus::Ok && s != GeosmcStatus::NullPointer {
+                    prop_assert_eq!(s, GeosmcStatus::NotInitialized);
+                }
+            }
+            if update != GeosmcStatus::Ok {
+                prop_assert_eq!(nis, 7.0);
+            } else {
+                prop_assert!(nis >= 0.0 && nis.is_finite());
+            }
+            if est == GeosmcStatus::Ok {
+                // An accepted filter holds a finite estimate and a finite, non-negative σ.
+                prop_assert!(q.iter().chain(&b).all(|x| x.is_finite()));
+                prop_assert!(sigma.iter().all(|x| x.is_finite() && *x >= 0.0));
+            } else {
+                prop_assert_eq!((q, b, sigma), ([7.0; 4], [7.0; 3], [7.0; 6]));
+            }
+            if rate != GeosmcStatus::Ok {
+                prop_assert_eq!(w1, [7.0; 3]);
+            }
+        }
+    }
 }

@@ -54,8 +54,9 @@ pub fn noise_level(noise: Option<(f64, f64)>) -> PyResult<Option<NoiseLevel>> {
 
 /// The loop options of a run of `t_final` seconds at `dt`, recording every `record_every`
 /// samples (refused if the record would exceed 2 GiB; `None` for a run that keeps no record,
-/// Monte Carlo's, which has no such limit), with the noise of `seed` (stream 0), the limit
-/// `tau_max` and a constant `disturbance`.
+/// Monte Carlo's, which has no such limit), with the noise of `seed` (stream 0), or the flight
+/// sensors of the spec `sensors` in its place, the limit `tau_max` and a constant
+/// `disturbance`.
 #[allow(clippy::too_many_arguments)]
 pub fn options(
     t_final: f64,
@@ -65,6 +66,7 @@ pub fn options(
     seed: u64,
     tau_max: Option<f64>,
     disturbance: Option<&Bound<'_, PyAny>>,
+    sensors: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Options<f64>> {
     let every = usize::try_from(record_every.unwrap_or(1)).unwrap_or(usize::MAX);
     let mut options = Options::from_duration(t_final, dt)
@@ -83,6 +85,18 @@ pub fn options(
     }
     if let Some(level) = noise_level(noise)? {
         options = options.with_noise(level, seed);
+    }
+    if let Some(spec) = sensors {
+        if noise.is_some() {
+            return Err(bad(
+                "sensors",
+                "replace the paper's noise: give noise=None (or a scenario without it) with sensors",
+            ));
+        }
+        let (sensors, settings) = super::sensors::flight(spec)?;
+        options = options
+            .with_sensors(sensors, settings, seed)
+            .map_err(value_error)?;
     }
     if let Some(limit) = tau_max {
         options = options.with_tau_max(limit).map_err(value_error)?;

@@ -20,6 +20,7 @@ mod dynamics;
 mod lie;
 mod monte_carlo;
 mod record;
+mod sensors;
 mod simulate;
 mod wheels;
 
@@ -37,6 +38,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(args::model_inertia, m)?)?;
     m.add_function(wrap_pyfunction!(args::steps, m)?)?;
     m.add_function(wrap_pyfunction!(wheels::check_wheels, m)?)?;
+    m.add_function(wrap_pyfunction!(sensors::check_sensor, m)?)?;
     m.add_function(wrap_pyfunction!(wheels::pyramid_axes, m)?)?;
     Ok(())
 }

@@ -221,13 +221,13 @@ fn outcomes_dict<'py>(py: Python<'py>, outcomes: &[Outcome<f64>]) -> PyResult<Bo
     controller, *, start, stop, threads=None, inertia, inertia_spread=Real::of(0.0), q0=None,
     omega0=None, omega0_max=Real::of(0.0), q_d0=None, omega_d, omega_d_amplitude=None,
     omega_d_frequency=Real::of(0.0), noise=None, seed=Count::of(0), tau_max=None,
-    disturbance=None, t_final=Real::of(100.0), dt=Real::of(1e-3), actuator=None, lanes=None,
-    isa=None, precision=None
+    disturbance=None, t_final=Real::of(100.0), dt=Real::of(1e-3), actuator=None, sensors=None,
+    lanes=None, isa=None, precision=None
 ), text_signature = "(controller, *, start, stop, threads=None, inertia, \
     inertia_spread=0.0, q0=None, omega0=None, omega0_max=0.0, q_d0=None, omega_d, \
     omega_d_amplitude=None, omega_d_frequency=0.0, noise=None, seed=0, tau_max=None, \
-    disturbance=None, t_final=100.0, dt=0.001, actuator=None, lanes='auto', isa='auto', \
-    precision='f64')")]
+    disturbance=None, t_final=100.0, dt=0.001, actuator=None, sensors=None, lanes='auto', \
+    isa='auto', precision='f64')")]
 #[allow(clippy::too_many_arguments)]
 fn monte_carlo<'py>(
     py: Python<'py>,
@@ -251,6 +251,7 @@ fn monte_carlo<'py>(
     t_final: Real,
     dt: Real,
     actuator: Option<&Bound<'py, PyAny>>,
+    sensors: Option<&Bound<'py, PyAny>>,
     lanes: Option<&Bound<'py, PyAny>>,
     isa: Option<&Bound<'py, PyAny>>,
     precision: Option<&Bound<'py, PyAny>>,
@@ -310,6 +311,7 @@ fn monte_carlo<'py>(
         seed,
         real_opt(tau_max, "tau_max")?,
         disturbance,
+        sensors,
     )?;
     let mut study = Study::new(m, law, spread, profile, options, seed);
     if let Some(spec) = actuator {

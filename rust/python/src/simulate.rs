@@ -7,7 +7,7 @@ use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use super::args::{BYTES_PER_SAMPLE, MAX_RECORD_BYTES, noise_level, noise_pair, options, profile};
+use super::args::{BYTES_PER_SAMPLE, MAX_RECORD_BYTES, noise_pair, options, profile};
 use super::controllers::{Callback, compiled_law};
 use super::convert::{
     Count, Real, Text, bad, inertia, quat, real_opt, value_error, value_error_as, vec3,
@@ -15,10 +15,10 @@ use super::convert::{
 use super::monte_carlo::{MAX_THREADS, interruptible, isa_arg};
 use super::record::{self, BatchColumns, Columns, Rows};
 use super::wheels;
+use geosmc::closed_loop::Options;
 use geosmc::closed_loop::{
     self, Failure, Recorder, RunResult, Sample, SimulationError as CoreError,
 };
-use geosmc::noise::{Noise, NoiseLevel};
 use geosmc::reference::{Profile, Reference};
 use geosmc::s3::unit;
 use geosmc::vehicle::AnyVehicle;
@@ -101,10 +101,11 @@ impl<R: Recorder<f64>> Recorder<f64> for Interruptible<'_, R> {
     controller, *, inertia, q0, omega0, q_d0, omega_d, omega_d_amplitude=None,
     omega_d_frequency=Real::of(0.0), noise=None, seed=Count::of(0), tau_max=None,
     disturbance=None, t_final=Real::of(100.0), dt=Real::of(1e-3), record_every=Count::of(1),
-    plant=Text::of("euler"), actuator=None
+    plant=Text::of("euler"), actuator=None, sensors=None
 ), text_signature = "(controller, *, inertia, q0, omega0, q_d0, omega_d, \
     omega_d_amplitude=None, omega_d_frequency=0.0, noise=None, seed=0, tau_max=None, \
-    disturbance=None, t_final=100.0, dt=0.001, record_every=1, plant='euler', actuator=None)")]
+    disturbance=None, t_final=100.0, dt=0.001, record_every=1, plant='euler', actuator=None, \
+    sensors=None)")]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
@@ -125,6 +126,7 @@ fn simulate<'py>(
     record_every: Count,
     plant: Text,
     actuator: Option<&Bound<'py, PyAny>>,
+    sensors: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let plant = plant.get("plant")?;
     let m = self::inertia(inertia, "inertia")?;
@@ -147,6 +149,7 @@ fn simulate<'py>(
         seed.get("seed")?,
         real_opt(tau_max, "tau_max")?,
         disturbance,
+        sensors,
     )?;
     let body = wheels::vehicle(&plant, m, actuator, &options)?;
     let mut cols = Columns::with_capacity(options.recorded_samples())?;
@@ -227,7 +230,7 @@ fn start_of(
     rows: &[ArrayView2<'_, f64>; 3],
     seeds: &ArrayView1<'_, u64>,
     profile: Profile<f64>,
-    level: Option<NoiseLevel>,
+    options: &Options<f64>,
 ) -> PyResult<Start<f64>> {
     let [q0, omega0, q_d0] = rows;
     let row = |a: &ArrayView2<'_, f64>, name: &str| -> PyResult<Vec<f64>> {
@@ -250,7 +253,7 @@ fn start_of(
         q0: unit_row(q0, "q0")?,
         omega0: Vector3::from_column_slice(&row(omega0, "omega0")?),
         reference,
-        noise: level.map(|l| Noise::new(l, seeds[i], 0)),
+        noise: options.with_seed(seeds[i]).noise_source(0),
     })
 }
 
@@ -263,11 +266,11 @@ fn start_of(
     controller, *, inertia, q0, omega0, q_d0, seeds, omega_d, omega_d_amplitude=None,
     omega_d_frequency=Real::of(0.0), noise=None, tau_max=None, disturbance=None,
     t_final=Real::of(100.0), dt=Real::of(1e-3), record_every=Count::of(1),
-    plant=Text::of("euler"), actuator=None, threads=None, isa=None
+    plant=Text::of("euler"), actuator=None, sensors=None, threads=None, isa=None
 ), text_signature = "(controller, *, inertia, q0, omega0, q_d0, seeds, omega_d, \
     omega_d_amplitude=None, omega_d_frequency=0.0, noise=None, tau_max=None, \
     disturbance=None, t_final=100.0, dt=0.001, record_every=1, plant='euler', actuator=None, \
-    threads=None, isa=None)")]
+    sensors=None, threads=None, isa=None)")]
 #[allow(clippy::too_many_arguments)]
 fn simulate_batch<'py>(
     py: Python<'py>,
@@ -288,6 +291,7 @@ fn simulate_batch<'py>(
     record_every: Count,
     plant: Text,
     actuator: Option<&Bound<'py, PyAny>>,
+    sensors: Option<&Bound<'py, PyAny>>,
     threads: Option<Count>,
     isa: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
@@ -325,16 +329,15 @@ fn simulate_batch<'py>(
         omega_d_amplitude,
         omega_d_frequency.get("omega_d_frequency")?,
     )?;
-    let noise = noise_pair(noise)?;
-    let level = noise_level(noise)?;
     let options = options(
         t_final.get("t_final")?,
         dt.get("dt")?,
         Some(record_every.get("record_every")?),
-        noise,
+        noise_pair(noise)?,
         0,
         real_opt(tau_max, "tau_max")?,
         disturbance,
+        sensors,
     )?;
     let body = wheels::vehicle(&plant, m, actuator, &options)?;
     let samples = options.recorded_samples();
@@ -371,12 +374,12 @@ fn simulate_batch<'py>(
     // Every start is checked before any run, so that a bad row is reported at once (and not
     // after the blocks before it have run, or hidden by a failing run).
     for i in 0..runs {
-        start_of(i, &rows, &seeds, profile, level)?;
+        start_of(i, &rows, &seeds, profile, &options)?;
     }
     let mut record = BatchColumns::with_capacity(runs, samples)?;
     for first in (0..runs).step_by(BLOCK) {
         let starts = (first..(first + BLOCK).min(runs))
-            .map(|i| start_of(i, &rows, &seeds, profile, level))
+            .map(|i| start_of(i, &rows, &seeds, profile, &options))
             .collect::<PyResult<Vec<_>>>()?;
         let mut views = record.rows(first, starts.len());
         let results: Vec<RunResult<f64>> = match law {
@@ -404,8 +407,7 @@ fn simulate_batch<'py>(
             law => {
                 let mut results = Vec::with_capacity(starts.len());
                 for (k, (start, cols)) in starts.iter().zip(views.iter_mut()).enumerate() {
-                    let options =
-                        level.map_or(options, |l| options.with_noise(l, seeds[first + k]));
+                    let options = options.with_seed(seeds[first + k]);
                     let mut rec = Interruptible {
                         cols,
                         interrupt: None,

@@ -23,6 +23,12 @@
 //! The 3-axis MEKF at rest is three such filters, one per axis of the star tracker's error.
 
 /// The steady-state 1σ errors of Farrenkopf's estimator.
+///
+/// # Examples
+/// ```
+/// let s = geosmc::estimation::farrenkopf::steady_state(1e-5, 1e-8, 2e-5, 0.1);
+/// assert!(s.attitude_after < s.attitude_before && s.bias_after < s.bias_before);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SteadyState {
     /// The angle's σ just before a measurement (rad).

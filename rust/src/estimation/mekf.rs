@@ -30,7 +30,7 @@
 
 use nalgebra::{Matrix3, Matrix6, Matrix6x3, RealField, Vector3, Vector4, convert};
 
-use crate::s3::{conj, exp, hat, log, normalize, qmul};
+use crate::s3::{conj, exp, log, qmul};
 
 /// The state the filter keeps at an attitude measurement's time, until it arrives.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -45,6 +45,17 @@ struct Capture<T: RealField + Copy> {
 
 /// What an update did: the innovation `y` and its normalized square `yᵀ S⁻¹ y` (the NIS,
 /// χ² with 3 degrees of freedom for a consistent filter).
+///
+/// # Examples
+/// ```
+/// use geosmc::estimation::Mekf;
+/// use nalgebra::{Matrix3, Vector3, Vector4};
+/// let mut f = Mekf::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::zeros(), 1e-3, 1e-4, 0.0, 0.0);
+/// // A measurement 1σ off along x of S = P + R = 2e-6 I: NIS 1.
+/// let q_m = geosmc::s3::exp(&Vector3::new(2e-6f64.sqrt(), 0.0, 0.0));
+/// let inn = f.update(&q_m, &(Matrix3::identity() * 1e-6)).unwrap();
+/// assert!((inn.nis - 1.0).abs() < 1e-12);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Innovation<T> {
     /// `y = log(q̂_c⁻¹ ⊗ q_m)` (rad).
@@ -84,6 +95,14 @@ impl<T: RealField + Copy> Mekf<T> {
     /// A filter at the estimate `(q̂₀, b̂₀)` with `P₀ = diag(σ_ϑ² I, σ_b² I)`, for a gyro of
     /// angle random walk `σ_v` and rate random walk `σ_u` (see
     /// [`Gyro`](crate::sensors::Gyro)). `q̂₀` is used as given (a unit quaternion).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::Mekf;
+    /// use nalgebra::{Matrix3, Vector3, Vector4};
+    /// let mut f = Mekf::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::new(1e-3, 0.0, 0.0), 1e-2, 1e-3, 1e-5, 1e-8);
+    /// assert_eq!(f.sigma_attitude(), Vector3::repeat(1e-2));
+    /// ```
     #[must_use]
     pub fn new(
         q0: Vector4<T>,
@@ -109,36 +128,84 @@ impl<T: RealField + Copy> Mekf<T> {
     }
 
     /// The attitude estimate `q̂`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::Mekf;
+    /// use nalgebra::{Matrix3, Vector3, Vector4};
+    /// let mut f = Mekf::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::new(1e-3, 0.0, 0.0), 1e-2, 1e-3, 1e-5, 1e-8);
+    /// assert_eq!(f.attitude(), Vector4::new(1.0, 0.0, 0.0, 0.0));
+    /// ```
     #[must_use]
     pub fn attitude(&self) -> Vector4<T> {
         self.q
     }
 
     /// The bias estimate `b̂` (rad/s).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::Mekf;
+    /// use nalgebra::{Matrix3, Vector3, Vector4};
+    /// let mut f = Mekf::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::new(1e-3, 0.0, 0.0), 1e-2, 1e-3, 1e-5, 1e-8);
+    /// assert_eq!(f.bias()[0], 1e-3);
+    /// ```
     #[must_use]
     pub fn bias(&self) -> Vector3<T> {
         self.b
     }
 
     /// The error covariance `P` of `(δϑ, δb)`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::Mekf;
+    /// use nalgebra::{Matrix3, Vector3, Vector4};
+    /// let mut f = Mekf::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::new(1e-3, 0.0, 0.0), 1e-2, 1e-3, 1e-5, 1e-8);
+    /// assert_eq!(f.covariance()[(3, 3)], 1e-6);
+    /// ```
     #[must_use]
     pub fn covariance(&self) -> Matrix6<T> {
         self.p
     }
 
     /// The rate estimate `ω̂ = ω_m − b̂` for a gyro measurement `ω_m`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::Mekf;
+    /// use nalgebra::{Matrix3, Vector3, Vector4};
+    /// let mut f = Mekf::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::new(1e-3, 0.0, 0.0), 1e-2, 1e-3, 1e-5, 1e-8);
+    /// assert_eq!(f.rate(&Vector3::new(1e-3, 0.2, 0.0)), Vector3::new(0.0, 0.2, 0.0));
+    /// ```
     #[must_use]
     pub fn rate(&self, omega_m: &Vector3<T>) -> Vector3<T> {
         omega_m - self.b
     }
 
     /// The 1σ attitude errors `√P_ii`, `i = 0, 1, 2` (rad).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::Mekf;
+    /// use nalgebra::{Matrix3, Vector3, Vector4};
+    /// let mut f = Mekf::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::new(1e-3, 0.0, 0.0), 1e-2, 1e-3, 1e-5, 1e-8);
+    /// assert_eq!(f.sigma_attitude()[2], 1e-2);
+    /// ```
     #[must_use]
     pub fn sigma_attitude(&self) -> Vector3<T> {
         Vector3::new(self.p[(0, 0)], self.p[(1, 1)], self.p[(2, 2)]).map(|v| v.sqrt())
     }
 
     /// The 1σ bias errors `√P_ii`, `i = 3, 4, 5` (rad/s).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::Mekf;
+    /// use nalgebra::{Matrix3, Vector3, Vector4};
+    /// let mut f = Mekf::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::new(1e-3, 0.0, 0.0), 1e-2, 1e-3, 1e-5, 1e-8);
+    /// assert_eq!(f.sigma_bias()[1], 1e-3);
+    /// ```
     #[must_use]
     pub fn sigma_bias(&self) -> Vector3<T> {
         Vector3::new(self.p[(3, 3)], self.p[(4, 4)], self.p[(5, 5)]).map(|v| v.sqrt())
@@ -147,15 +214,29 @@ impl<T: RealField + Copy> Mekf<T> {
     /// Advances the estimate and its covariance over `dt` with the gyro's `ω_m` held (the
     /// module's `Φ` and `Q`; Markley & Crassidis 2014, ch. 6). A pending capture's
     /// cross-covariance is carried along, `C ← Φ C`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::Mekf;
+    /// use nalgebra::{Matrix3, Vector3, Vector4};
+    /// let mut f = Mekf::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::new(1e-3, 0.0, 0.0), 1e-2, 1e-3, 1e-5, 1e-8);
+    /// f.propagate(&Vector3::new(1e-3, 0.0, 0.1), 0.01); // ω̂ = (0, 0, 0.1)
+    /// let z = f.attitude();
+    /// assert!((z[3] - (0.0005f64).sin()).abs() < 1e-15); // half of 1 mrad about z
+    /// assert!(f.sigma_attitude()[0] > 1e-2); // the error grows
+    /// ```
     pub fn propagate(&mut self, omega_m: &Vector3<T>, dt: T) {
         let w = omega_m - self.b;
-        if let Some(q) = normalize(&qmul(&self.q, &exp(&(w * dt)))) {
+        let omega = w.norm();
+        if let Some(q) = renormalize(&qmul(&self.q, &increment(&w, omega, dt))) {
             self.q = q;
         }
-        let (a, b) = transition(&w, dt);
-        let p11 = self.p.fixed_view::<3, 3>(0, 0).into_owned();
-        let p12 = self.p.fixed_view::<3, 3>(0, 3).into_owned();
-        let p22 = self.p.fixed_view::<3, 3>(3, 3).into_owned();
+        let (a, b) = blocks(&w, omega, dt);
+        let (p11, p12, p22) = (
+            block(&self.p, 0, 0),
+            block(&self.p, 0, 3),
+            block(&self.p, 3, 3),
+        );
         // Φ P = [[A P₁₁ + B P₁₂ᵀ, A P₁₂ + B P₂₂], [P₁₂ᵀ, P₂₂]].
         let x = a * p11 + b * p12.transpose();
         let y = a * p12 + b * p22;
@@ -186,8 +267,8 @@ impl<T: RealField + Copy> Mekf<T> {
         }
         if let Some(cap) = &mut self.capture {
             // C ← Φ C: the attitude rows A C₁ + B C₂, the bias rows unchanged.
-            let c1 = cap.c.fixed_view::<3, 3>(0, 0).into_owned();
-            let c2 = cap.c.fixed_view::<3, 3>(3, 0).into_owned();
+            let c1 = Matrix3::from_fn(|i, j| cap.c[(i, j)]);
+            let c2 = Matrix3::from_fn(|i, j| cap.c[(i + 3, j)]);
             cap.c
                 .fixed_view_mut::<3, 3>(0, 0)
                 .copy_from(&(a * c1 + b * c2));
@@ -197,11 +278,23 @@ impl<T: RealField + Copy> Mekf<T> {
     /// Marks the time of an attitude measurement that [`update`](Self::update) will apply
     /// later (a latency): the filter keeps `q̂` and the covariances at this time. A capture
     /// not yet applied is replaced.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::Mekf;
+    /// use nalgebra::{Matrix3, Vector3, Vector4};
+    /// let mut f = Mekf::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::new(1e-3, 0.0, 0.0), 1e-2, 1e-3, 1e-5, 1e-8);
+    /// f.capture(); // the exposure now ...
+    /// f.propagate(&Vector3::new(1e-3, 0.0, 0.0), 0.01);
+    /// let q_m = Vector4::new(1.0, 0.0, 0.0, 0.0); // ... measured at that time
+    /// assert!(f.update(&q_m, &(Matrix3::identity() * 1e-10)).is_some());
+    /// assert!(f.sigma_attitude()[0] < 1e-4);
+    /// ```
     pub fn capture(&mut self) {
         self.capture = Some(Capture {
             q: self.q,
-            s: self.p.fixed_view::<3, 3>(0, 0).into_owned(),
-            c: self.p.fixed_view::<6, 3>(0, 0).into_owned(),
+            s: block(&self.p, 0, 0),
+            c: Matrix6x3::from_fn(|i, j| self.p[(i, j)]),
         });
     }
 
@@ -209,11 +302,22 @@ impl<T: RealField + Copy> Mekf<T> {
     /// the last [`capture`](Self::capture) if one is pending, else now. Returns the
     /// innovation, or `None` (and changes nothing) when `H P Hᵀ + R` is not positive
     /// definite or an input is not finite.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::Mekf;
+    /// use nalgebra::{Matrix3, Vector3, Vector4};
+    /// let mut f = Mekf::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::new(1e-3, 0.0, 0.0), 1e-2, 1e-3, 1e-5, 1e-8);
+    /// let q_m = geosmc::s3::exp(&Vector3::new(1e-3, 0.0, 0.0));
+    /// let inn = f.update(&q_m, &(Matrix3::identity() * 1e-8)).unwrap();
+    /// assert!((inn.y[0] - 1e-3f64).abs() < 1e-15 && inn.nis > 0.0);
+    /// assert!(f.update(&q_m, &(Matrix3::identity() * -1.0)).is_none()); // R = −I: refused
+    /// ```
     pub fn update(&mut self, q_m: &Vector4<T>, r: &Matrix3<T>) -> Option<Innovation<T>> {
         let cap = self.capture.take().unwrap_or(Capture {
             q: self.q,
-            s: self.p.fixed_view::<3, 3>(0, 0).into_owned(),
-            c: self.p.fixed_view::<6, 3>(0, 0).into_owned(),
+            s: block(&self.p, 0, 0),
+            c: Matrix6x3::from_fn(|i, j| self.p[(i, j)]),
         });
         let mut d = qmul(&conj(&cap.q), q_m);
         if d[0] < T::zero() {
@@ -241,7 +345,7 @@ impl<T: RealField + Copy> Mekf<T> {
             }
         }
         let dtheta = Vector3::new(x[0], x[1], x[2]);
-        if let Some(q) = normalize(&qmul(&self.q, &exp(&dtheta))) {
+        if let Some(q) = renormalize(&qmul(&self.q, &exp(&dtheta))) {
             self.q = q;
         }
         self.b += Vector3::new(x[3], x[4], x[5]);
@@ -254,11 +358,49 @@ impl<T: RealField + Copy> Mekf<T> {
 /// the series of `sin θ/ω`, `(1 − cos θ)/ω²` and `(θ − sin θ)/ω³` below `θ = 10⁻²`, where
 /// the closed forms cancel (their first dropped terms are `θ⁶/7!` relative: below `f64`'s
 /// rounding).
+///
+/// # Examples
+/// ```
+/// use geosmc::estimation::mekf::transition;
+/// use nalgebra::{Matrix3, Vector3};
+/// // At rest Φ = [[I, −I Δt], [0, I]].
+/// let (a, b) = transition(&Vector3::<f64>::zeros(), 0.1);
+/// assert_eq!((a, b), (Matrix3::identity(), Matrix3::identity() * -0.1));
+/// // A is the rotation by −ω Δt: the series and the closed form agree at θ = 10⁻².
+/// let (a1, _) = transition(&Vector3::new(0.0, 0.0, 0.0999999), 0.1);
+/// let (a2, _) = transition(&Vector3::new(0.0, 0.0, 0.1000001), 0.1);
+/// assert!((a1 - a2).norm() < 1e-6);
+/// ```
 #[must_use]
 pub fn transition<T: RealField + Copy>(w: &Vector3<T>, dt: T) -> (Matrix3<T>, Matrix3<T>) {
-    let wx = hat(w);
-    let wx2 = wx * wx;
-    let omega = w.norm();
+    blocks(w, w.norm(), dt)
+}
+
+/// The rotation `exp(ω̂ Δt)` of a step, `[cos(θ/2), ω̂ sin(θ/2)/ω]`, by the series of
+/// `cos(θ/2)` and `sin(θ/2)/ω` below `θ = 10⁻²` (first dropped terms `θ⁶/46080` and
+/// `θ⁶/322560` relative), as [`blocks`]: a gyro step is that small (0.1 rad/s over 1 ms is
+/// `θ = 10⁻⁴`), and the series spares the step its sine and cosine.
+fn increment<T: RealField + Copy>(w: &Vector3<T>, omega: T, dt: T) -> Vector4<T> {
+    let theta = omega * dt;
+    let c = |a: f64| -> T { convert(a) };
+    let (cos_half, sin_half) = if theta < c(1e-2) {
+        let t2 = theta * theta;
+        (
+            T::one() - t2 / c(8.0) * (T::one() - t2 / c(48.0)),
+            dt / c(2.0) * (T::one() - t2 / c(24.0) * (T::one() - t2 / c(80.0))),
+        )
+    } else {
+        let h = theta / c(2.0);
+        (h.cos(), h.sin() / omega)
+    };
+    Vector4::new(cos_half, w[0] * sin_half, w[1] * sin_half, w[2] * sin_half)
+}
+
+/// `Φ`'s blocks for the rate `w` of norm `omega` ([`transition`]), with `[ω̂×]² = ω̂ω̂ᵀ − ω² I`:
+/// `A = (1 − s₂ω²) I − s₁ [ω̂×] + s₂ ω̂ω̂ᵀ` and `B = (s₃ω² − Δt) I + s₂ [ω̂×] − s₃ ω̂ω̂ᵀ`
+/// (`s₁ = sin θ/ω`, `s₂ = (1 − cos θ)/ω²`, `s₃ = (θ − sin θ)/ω³`): six products for `ω̂ω̂ᵀ`
+/// in place of a 3×3 product.
+fn blocks<T: RealField + Copy>(w: &Vector3<T>, omega: T, dt: T) -> (Matrix3<T>, Matrix3<T>) {
     let theta = omega * dt;
     let (s1, s2, s3) = if theta < convert(1e-2) {
         let t2 = theta * theta;
@@ -276,10 +418,37 @@ pub fn transition<T: RealField + Copy>(w: &Vector3<T>, dt: T) -> (Matrix3<T>, Ma
             (theta - s) / (omega * omega * omega),
         )
     };
-    let i = Matrix3::identity();
-    let a = i - wx * s1 + wx2 * s2;
-    let b = wx * s2 - i * dt - wx2 * s3;
+    let (x, y, z) = (w[0], w[1], w[2]);
+    let (xx, yy, zz, xy, xz, yz) = (x * x, y * y, z * z, x * y, x * z, y * z);
+    let o2 = xx + yy + zz;
+    let (da, db) = (T::one() - s2 * o2, s3 * o2 - dt);
+    // [ω̂×] = [[0, −z, y], [z, 0, −x], [−y, x, 0]].
+    #[rustfmt::skip]
+    let a = Matrix3::new(
+        da + s2 * xx, s2 * xy + s1 * z, s2 * xz - s1 * y,
+        s2 * xy - s1 * z, da + s2 * yy, s2 * yz + s1 * x,
+        s2 * xz + s1 * y, s2 * yz - s1 * x, da + s2 * zz,
+    );
+    #[rustfmt::skip]
+    let b = Matrix3::new(
+        db - s3 * xx, -(s3 * xy) - s2 * z, s2 * y - s3 * xz,
+        s2 * z - s3 * xy, db - s3 * yy, -(s3 * yz) - s2 * x,
+        -(s3 * xz) - s2 * y, s2 * x - s3 * yz, db - s3 * zz,
+    );
     (a, b)
+}
+
+/// The 3×3 block of `m` from row `r`, column `c` (written out: nalgebra's `into_owned` of a
+/// view is a call through its iterator, 5 of them a fifth of a Cortex-M4F propagation).
+fn block<T: RealField + Copy>(m: &Matrix6<T>, r: usize, c: usize) -> Matrix3<T> {
+    Matrix3::from_fn(|i, j| m[(r + i, c + j)])
+}
+
+/// `q/‖q‖` for a product of unit quaternions (norm 1 to rounding, so no scaling against
+/// overflow is needed), or `None` if it is not finite.
+fn renormalize<T: RealField + Copy>(q: &Vector4<T>) -> Option<Vector4<T>> {
+    let n2 = q.dot(q);
+    (n2.is_finite() && n2 > T::zero()).then(|| q * (T::one() / n2.sqrt()))
 }
 
 /// The inverse of a symmetric positive-definite 3×3 matrix by its adjugate, or `None` if it

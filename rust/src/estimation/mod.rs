@@ -10,7 +10,7 @@ pub mod stage;
 pub use mekf::{Innovation, Mekf};
 pub use stage::{EstimateSample, Flight};
 
-use crate::error::{ParamError, Rule, non_negative};
+use crate::error::{ParamError, Rule, sigma};
 
 /// How the MEKF starts: its initial 1σ attitude and bias errors, `P₀ = diag(σ_ϑ² I, σ_b² I)`,
 /// and the initial estimate's error. By default that error is drawn from `N(0, σ_ϑ² I)` for
@@ -37,18 +37,34 @@ impl MekfSettings {
     /// `P₀` from the 1σ attitude error `attitude_sigma` (rad) and bias error `bias_sigma`
     /// (rad/s).
     ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::MekfSettings;
+    /// let s = MekfSettings::new(1e-2, 1e-3)?;
+    /// assert_eq!(MekfSettings::new(1e-2, -1.0).unwrap_err().param, "bias_sigma");
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    ///
     /// # Errors
-    /// Both finite and non-negative.
+    /// Both finite and non-negative, with a finite square ([`sigma`](crate::error::sigma)).
     pub fn new(attitude_sigma: f64, bias_sigma: f64) -> Result<Self, ParamError> {
         Ok(Self {
-            attitude_sigma: non_negative(attitude_sigma, "attitude_sigma")?,
-            bias_sigma: non_negative(bias_sigma, "bias_sigma")?,
+            attitude_sigma: sigma(attitude_sigma, "attitude_sigma")?,
+            bias_sigma: sigma(bias_sigma, "bias_sigma")?,
             initial_error: None,
         })
     }
 
     /// The initial estimate's attitude error `δϑ₀` (rad, body frame: `q₀ = q̂₀ ⊗ exp(δϑ₀)`),
     /// the same for every run.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::MekfSettings;
+    /// let s = MekfSettings::new(1e-2, 1e-3)?;
+    /// assert!(s.with_initial_error([0.0, f64::NAN, 0.0]).is_err());
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     ///
     /// # Errors
     /// `initial_error`: finite.
@@ -61,18 +77,42 @@ impl MekfSettings {
     }
 
     /// `σ_ϑ` of `P₀` (rad).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::MekfSettings;
+    /// let s = MekfSettings::new(1e-2, 1e-3)?;
+    /// assert_eq!(s.attitude_sigma(), 1e-2);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn attitude_sigma(&self) -> f64 {
         self.attitude_sigma
     }
 
     /// `σ_b` of `P₀` (rad/s).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::MekfSettings;
+    /// let s = MekfSettings::new(1e-2, 1e-3)?;
+    /// assert_eq!(s.bias_sigma(), 1e-3);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn bias_sigma(&self) -> f64 {
         self.bias_sigma
     }
 
     /// The fixed initial error, if any.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::MekfSettings;
+    /// let s = MekfSettings::new(1e-2, 1e-3)?;
+    /// assert_eq!(s.initial_error(), None);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn initial_error(&self) -> Option<[f64; 3]> {
         self.initial_error

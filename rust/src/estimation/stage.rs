@@ -50,6 +50,19 @@ impl Flight {
     /// `period`: a whole number of steps `dt` (to 1e-9 relative, or 8 roundings of `T`
     /// where that is coarser: an `f32` step of 1 ms is 1.00000005 ms); `latency`: at most
     /// the period in samples (one measurement in flight at a time).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::{Flight, MekfSettings};
+    /// use geosmc::sensors::{Gyro, Sensors, StarTracker};
+    /// let sensors = Sensors {
+    ///     star_tracker: StarTracker::new(2e-5, 1e-4, [0.0, 0.0, 1.0], 0.05)?,
+    ///     gyro: Gyro::new(1e-5, 1e-8, [0.0; 3])?,
+    /// };
+    /// let f = Flight::new(sensors, MekfSettings::new(1e-3, 1e-4)?, 1e-3)?;
+    /// assert_eq!(Flight::new(sensors, MekfSettings::new(1e-3, 1e-4)?, 1e-3f32)?.period_steps(), 50);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     pub fn new<T: RealField + Copy>(
         sensors: Sensors,
         settings: MekfSettings,
@@ -79,18 +92,57 @@ impl Flight {
     }
 
     /// The sensors.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::{Flight, MekfSettings};
+    /// use geosmc::sensors::{Gyro, Sensors, StarTracker};
+    /// let sensors = Sensors {
+    ///     star_tracker: StarTracker::new(2e-5, 1e-4, [0.0, 0.0, 1.0], 0.05)?,
+    ///     gyro: Gyro::new(1e-5, 1e-8, [0.0; 3])?,
+    /// };
+    /// let f = Flight::new(sensors, MekfSettings::new(1e-3, 1e-4)?, 1e-3)?;
+    /// assert_eq!(f.sensors(), &sensors);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn sensors(&self) -> &Sensors {
         &self.sensors
     }
 
     /// How the MEKF starts.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::{Flight, MekfSettings};
+    /// use geosmc::sensors::{Gyro, Sensors, StarTracker};
+    /// let sensors = Sensors {
+    ///     star_tracker: StarTracker::new(2e-5, 1e-4, [0.0, 0.0, 1.0], 0.05)?,
+    ///     gyro: Gyro::new(1e-5, 1e-8, [0.0; 3])?,
+    /// };
+    /// let f = Flight::new(sensors, MekfSettings::new(1e-3, 1e-4)?, 1e-3)?;
+    /// assert_eq!(f.settings().attitude_sigma(), 1e-3);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn settings(&self) -> &MekfSettings {
         &self.settings
     }
 
     /// The star tracker's period in loop samples.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::{Flight, MekfSettings};
+    /// use geosmc::sensors::{Gyro, Sensors, StarTracker};
+    /// let sensors = Sensors {
+    ///     star_tracker: StarTracker::new(2e-5, 1e-4, [0.0, 0.0, 1.0], 0.05)?,
+    ///     gyro: Gyro::new(1e-5, 1e-8, [0.0; 3])?,
+    /// };
+    /// let f = Flight::new(sensors, MekfSettings::new(1e-3, 1e-4)?, 1e-3)?;
+    /// assert_eq!(f.period_steps(), 50);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn period_steps(&self) -> usize {
         self.period
@@ -99,6 +151,25 @@ impl Flight {
 
 /// What the stage did at a recorded sample, for the record: the estimate beside the truth
 /// and the filter's own view of its error.
+///
+/// # Examples
+/// ```
+/// use geosmc::estimation::{Flight, MekfSettings};
+/// use geosmc::sensors::{Gyro, Sensors, StarTracker};
+/// use geosmc::noise::Noise;
+/// use nalgebra::{Vector3, Vector4};
+/// let sensors = Sensors {
+///     star_tracker: StarTracker::new(2e-5, 1e-4, [0.0, 0.0, 1.0], 0.05)?,
+///     gyro: Gyro::new(1e-5, 1e-8, [1e-3, 0.0, 0.0])?,
+/// };
+/// let mut stage = Noise::flight(Flight::new(sensors, MekfSettings::new(1e-3, 1e-4)?, 1e-3)?, 0, 0);
+/// stage.measure(&Vector4::new(1.0, 0.0, 0.0, 0.0), &Vector3::zeros());
+/// let e = stage.estimate::<f64>().unwrap();
+/// assert_eq!(e.bias, Vector3::new(1e-3, 0.0, 0.0)); // the truth ...
+/// assert_eq!(e.bias_hat, Vector3::zeros()); // ... and the estimate, before it is learned
+/// assert!(e.nis >= 0.0); // a star-tracker update at t = 0
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EstimateSample<T> {
     /// The attitude estimate `q̂` (what the controller sees).
@@ -127,6 +198,16 @@ pub struct EstimateSample<T> {
 
 impl<T: RealField + Copy> EstimateSample<T> {
     /// The same values in precision `U`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::estimation::EstimateSample;
+    /// use nalgebra::{Vector3, Vector4};
+    /// let v = Vector3::new(0.1, 0.2, 0.3);
+    /// let e = EstimateSample { q_hat: Vector4::new(1.0, 0.0, 0.0, 0.0), omega_hat: v, omega_gyro: v, bias_hat: v, bias: v,
+    ///     attitude_error: v, sigma_attitude: v, sigma_bias: v, nees: 6.0, nis: f64::NAN };
+    /// assert_eq!(e.cast::<f32>().omega_hat, Vector3::new(0.1f32, 0.2, 0.3));
+    /// ```
     #[must_use]
     pub fn cast<U: RealField + Copy>(&self) -> EstimateSample<U> {
         let v3 = |v: &Vector3<T>| v.map(|x| convert::<f64, U>(x.to_subset().unwrap_or(f64::NAN)));

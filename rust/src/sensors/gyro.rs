@@ -17,7 +17,7 @@
 use nalgebra::Vector3;
 use rand_chacha::ChaCha8Rng;
 
-use crate::error::{ParamError, Rule, non_negative};
+use crate::error::{ParamError, Rule, sigma};
 
 use super::normal3;
 
@@ -44,7 +44,7 @@ impl Gyro {
     /// (rad/s^{3/2}) and initial bias `b₀` (rad/s, body frame).
     ///
     /// # Errors
-    /// `angle_random_walk`, `rate_random_walk`: finite and non-negative; `bias`: finite.
+    /// `angle_random_walk`, `rate_random_walk`: finite and non-negative, with a finite square; `bias`: finite.
     ///
     /// # Examples
     /// ```
@@ -56,8 +56,8 @@ impl Gyro {
         rate_random_walk: f64,
         bias: [f64; 3],
     ) -> Result<Self, ParamError> {
-        let sigma_v = non_negative(angle_random_walk, "angle_random_walk")?;
-        let sigma_u = non_negative(rate_random_walk, "rate_random_walk")?;
+        let sigma_v = sigma(angle_random_walk, "angle_random_walk")?;
+        let sigma_u = sigma(rate_random_walk, "rate_random_walk")?;
         if bias.iter().any(|v| !v.is_finite()) {
             return Err(ParamError::new("bias", Rule::NotFinite));
         }
@@ -69,18 +69,42 @@ impl Gyro {
     }
 
     /// `σ_v` (rad/s^½).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::sensors::Gyro;
+    /// let g = Gyro::new(1e-5, 1e-8, [1e-4, 0.0, 0.0])?;
+    /// assert_eq!(g.angle_random_walk(), 1e-5);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn angle_random_walk(&self) -> f64 {
         self.sigma_v
     }
 
     /// `σ_u` (rad/s^{3/2}).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::sensors::Gyro;
+    /// let g = Gyro::new(1e-5, 1e-8, [1e-4, 0.0, 0.0])?;
+    /// assert_eq!(g.rate_random_walk(), 1e-8);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn rate_random_walk(&self) -> f64 {
         self.sigma_u
     }
 
     /// The bias at `t = 0` (rad/s).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::sensors::Gyro;
+    /// let g = Gyro::new(1e-5, 1e-8, [1e-4, 0.0, 0.0])?;
+    /// assert_eq!(g.bias(), [1e-4, 0.0, 0.0]);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn bias(&self) -> [f64; 3] {
         self.bias

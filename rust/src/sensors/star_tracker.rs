@@ -12,12 +12,23 @@
 use nalgebra::{Matrix3, RealField, Vector3, Vector4, convert};
 use rand_chacha::ChaCha8Rng;
 
-use crate::error::{ParamError, Rule, non_negative, positive};
+use crate::error::{ParamError, Rule, positive, sigma};
 use crate::s3::{exp, normalize, qmul};
 
 use super::normal3;
 
 /// The most outage windows a star tracker holds (fixed storage, no allocation).
+///
+/// # Examples
+/// ```
+/// use geosmc::sensors::star_tracker::{StarTracker, MAX_OUTAGES};
+/// let mut st = StarTracker::new(1e-5, 8e-5, [0.0, 0.0, 1.0], 0.1)?;
+/// for i in 0..MAX_OUTAGES {
+///     st = st.with_outage(i as f64, i as f64 + 0.5)?;
+/// }
+/// assert!(st.with_outage(10.0, 11.0).is_err());
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
 pub const MAX_OUTAGES: usize = 4;
 
 /// A star tracker's noise, boresight, rate, latency and outages.
@@ -50,7 +61,7 @@ impl StarTracker {
     /// measurement every `period` seconds, no latency and no outage.
     ///
     /// # Errors
-    /// `cross_boresight`, `about_boresight`: finite and non-negative; `boresight`: finite and
+    /// `cross_boresight`, `about_boresight`: finite and non-negative, with a finite square; `boresight`: finite and
     /// nonzero; `period`: finite and positive. The period must also be a whole number of the
     /// loop's steps, which the loop's options check.
     ///
@@ -66,8 +77,8 @@ impl StarTracker {
         boresight: [f64; 3],
         period: f64,
     ) -> Result<Self, ParamError> {
-        let cross_boresight = non_negative(cross_boresight, "cross_boresight")?;
-        let about_boresight = non_negative(about_boresight, "about_boresight")?;
+        let cross_boresight = sigma(cross_boresight, "cross_boresight")?;
+        let about_boresight = sigma(about_boresight, "about_boresight")?;
         if boresight.iter().any(|v| !v.is_finite()) {
             return Err(ParamError::new("boresight", Rule::NotFinite));
         }
@@ -89,6 +100,14 @@ impl StarTracker {
     /// The same tracker delivering each measurement `samples` loop samples after it was
     /// taken (its exposure and processing). It may not exceed the period, which the loop's
     /// options check.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::sensors::StarTracker;
+    /// let st = StarTracker::new(1e-5, 8e-5, [0.0, 0.0, 2.0], 0.1)?.with_latency(3).with_outage(1.0, 2.0)?;
+    /// assert_eq!(st.latency(), 3);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn with_latency(mut self, samples: usize) -> Self {
         self.latency = samples;
@@ -128,42 +147,98 @@ impl StarTracker {
     }
 
     /// The 1σ error across the boresight (rad).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::sensors::StarTracker;
+    /// let st = StarTracker::new(1e-5, 8e-5, [0.0, 0.0, 2.0], 0.1)?.with_latency(3).with_outage(1.0, 2.0)?;
+    /// assert_eq!(st.cross_boresight(), 1e-5);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn cross_boresight(&self) -> f64 {
         self.cross_boresight
     }
 
     /// The 1σ error about the boresight (rad).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::sensors::StarTracker;
+    /// let st = StarTracker::new(1e-5, 8e-5, [0.0, 0.0, 2.0], 0.1)?.with_latency(3).with_outage(1.0, 2.0)?;
+    /// assert_eq!(st.about_boresight(), 8e-5);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn about_boresight(&self) -> f64 {
         self.about_boresight
     }
 
     /// The unit boresight in the body frame.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::sensors::StarTracker;
+    /// let st = StarTracker::new(1e-5, 8e-5, [0.0, 0.0, 2.0], 0.1)?.with_latency(3).with_outage(1.0, 2.0)?;
+    /// assert_eq!(st.boresight(), [0.0, 0.0, 1.0]);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn boresight(&self) -> [f64; 3] {
         self.boresight
     }
 
     /// The time between measurements (s).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::sensors::StarTracker;
+    /// let st = StarTracker::new(1e-5, 8e-5, [0.0, 0.0, 2.0], 0.1)?.with_latency(3).with_outage(1.0, 2.0)?;
+    /// assert_eq!(st.period(), 0.1);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn period(&self) -> f64 {
         self.period
     }
 
     /// The delay from a measurement's time to its arrival, in loop samples.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::sensors::StarTracker;
+    /// let st = StarTracker::new(1e-5, 8e-5, [0.0, 0.0, 2.0], 0.1)?.with_latency(3).with_outage(1.0, 2.0)?;
+    /// assert_eq!(st.latency(), 3);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn latency(&self) -> usize {
         self.latency
     }
 
     /// The outage windows `[start, end)` (s).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::sensors::StarTracker;
+    /// let st = StarTracker::new(1e-5, 8e-5, [0.0, 0.0, 2.0], 0.1)?.with_latency(3).with_outage(1.0, 2.0)?;
+    /// assert_eq!(st.outages(), &[(1.0, 2.0)]);
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn outages(&self) -> &[(f64, f64)] {
         &self.outages[..self.outage_count]
     }
 
     /// Whether a measurement due at `t` (s) falls in an outage.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::sensors::StarTracker;
+    /// let st = StarTracker::new(1e-5, 8e-5, [0.0, 0.0, 2.0], 0.1)?.with_latency(3).with_outage(1.0, 2.0)?;
+    /// assert!(st.in_outage(1.0) && st.in_outage(1.5) && !st.in_outage(2.0));
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
     #[must_use]
     pub fn in_outage(&self, t: f64) -> bool {
         self.outages().iter().any(|&(a, b)| a <= t && t < b)
