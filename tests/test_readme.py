@@ -72,6 +72,10 @@ HEADLINE = {
     ),
     "unwinding: ∫‖ω_e‖dt (rad)": ("Where the laws differ", "unwinding: ∫‖ω_e‖dt (rad)"),
     "rw_table1: motor work (J)": ("Where the laws differ", "rw_table1: ∫Σ\\|uᵢΩᵢ\\|dt (J)"),
+    "flight_sensors: pointing p99 (″)": (
+        "Where the laws differ",
+        "flight_sensors: pointing error p99, last 50 s (″)",
+    ),
 }
 CELL = re.compile(r"(?<!\\)\|")
 

@@ -25,6 +25,15 @@ pyramid, and add the wheels' metrics: ``wheel_speed_peak`` (rad/s), ``time_at_to
 and ``time_at_speed_limit`` (s during which at least one wheel is at its limit) and
 ``wheel_energy`` (``∫Σ|uᵢΩᵢ| dt``, J, the mechanical work of the motors in either direction).
 
+The flight scenarios (``flight_sensors``, ``gyro_bias``, ``star_tracker_outage``) fly Table 1
+on the estimate of a MEKF that fuses :data:`FLIGHT_SENSORS` (a small satellite's star tracker
+and a MEMS gyro with a bias) in place of the paper's noise, and add ``pointing_p99_arcsec``
+(the true error angle's 99th percentile over the last 50 s, in arcseconds),
+``estimation_p99_arcsec`` (the MEKF's error angle, the same way) and ``tau_variation``
+(``Σ‖τ_k − τ_{k−1}‖`` over every step, N m: how much the law's torque chatters on the
+estimate). The noise verdict's question, whether the GSMC's advantage under the paper's noise
+survives a real estimator, is answered by a verdict line of ``flight_sensors``.
+
 The random starts are a Monte Carlo (q(0), q_d(0) uniform on S³, ω(0) uniform in the
 1 rad/s ball, no model error or noise, 200 s): the settling time's p50/p99 (a run that ends
 above 2° counts as 200 s), the final angle's p99 and maximum, the share of runs ending above
@@ -53,6 +62,7 @@ from geosmc.controllers import REGISTRY, Controller
 from geosmc.controllers import label as law_label
 from geosmc.metrics import angle_deg, header, json_safe, last_time_above, unit
 from geosmc.monte_carlo import MonteCarloResult, monte_carlo
+from geosmc.sensors import ARCSEC, Gyro, Mekf, Sensors, StarTracker
 from geosmc.simulation import (
     PAPER_INERTIA,
     SimulationResult,
@@ -99,6 +109,32 @@ _UNWIND = np.concatenate([[-0.9], np.sqrt(1.0 - 0.81) * _UNWIND_AXIS])
 WHEELS = ReactionWheels.pyramid(
     math.asin(1 / math.sqrt(3)), 1.2e-3, max_torque=0.05, max_speed=6000 * math.pi / 30
 )
+
+
+_DEG_PER_HOUR = math.radians(1.0) / 3600.0
+
+#: The flight scenarios' sensors, typical published figures for a small satellite:
+#:
+#: - a star tracker 5″ (1σ) across its boresight (+z) and 40″ about it, at 5 Hz, each
+#:   measurement arriving 20 ms after its exposure: CubeSat trackers (ArcSec Sagitta and
+#:   Twinkle, CubeSpace CubeStar) are specified at a few arcseconds across the boresight,
+#:   five to ten times that about it, at 1–10 Hz (the comparison table of the University of
+#:   Toronto's FINCH mission, utat-ss.notion.site, "Star Tracker Selection");
+#: - a MEMS gyro of Sensonor STIM300 grade: angle random walk 0.15 °/√h, a bias instability of
+#:   0.5 °/h modelled as a rate random walk of 1e-7 rad/s^{3/2} (the bias walks by 0.5 °/h in
+#:   about 10 minutes), and a turn-on bias of (10, −10, 5) °/h.
+FLIGHT_SENSORS = Sensors(
+    StarTracker(5 * ARCSEC, 40 * ARCSEC, period=0.2, latency=20),
+    Gyro(
+        math.radians(0.15) / 60.0,
+        1e-7,
+        bias=[10 * _DEG_PER_HOUR, -10 * _DEG_PER_HOUR, 5 * _DEG_PER_HOUR],
+    ),
+)
+
+#: The MEKF of the flight scenarios: started 0.1° and 20 °/h (1σ) off, its initial attitude
+#: error drawn from that σ (seeded); ``gyro_bias`` starts it at 0.1 °/s.
+FLIGHT_MEKF = Mekf(math.radians(0.1), 20 * _DEG_PER_HOUR)
 
 
 @dataclass(frozen=True)
@@ -148,6 +184,45 @@ SCENARIOS: tuple[Scenario, ...] = (
         "rw_failure",
         "on WHEELS, wheel 0 unpowered from t = 10 s, mid-slew",
         {"actuator": WHEELS.fail(0, 10.0)},
+    ),
+    Scenario(
+        "flight_sensors",
+        "on FLIGHT_SENSORS through a MEKF (star tracker 5″/40″ at 5 Hz, STIM300-grade gyro), "
+        "200 s",
+        {"sensors": FLIGHT_SENSORS, "estimator": FLIGHT_MEKF},
+        200.0,
+    ),
+    Scenario(
+        "gyro_bias",
+        "as flight_sensors with a 0.1 °/s bias on every gyro axis, the MEKF started at 0.1 °/s, "
+        "200 s",
+        {
+            "sensors": Sensors(
+                FLIGHT_SENSORS.star_tracker,
+                Gyro(
+                    FLIGHT_SENSORS.gyro.angle_random_walk,
+                    FLIGHT_SENSORS.gyro.rate_random_walk,
+                    bias=[math.radians(0.1)] * 3,
+                ),
+            ),
+            "estimator": Mekf(math.radians(0.1), math.radians(0.1)),
+        },
+        200.0,
+    ),
+    Scenario(
+        "star_tracker_outage",
+        "as flight_sensors, the star tracker blind for the last 60 s (140–200 s): the last 50 s "
+        "on the gyro alone",
+        {
+            "sensors": Sensors(
+                StarTracker(
+                    5 * ARCSEC, 40 * ARCSEC, period=0.2, latency=20, outages=[(140.0, 200.01)]
+                ),
+                FLIGHT_SENSORS.gyro,
+            ),
+            "estimator": FLIGHT_MEKF,
+        },
+        t_final=200.0,
     ),
 )
 
@@ -199,6 +274,13 @@ def run_metrics(r: SimulationResult, wheels: ReactionWheels | None = None) -> di
     out["angle_offset"] = float(steady.mean())
     if wheels is not None:
         out |= wheel_metrics(r, wheels)
+    if r.estimation_error is not None:
+        window = r.t >= r.t[-1] - STEADY_WINDOW
+        arcsec = 3600.0
+        out["pointing_p99_arcsec"] = float(np.percentile(angle[window], 99) * arcsec)
+        estimation = np.degrees(np.linalg.norm(r.estimation_error[window], axis=1))
+        out["estimation_p99_arcsec"] = float(np.percentile(estimation, 99) * arcsec)
+        out["tau_variation"] = float(np.linalg.norm(np.diff(r.tau, axis=0), axis=1).sum())
     return out
 
 
@@ -248,6 +330,10 @@ VERDICT_METRICS: dict[str, tuple[str, ...]] = {
         "time_at_speed_limit",
         "wheel_energy",
     ),
+    **dict.fromkeys(
+        ("flight_sensors", "gyro_bias", "star_tracker_outage"),
+        ("pointing_p99_arcsec", "estimation_p99_arcsec", "tau_variation", "energy_final"),
+    ),
     RANDOM_STARTS: (
         "t_last_angle_above_2deg_p99",
         "unsettled_share",
@@ -275,6 +361,7 @@ RESOLUTION = {
     "": 0.5,
     "rad/s": 0.01,
     "J": 1e-4,
+    "″": 0.1,
 }
 RELATIVE_TIE = 0.005
 
@@ -312,6 +399,45 @@ def verdicts(table: dict[str, dict[str, float]], metrics: Sequence[str]) -> list
             line += f"; GSMC {_fmt(values['gsmc'])}, {_pct(values['gsmc'], low, key)}"
         out.append(line)
     return out
+
+
+#: The ratio (the best standard law's pointing p99 over the GSMC's) from which the noise
+#: advantage is said to survive a MEKF: 10 % lower, a difference a pointing budget would
+#: count (below it, and above the ties, it "all but vanishes").
+SURVIVES = 1.1
+
+#: The matched standard laws, against which the GSMC's noise advantage is measured.
+STANDARD_LAWS = ("quaternion_pd", "hybrid_quaternion", "geometric_so3", "mrp_feedback")
+
+
+def estimator_verdict(table: dict[str, dict[str, dict[str, float]]]) -> str | None:
+    """Whether the GSMC's advantage under the paper's noise survives a MEKF: its error p99
+    against the matched standard laws' under the paper's noise (``noise``) and its pointing
+    p99 on the flight sensors (``flight_sensors``), as ratios to the best of them."""
+    noise, flight = table.get("noise", {}), table.get("flight_sensors", {})
+    laws = [c for c in STANDARD_LAWS if c in noise and c in flight]
+    if "gsmc" not in noise or "gsmc" not in flight or not laws:
+        return None
+    n = {c: noise[c]["steady_angle_p99"] for c in ["gsmc", *laws]}
+    f = {c: flight[c]["pointing_p99_arcsec"] for c in ["gsmc", *laws]}
+    e = [flight[c]["estimation_p99_arcsec"] for c in ["gsmc", *laws]]
+    best_n, best_f = min(n[c] for c in laws), min(f[c] for c in laws)
+    ratio_n, ratio_f = best_n / n["gsmc"], best_f / f["gsmc"]
+    if _tied(f["gsmc"], best_f, "pointing_p99_arcsec") or ratio_f <= 1:
+        answer = "it does not survive"
+    elif ratio_f < SURVIVES:
+        answer = f"it all but vanishes ({100 * (ratio_f - 1):.1f} % lower)"
+    else:
+        answer = f"it survives, {ratio_n:.2f}× becoming {ratio_f:.2f}×"
+    return (
+        f"the GSMC's noise advantage with a MEKF: under the paper's noise its error p99 is "
+        f"{_fmt(n['gsmc'])}° against the matched standard laws' {_fmt(best_n)}–"
+        f"{_fmt(max(n[c] for c in laws))}° ({ratio_n:.2f}× lower); on the flight sensors "
+        f"through the MEKF its pointing p99 is {_fmt(f['gsmc'])}″ against their "
+        f"{_fmt(best_f)}–{_fmt(max(f[c] for c in laws))}″: **{answer}**. Every law's pointing "
+        f"is set by the estimate, whose own error p99 is {_fmt(min(e))}–{_fmt(max(e))}″ "
+        "whatever the law"
+    )
 
 
 def _thinned(r: SimulationResult, every: int) -> SimulationResult:
@@ -437,6 +563,9 @@ def benchmark(
             for sc, cells in table.items()
         },
     }
+    line = estimator_verdict(table)
+    if line is not None:
+        summary["verdicts"]["flight_sensors"].append(line)
     if out is not None:
         (out / "benchmark.json").write_text(json.dumps(json_safe(summary), indent=2))
         (out / "benchmark.md").write_text(markdown(summary))
@@ -462,6 +591,8 @@ HIGHLIGHTS: tuple[tuple[str, str], ...] = (
     ("torque_limit", "travel"),
     ("rw_table1", "wheel_energy"),
     ("rw_failure", "angle_final_deg"),
+    ("flight_sensors", "pointing_p99_arcsec"),
+    ("star_tracker_outage", "pointing_p99_arcsec"),
 )
 
 

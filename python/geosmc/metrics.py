@@ -42,6 +42,8 @@ LABELS: dict[str, tuple[str, str]] = {
     "travel": ("∫‖ω_e‖dt", "rad"),
     "switches": ("switches of h", ""),
     "tau_variation": ("Σ‖Δτ‖", "N m"),
+    "pointing_p99_arcsec": ("pointing error p99, last 50 s", "″"),
+    "estimation_p99_arcsec": ("estimation error p99, last 50 s", "″"),
     "wheel_speed_peak": ("peak wheel |Ω|", "rad/s"),
     "time_at_torque_limit": ("time a wheel is at its torque limit", "s"),
     "time_at_speed_limit": ("time a wheel is at its speed limit", "s"),
