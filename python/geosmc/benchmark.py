@@ -434,9 +434,10 @@ def estimator_verdict(table: dict[str, dict[str, dict[str, float]]]) -> str | No
         f"{_fmt(n['gsmc'])}° against the matched standard laws' {_fmt(best_n)}–"
         f"{_fmt(max(n[c] for c in laws))}° ({ratio_n:.2f}× lower); on the flight sensors "
         f"through the MEKF its pointing p99 is {_fmt(f['gsmc'])}″ against their "
-        f"{_fmt(best_f)}–{_fmt(max(f[c] for c in laws))}″: **{answer}**. Every law's pointing "
-        f"is set by the estimate, whose own error p99 is {_fmt(min(e))}–{_fmt(max(e))}″ "
-        "whatever the law"
+        f"{_fmt(best_f)}–{_fmt(max(f[c] for c in laws))}″: **{answer}**. The sensors set every "
+        f"law's pointing alike: the estimate's own error p99 is {_fmt(min(e))}–{_fmt(max(e))}″ "
+        "whatever the law, and the gyro's white noise reaches every law's torque through its "
+        "rate term"
     )
 
 

@@ -502,6 +502,13 @@ pub trait Recorder<T: RealField + Copy> {
     fn stop(&mut self, _step: usize) -> bool {
         false
     }
+
+    /// Whether the samples should carry the flight stage's [`EstimateSample`] (its NEES is a
+    /// 6×6 solve per sample): yes by default; a recorder that reads only the truth (the
+    /// Monte Carlo metrics) says no, and its samples have `estimate: None`.
+    fn estimates(&self) -> bool {
+        true
+    }
 }
 
 /// Why a run ended early.
@@ -632,6 +639,12 @@ where
     fn record(&mut self, sample: &Sample<W>, active: u32);
     /// Whether lane `lane` stops before step `step` (see [`Recorder::stop`]).
     fn stop(&mut self, lane: usize, step: usize) -> bool;
+
+    /// Whether the samples should carry the flight stage's estimate
+    /// ([`Recorder::estimates`]); yes by default.
+    fn estimates(&self) -> bool {
+        true
+    }
 }
 
 impl<W: SimdRealField + Copy, R: Recorder<W::Element>> LaneRecorders<W> for [R]
@@ -649,6 +662,10 @@ where
     fn stop(&mut self, lane: usize, step: usize) -> bool {
         self.get_mut(lane).is_some_and(|r| r.stop(step))
     }
+
+    fn estimates(&self) -> bool {
+        self.iter().any(Recorder::estimates)
+    }
 }
 
 impl<W: SimdRealField + Copy, X: LaneRecorders<W> + ?Sized> LaneRecorders<W> for &mut X
@@ -662,6 +679,10 @@ where
     fn stop(&mut self, lane: usize, step: usize) -> bool {
         (**self).stop(lane, step)
     }
+
+    fn estimates(&self) -> bool {
+        (**self).estimates()
+    }
 }
 
 /// One recorder as the only lane (the scalar [`run`]).
@@ -674,6 +695,10 @@ impl<T: RealField + Copy, R: Recorder<T> + ?Sized> LaneRecorders<T> for One<'_, 
 
     fn stop(&mut self, _lane: usize, step: usize) -> bool {
         self.0.stop(step)
+    }
+
+    fn estimates(&self) -> bool {
+        self.0.estimates()
     }
 }
 
@@ -879,7 +904,11 @@ where
                 },
                 energy: energy_sq.simd_sqrt(),
                 wheels: vehicle.wheels(&extra, &drive),
-                estimate: pack_estimate::<W>(noise),
+                estimate: if recorders.estimates() {
+                    pack_estimate::<W>(noise)
+                } else {
+                    None
+                },
             };
             recorders.record(&sample, active);
         }

@@ -299,6 +299,10 @@ impl<T: RealField + Copy> Recorder<T> for Halting<'_, T> {
     fn stop(&mut self, step: usize) -> bool {
         step % 1024 == 0 && (self.halt)()
     }
+
+    fn estimates(&self) -> bool {
+        self.inner.estimates()
+    }
 }
 
 /// What one run is summarized by (the names of `geosmc.monte_carlo`'s metrics).
@@ -459,6 +463,11 @@ impl<T: RealField + Copy> MetricsRecorder<T> {
 }
 
 impl<T: RealField + Copy> Recorder<T> for MetricsRecorder<T> {
+    /// The metrics are the truth's: no estimate is formed for them.
+    fn estimates(&self) -> bool {
+        false
+    }
+
     fn record(&mut self, x: &Sample<T>) {
         let m = &mut self.m;
         let (c005, c001): (T, T) = (convert(0.05), convert(0.01));

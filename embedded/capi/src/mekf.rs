@@ -6,8 +6,7 @@
 
 use geosmc::estimation::Mekf;
 use geosmc::s3::unit;
-use geosmc::sensors::StarTracker;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 use crate::controller::{Real, arg};
 use crate::ffi::{Slot, matrix3, slot, slot_of, status, vector, write};
@@ -181,10 +180,8 @@ unsafe fn covariance<T: Real>(
 ) -> Result<(), GeosmcStatus> {
     // SAFETY: the function's contract.
     let b: Vector3<T> = unsafe { vector::<T, 3>(boresight) }?;
-    let to = |x: T| -> f64 { x.to_subset().unwrap_or(f64::NAN) };
-    let st = StarTracker::new(to(cross), to(about), [to(b[0]), to(b[1]), to(b[2])], 1.0)
+    let r = geosmc::sensors::star_tracker::covariance(cross, about, &b)
         .map_err(|e| GeosmcStatus::from(e.rule))?;
-    let r: Matrix3<T> = st.covariance();
     if r_out.is_null() {
         return Err(GeosmcStatus::NullPointer);
     }

@@ -46,7 +46,7 @@ impl MekfSettings {
     /// ```
     ///
     /// # Errors
-    /// Both finite and non-negative, with a finite square ([`sigma`](crate::error::sigma)).
+    /// Both finite and non-negative, with a finite square ([`sigma`]).
     pub fn new(attitude_sigma: f64, bias_sigma: f64) -> Result<Self, ParamError> {
         Ok(Self {
             attitude_sigma: sigma(attitude_sigma, "attitude_sigma")?,

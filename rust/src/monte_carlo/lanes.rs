@@ -145,6 +145,10 @@ where
     fn stop(&mut self, _lane: usize, step: usize) -> bool {
         step % 1024 == 0 && (self.halt)()
     }
+
+    fn estimates(&self) -> bool {
+        false
+    }
 }
 
 impl<T: RealField + Copy> Study<T> {

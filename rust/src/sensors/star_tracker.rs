@@ -31,6 +31,41 @@ use super::normal3;
 /// ```
 pub const MAX_OUTAGES: usize = 4;
 
+/// A star tracker's error covariance in the body frame, in precision `T`:
+/// `R = σ_c² I + (σ_b² − σ_c²) b̂ b̂ᵀ` for 1σ errors `cross_boresight` (σ_c) and
+/// `about_boresight` (σ_b) and the boresight `boresight` (normalized here). What the C API
+/// gives a flight loop, computed in its own precision.
+///
+/// # Errors
+/// `cross_boresight`, `about_boresight`: finite, non-negative, with a finite square;
+/// `boresight`: finite and nonzero.
+///
+/// # Examples
+/// ```
+/// use geosmc::sensors::star_tracker::covariance;
+/// use nalgebra::Vector3;
+/// let r = covariance(1.0f32, 3.0, &Vector3::new(0.0, 0.0, 2.0))?;
+/// assert_eq!((r[(0, 0)], r[(2, 2)], r[(0, 2)]), (1.0, 9.0, 0.0));
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+pub fn covariance<T: RealField + Copy>(
+    cross_boresight: T,
+    about_boresight: T,
+    boresight: &Vector3<T>,
+) -> Result<Matrix3<T>, ParamError> {
+    let c = sigma(cross_boresight, "cross_boresight")?;
+    let a = sigma(about_boresight, "about_boresight")?;
+    if boresight.iter().any(|v| !v.is_finite()) {
+        return Err(ParamError::new("boresight", Rule::NotFinite));
+    }
+    let n = boresight.norm();
+    if !(n > T::zero() && n.is_finite()) {
+        return Err(ParamError::new("boresight", Rule::ZeroVector));
+    }
+    let b = boresight / n;
+    Ok(Matrix3::identity() * (c * c) + b * b.transpose() * (a * a - c * c))
+}
+
 /// A star tracker's noise, boresight, rate, latency and outages.
 ///
 /// # Examples
@@ -245,7 +280,7 @@ impl StarTracker {
     }
 
     /// The measurement error's covariance in the body frame,
-    /// `R = σ_c² I + (σ_b² − σ_c²) b̂ b̂ᵀ`.
+    /// `R = σ_c² I + (σ_b² − σ_c²) b̂ b̂ᵀ` ([`covariance`], in `f64`, rounded to `T`).
     ///
     /// # Examples
     /// ```
@@ -256,13 +291,11 @@ impl StarTracker {
     /// ```
     #[must_use]
     pub fn covariance<T: RealField + Copy>(&self) -> Matrix3<T> {
-        let (c2, b2) = (
-            self.cross_boresight * self.cross_boresight,
-            self.about_boresight * self.about_boresight,
-        );
         let b = Vector3::from(self.boresight);
-        let r = Matrix3::identity() * c2 + b * b.transpose() * (b2 - c2);
-        r.map(convert::<f64, T>)
+        // The values were checked when the tracker was built: the covariance exists.
+        covariance(self.cross_boresight, self.about_boresight, &b)
+            .unwrap_or_else(|_| Matrix3::zeros())
+            .map(convert::<f64, T>)
     }
 
     /// One measurement of the true attitude `q`: `q ⊗ exp(δθ)`, `δθ ~ N(0, R)`.

@@ -16,7 +16,7 @@ use geosmc::closed_loop::run;
 use geosmc::controllers::{Command, Controller, Desired, Diagnostics};
 use geosmc::estimation::Mekf;
 use geosmc::s3::unit;
-use geosmc::sensors::StarTracker;
+use geosmc::sensors::star_tracker::covariance;
 use geosmc::vehicle::AnyVehicle;
 use geosmc::{AnyController, Inertia, Options, Profile, Recorder, Reference, RigidBody, Sample};
 use nalgebra::{Matrix3, RealField, Vector3, Vector4, convert};
@@ -62,13 +62,12 @@ struct Estimated<'a, T: Hex> {
 impl<'a, T: Hex> Estimated<'a, T> {
     fn new(law: AnyController<T>, q0: &Vector4<T>, hat: &'a core::cell::Cell<[T; 4]>) -> Self {
         let c = |x: f64| convert::<f64, T>(x);
-        // The C loop's constants, rounded to `T` as its `(REAL)` casts round them.
-        let to = |x: T| -> f64 { x.to_subset().unwrap() };
-        let st = StarTracker::new(
-            to(c(2.42406840554768e-5)),
-            to(c(1.939254724438144e-4)),
-            [0.0, 0.0, 1.0],
-            1.0,
+        // The C loop's constants, rounded to `T` as its `(REAL)` casts round them, and the
+        // covariance as `geosmc_star_tracker_covariance_*` forms it.
+        let r = covariance(
+            c(2.42406840554768e-5),
+            c(1.939254724438144e-4),
+            &Vector3::new(T::zero(), T::zero(), T::one()),
         )
         .expect("a star tracker");
         let q0 = unit(q0, "q0").expect("a unit quaternion");
@@ -76,7 +75,7 @@ impl<'a, T: Hex> Estimated<'a, T> {
         Self {
             law,
             mekf,
-            r: st.covariance(),
+            r,
             k: 0,
             hat,
         }
