@@ -280,8 +280,8 @@ fn a_constant_bias_is_learned() {
 
 /// The same measurements through an `f32` and an `f64` filter: the estimates agree within
 /// 5 % of the filter's own σ (so `f32` raises the error variance by at most 0.25 %), and the
-/// σ to 1e-3 relative. `f32` rounds the quaternion at 6e-8 per step; measured: 1.1 % of σ
-/// (2.8e-7 rad against σ = 2.5e-5 rad).
+/// σ to 1e-3 relative. `f32` rounds the quaternion at 6e-8 per step; measured: 2.0 % of σ
+/// (the test prints it; 1.1 % before the propagation was written out for the Cortex-M).
 #[test]
 fn f32_filter_follows_f64() {
     let st = StarTracker::new(1e-4, 5e-4, [0.0, 0.0, 1.0], 0.1).unwrap();
@@ -310,6 +310,11 @@ fn f32_filter_follows_f64() {
         &geosmc::s3::conj(&f64f.attitude()),
         &f32f.attitude().cast::<f64>(),
     ));
+    let worst = (0..3).map(|i| d[i].abs() / sigma[i]).fold(0.0, f64::max);
+    eprintln!(
+        "f32 against f64: the attitude within {:.2} % of σ",
+        100.0 * worst
+    );
     for i in 0..3 {
         assert!(
             d[i].abs() < 5e-2 * sigma[i],
