@@ -187,8 +187,7 @@ SCENARIOS: tuple[Scenario, ...] = (
     ),
     Scenario(
         "flight_sensors",
-        "on FLIGHT_SENSORS through a MEKF (star tracker 5″/40″ at 5 Hz, STIM300-grade gyro), "
-        "200 s",
+        "on FLIGHT_SENSORS through a MEKF (star tracker 5″/40″ at 5 Hz, STIM300-grade gyro), 200 s",
         {"sensors": FLIGHT_SENSORS, "estimator": FLIGHT_MEKF},
         200.0,
     ),

@@ -229,18 +229,12 @@ def estimation_spec(sensors: Any, estimator: Any) -> tuple[Any, ...] | None:
     :class:`Mekf`'s defaults) or a :class:`Mekf`; it needs sensors."""
     if sensors is None:
         if estimator is not None:
-            raise ValueError(
-                "estimator: applies only with sensors (sensors=geosmc.Sensors(...))"
-            )
+            raise ValueError("estimator: applies only with sensors (sensors=geosmc.Sensors(...))")
         return None
     if not isinstance(sensors, Sensors):
-        raise TypeError(
-            f"sensors: must be None or a geosmc.Sensors, got {type(sensors).__name__}"
-        )
+        raise TypeError(f"sensors: must be None or a geosmc.Sensors, got {type(sensors).__name__}")
     if estimator is None or (isinstance(estimator, str) and estimator == "mekf"):
         estimator = Mekf()
     if not isinstance(estimator, Mekf):
-        raise ValueError(
-            f"estimator: must be 'mekf' or a geosmc.Mekf, got {estimator!r}"
-        )
+        raise ValueError(f"estimator: must be 'mekf' or a geosmc.Mekf, got {estimator!r}")
     return (sensors._spec(), estimator._spec())
