@@ -85,6 +85,8 @@ typedef enum {
   // A time window whose end is not after its start (the core's star-tracker outages; no
   // C function returns it).
   GEOSMC_STATUS_EMPTY_WINDOW = 37,
+  // A standard deviation whose square overflows (the MEKF's σ).
+  GEOSMC_STATUS_SQUARE_OVERFLOWS = 38,
 } GeosmcStatus;
 
 // The sign rule of Remark 1 (`geosmc.SignMode`): the value passed as `sign_mode`.
