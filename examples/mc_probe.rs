@@ -3,10 +3,12 @@
 //! the law named by the first argument (default `gsmc`), at each width and instruction set.
 //! Then the same study with every number rounded to f32 (`Cast`), at f32's widths.
 //! A second argument `w` runs only width `w` on the baseline (for `perf record`; `0` for
-//! every width), a third (`f64` or `f32`) only that precision.
+//! every width), a third (`f64` or `f32`; `all` for both) only that precision, and a fourth,
+//! `flight`, the same study on the benchmark's flight sensors through the MEKF (a 5″/40″
+//! star tracker at 5 Hz, 20 samples late, and a STIM300-grade gyro).
 //!
-//! `cargo run --profile dist --example mc_probe [law] [w] [f64|f32]` (the wheel's code
-//! generation; `--release` is the faster build of `pip install .`).
+//! `cargo run --profile dist --example mc_probe [law] [w] [f64|f32|all] [flight]` (the
+//! wheel's code generation; `--release` is the faster build of `pip install .`).
 
 use std::time::Instant;
 
@@ -45,7 +47,27 @@ fn main() {
         .and_then(|s| s.with_inertia_spread(0.3))
         .expect("a valid spread");
     let profile = Profile::constant(Vector3::new(0.0, 0.0, 0.1)).expect("finite");
-    let options = Options::new(1e-3, STEPS as usize).expect("dt > 0");
+    let mut options = Options::new(1e-3, STEPS as usize).expect("dt > 0");
+    if std::env::args().nth(4).as_deref() == Some("flight") {
+        use geosmc::estimation::MekfSettings;
+        use geosmc::sensors::{Gyro, Sensors, StarTracker};
+        let (arcsec, deg_h) = (std::f64::consts::PI / 648_000.0, 1f64.to_radians() / 3600.0);
+        let sensors = Sensors {
+            star_tracker: StarTracker::new(5.0 * arcsec, 40.0 * arcsec, [0.0, 0.0, 1.0], 0.2)
+                .expect("a star tracker")
+                .with_latency(20),
+            gyro: Gyro::new(
+                0.15f64.to_radians() / 60.0,
+                1e-7,
+                [10.0 * deg_h, -10.0 * deg_h, 5.0 * deg_h],
+            )
+            .expect("a gyro"),
+        };
+        let settings = MekfSettings::new(0.1f64.to_radians(), 20.0 * deg_h).expect("a start");
+        options = options
+            .with_sensors(sensors, settings, 0)
+            .expect("the grid");
+    }
     let study = Study::new(m, controller, spread, profile, options, 0);
     // The scalar path and every width built (one per instruction set, `lane_table!`).
     let configs = [(1, Isa::Baseline), (2, Isa::Baseline), (4, Isa::Avx2)];
