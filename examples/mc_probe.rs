@@ -2,8 +2,8 @@
 //! 32 runs of 10 s at 1 ms of a Monte Carlo study (uniform starts, ±30 % inertia models) with
 //! the law named by the first argument (default `gsmc`), at each width and instruction set.
 //! Then the same study with every number rounded to f32 (`Cast`), at f32's widths.
-//! A second argument `w` runs only width `w` on the baseline (for `perf record`; `0` for
-//! every width), a third (`f64` or `f32`; `all` for both) only that precision, and a fourth,
+//! A second argument `w` runs only width `w`, on the instruction set it is built for (for
+//! callgrind or `perf record`; `0` for every width), a third (`f64` or `f32`; `all` for both) only that precision, and a fourth,
 //! `flight`, the same study on the benchmark's flight sensors through the MEKF (a 5″/40″
 //! star tracker at 5 Hz, 20 samples late, and a STIM300-grade gyro).
 //!
@@ -72,7 +72,7 @@ fn main() {
     // The scalar path and every width built (one per instruction set, `lane_table!`).
     let configs = [(1, Isa::Baseline), (2, Isa::Baseline), (4, Isa::Avx2)];
     for (w, isa) in configs {
-        if only.is_some_and(|o| o != w || isa != Isa::Baseline) || f32_only {
+        if only.is_some_and(|o| o != w) || f32_only {
             continue;
         }
         let Ok(engine) = Engine::new::<f64>(w, isa) else {
@@ -85,7 +85,7 @@ fn main() {
     let study32 = study.cast::<f32>();
     let configs32 = [(1, Isa::Baseline), (4, Isa::Baseline), (8, Isa::Avx2)];
     for (w, isa) in configs32 {
-        if only.is_some_and(|o| o != w || isa != Isa::Baseline) || f64_only {
+        if only.is_some_and(|o| o != w) || f64_only {
             continue;
         }
         let Ok(engine) = Engine::new::<f32>(w, isa) else {

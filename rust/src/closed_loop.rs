@@ -668,18 +668,24 @@ where
     }
 }
 
+// Inlined, so that the recorder is compiled for the batch engine's instruction set (out of
+// line it was the baseline's, called through memory: benches/README.md, "The ideal loop by
+// stage").
 impl<W: SimdRealField + Copy, X: LaneRecorders<W> + ?Sized> LaneRecorders<W> for &mut X
 where
     W::Element: RealField + Copy,
 {
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn record(&mut self, sample: &Sample<W>, active: u32) {
         (**self).record(sample, active);
     }
 
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn stop(&mut self, lane: usize, step: usize) -> bool {
         (**self).stop(lane, step)
     }
 
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn estimates(&self) -> bool {
         (**self).estimates()
     }
@@ -814,6 +820,12 @@ where
     for r in references.iter_mut() {
         r.reset();
     }
+    // A study's lanes share one reference (one profile from one start): it is then advanced
+    // once per step and broadcast, which is the same arithmetic as advancing each copy, so
+    // every lane's reference is bit for bit what it was (`tests/rust/batch_loop.rs`). Per
+    // lane, it was 93 of the 619 instructions of an AVX2 f64 × 4 lane-step (benches/README.md,
+    // "The ideal loop by stage").
+    let shared = references.iter().all(|r| *r == references[0]);
     let dt = options.dt;
     let every = options.record_every;
     let noisy = noise_lanes > 0;
@@ -838,9 +850,14 @@ where
             }
         }
         if active == 0 {
+            share(shared, references);
             return Ok(());
         }
-        let desired = pack_desired::<W>(references, t);
+        let desired = if shared {
+            splat_desired::<W>(&references[0], t)
+        } else {
+            pack_desired::<W>(references, t)
+        };
         let (q_m, omega_m) = if noisy {
             let (mut q_m, mut omega_m) = (q, omega);
             for (lane, source) in noise.iter_mut().enumerate() {
@@ -934,10 +951,12 @@ where
         active &= finite_state;
         energy_sq += dot(&tau, &tau) * W::splat(dt);
         let t1 = convert::<f64, W::Element>((k + 1) as f64) * dt;
-        for r in references.iter_mut() {
+        let advanced = if shared { 1 } else { n };
+        for r in references.iter_mut().take(advanced) {
             r.advance(t1);
         }
     }
+    share(shared, references);
     // E² only grows: once infinite it stays so, and one check at the end finds a finite
     // torque whose square τᵀτ or energy ∫τᵀτ dt overflowed at any step (a check per step, or
     // one in the loop at its last step, cost the batched loop 5–40 %: examples/mc_probe.rs).
@@ -1010,6 +1029,29 @@ where
         nees: e.nees.extract(lane),
         nis: e.nis.extract(lane),
     }
+}
+
+/// Leaves every lane's reference where the first is, when they are one shared reference.
+fn share<T: RealField + Copy>(shared: bool, references: &mut [Reference<T>]) {
+    if let Some((first, rest)) = references.split_first_mut().filter(|_| shared) {
+        rest.fill(*first);
+    }
+}
+
+/// One reference's desired motion in every lane, at time `t` (as [`pack_desired`]).
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+fn splat_desired<W>(reference: &Reference<W::Element>, t: W::Element) -> Desired<W>
+where
+    W: SimdRealField + Copy,
+    W::Element: RealField + Copy,
+{
+    let x = reference.desired();
+    Desired::new(
+        x.q_d.map(W::splat),
+        x.omega_d.map(W::splat),
+        x.omega_d_dot.map(W::splat),
+        W::splat(t),
+    )
 }
 
 /// The lanes' desired motions at time `t`, side by side.

@@ -53,8 +53,19 @@ fn controllers<T: RealField + Copy>() -> Vec<(String, AnyController<T>)> {
 }
 
 /// A study whose lanes differ: uniform starts, ±20 % inertia models, rates, and the options.
+/// The references start from uniform attitudes too, so each lane has its own.
 fn study<T: RealField + Copy>(c: AnyController<T>, options: Options<T>) -> Study<T> {
-    let spread = Spread::new(Draw::Uniform, Draw::Uniform)
+    study_from(c, options, Draw::Uniform)
+}
+
+/// [`study`] with the references' starts drawn from `q_d0`: `Draw::Fixed` gives every lane
+/// one shared reference, which the loop advances once and broadcasts.
+fn study_from<T: RealField + Copy>(
+    c: AnyController<T>,
+    options: Options<T>,
+    q_d0: Draw<T>,
+) -> Study<T> {
+    let spread = Spread::new(Draw::Uniform, q_d0)
         .unwrap()
         .with_inertia_spread(convert(0.2))
         .unwrap()
@@ -109,7 +120,15 @@ fn option_sets<T: RealField + Copy>() -> Vec<(&'static str, Options<T>)> {
 fn lanes_equal_scalar<T: Lanes>(runs: u64) {
     for (name, c) in controllers::<T>() {
         for (which, options) in option_sets::<T>() {
-            let study = study(c, options);
+            // The saturated and flight studies share one reference (advanced once and
+            // broadcast); the others give each lane its own.
+            let q_d0 = match which {
+                "saturated" | "flight" => {
+                    Draw::Fixed(Vector4::new(0.5, 0.5, -0.5, 0.5).map(convert))
+                }
+                _ => Draw::Uniform,
+            };
+            let study = study_from(c, options, q_d0);
             let scalar: Vec<_> = (0..runs).map(|i| study.run(i)).collect();
             let mut sides = [0_usize; 2];
             for s in &scalar {
