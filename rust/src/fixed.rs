@@ -1,5 +1,5 @@
 //! Small fixed-size products written out: `M v`, `Mᵀ v`, `A B`, `Mᵀ`, the cross and dot
-//! products.
+//! products, and the element-wise `a + b`, `a − b`, `a s` and `−a`.
 //!
 //! nalgebra's generic products give the same numbers, but at SIMD widths the compiler often
 //! leaves them out of line. Then a step dispatched to AVX2 or AVX-512 (`#[target_feature]`)
@@ -12,6 +12,13 @@
 //! They also build their results from arrays: nalgebra's `zeros()` goes through a generic
 //! iterator that the compiler left out of line at SIMD widths (58 % of a batched step's time
 //! in `perf`).
+//!
+//! The element-wise operators are there for the same reason: nalgebra's `+`, `−`, `*` and
+//! `*=` on vectors of lanes are generic functions of its own, which a build with parallel
+//! codegen units (the README's `pip install .`) placed apart from the loop and could not
+//! inline. In the AVX2 f32 × 8 loop, 25 such calls per step were 17 % of its time in `perf`
+//! (benches/README.md, "The ideal loop by stage"). The equations that the batch engine runs
+//! use these; the rest of the core keeps nalgebra's operators.
 //!
 //! The sums run in nalgebra's order (`(m₀v₀ + m₁v₁) + m₂v₂`, a column at a time), so the
 //! scalar results are the same bits as before.
@@ -205,4 +212,65 @@ pub fn cross<T: SimdRealField + Copy>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3
         a[2] * b[0] - a[0] * b[2],
         a[0] * b[1] - a[1] * b[0],
     )
+}
+
+/// `a + b`, entry by entry.
+///
+/// # Examples
+/// ```
+/// use geosmc::fixed::{add, neg, scale, sub};
+/// use nalgebra::Vector3;
+/// let (a, b) = (Vector3::new(1.0, 2.0, 3.0), Vector3::new(-0.5, 0.25, 4.0));
+/// assert_eq!(add(&a, &b), a + b);
+/// assert_eq!(sub(&a, &b), a - b);
+/// assert_eq!(scale(&a, 0.3), a * 0.3);
+/// assert_eq!(neg(&a), -a);
+/// ```
+#[must_use]
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn add<T: SimdRealField + Copy, const N: usize>(
+    a: &SVector<T, N>,
+    b: &SVector<T, N>,
+) -> SVector<T, N> {
+    let mut out = [a[0]; N];
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = a[i] + b[i];
+    }
+    SVector::from_array_storage(ArrayStorage([out]))
+}
+
+/// `a − b`, entry by entry.
+#[must_use]
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn sub<T: SimdRealField + Copy, const N: usize>(
+    a: &SVector<T, N>,
+    b: &SVector<T, N>,
+) -> SVector<T, N> {
+    let mut out = [a[0]; N];
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = a[i] - b[i];
+    }
+    SVector::from_array_storage(ArrayStorage([out]))
+}
+
+/// `a s`: each entry times the scalar `s` (nalgebra's `a * s`).
+#[must_use]
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn scale<T: SimdRealField + Copy, const N: usize>(a: &SVector<T, N>, s: T) -> SVector<T, N> {
+    let mut out = [a[0]; N];
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = a[i] * s;
+    }
+    SVector::from_array_storage(ArrayStorage([out]))
+}
+
+/// `−a`, entry by entry.
+#[must_use]
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn neg<T: SimdRealField + Copy, const N: usize>(a: &SVector<T, N>) -> SVector<T, N> {
+    let mut out = [a[0]; N];
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = -a[i];
+    }
+    SVector::from_array_storage(ArrayStorage([out]))
 }

@@ -4,7 +4,7 @@
 use nalgebra::{Matrix4, RealField, SimdRealField, Vector3, Vector4, convert};
 
 use crate::error::ParamError;
-use crate::fixed::{cross, dot, mat_vec, tr_mat_vec};
+use crate::fixed::{add, cross, dot, mat_vec, scale, sub, tr_mat_vec};
 use crate::inertia::Inertia;
 use crate::lanes::{field, gather};
 use crate::precision::{Cast, round};
@@ -37,7 +37,7 @@ pub fn tau_bar<T: RealField + Copy>(q: &Vector4<T>, tau: &Vector3<T>) -> Vector4
 #[must_use]
 #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
 pub fn tau_from_bar<T: SimdRealField + Copy>(q: &Vector4<T>, tau_bar: &Vector4<T>) -> Vector3<T> {
-    tr_mat_vec(&jmap(q), tau_bar) * convert::<f64, T>(2.0)
+    scale(&tr_mat_vec(&jmap(q), tau_bar), convert::<f64, T>(2.0)) // 2 Jᵀ(q) τ̄
 }
 
 /// eq:KinQ inverted — the body angular velocity `ω = 2 Jᵀ(q) q̇` of a tangent `q̇`.
@@ -148,7 +148,11 @@ impl<T: SimdRealField + Copy> Lagrangian<T> {
     #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     pub fn d_mul(&self, q: &Vector4<T>, x: &Vector4<T>) -> Vector4<T> {
         let jt_x = vec_part(&qmul(&conj(q), x));
-        qmul(q, &pure(&mat_vec(self.inertia.matrix(), &jt_x))) + q * (dot(q, x) * self.m0)
+        // q ⊗ [0, M Jᵀ(q) x] + q (qᵀx m0)
+        add(
+            &qmul(q, &pure(&mat_vec(self.inertia.matrix(), &jt_x))),
+            &scale(q, dot(q, x) * self.m0),
+        )
     }
 
     /// eq:Dq and eq:Cqqp applied to vectors without forming `D` or `C`:
@@ -181,7 +185,7 @@ impl<T: SimdRealField + Copy> Lagrangian<T> {
     ) -> Vector4<T> {
         let qc_b = qmul(&conj(q), b);
         let gyro = qmul(q, &pure(&cross(h, &vec_part(&qc_b))));
-        self.d_mul(q, &(a - qmul(qdot, &qc_b))) - gyro
+        sub(&self.d_mul(q, &sub(a, &qmul(qdot, &qc_b))), &gyro) // D(q)(a − q̇ ⊗ (q* ⊗ b)) − J(h × Jᵀb)
     }
 }
 

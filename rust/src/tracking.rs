@@ -6,7 +6,7 @@
 
 use nalgebra::{Matrix3, RealField, SimdBool, SimdRealField, Vector3, Vector4, convert};
 
-use crate::fixed::{cross, mat_vec, transpose};
+use crate::fixed::{add, cross, mat_vec, scale, sub, transpose};
 use crate::lanes::{all_zero, select};
 
 use crate::inertia::Inertia;
@@ -57,7 +57,7 @@ impl<T: SimdRealField + Copy> TrackingError<T> {
         let q_e = qmul(&conj(q_d), q);
         let rt = transpose(&rotation(&q_e));
         let v = mat_vec(&rt, omega_d);
-        let omega_e = omega - v;
+        let omega_e = sub(omega, &v); // ω − Rᵀ(q_e) ω_d
         Self {
             q_e,
             omega_e,
@@ -87,7 +87,11 @@ impl<T: SimdRealField + Copy> TrackingError<T> {
         // = M (ω_e + 2v) − tr(M) v: one product by M instead of forming tr(M) I3 − 2M.
         // tr(M) summed as nalgebra's `trace` does.
         let trace = (m[(0, 0)] + m[(1, 1)]) + m[(2, 2)];
-        mat_vec(m, &(self.omega_e + self.v * convert::<f64, T>(2.0))) - self.v * trace
+        let two = convert::<f64, T>(2.0);
+        sub(
+            &mat_vec(m, &add(&self.omega_e, &scale(&self.v, two))),
+            &scale(&self.v, trace),
+        )
     }
 
     /// eq:Tff — `τ_c = (M v)^ v − M Rᵀ(q_e) ω̇_d + τ`, the torque that drives the error model.
@@ -135,7 +139,7 @@ impl<T: SimdRealField + Copy> TrackingError<T> {
         omega_d_dot: &Vector3<T>,
     ) -> Vector3<T> {
         let m = inertia.matrix();
-        let gyro = tau_c - cross(&mat_vec(m, &self.v), &self.v);
+        let gyro = sub(tau_c, &cross(&mat_vec(m, &self.v), &self.v)); // τ_c − (M v)^ v
         // M Rᵀ(q_e) ω̇_d is exactly zero for a constant ω_d; skip its two products then (in
         // the lanes where ω̇_d = 0, so that a lane's bits do not depend on its neighbours).
         let constant = all_zero(omega_d_dot);

@@ -15,7 +15,7 @@ use super::sign::{Sign, SignMode};
 use super::params::{Args, Kind, Param};
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value};
 use crate::error::{ParamError, positive};
-use crate::fixed::mat_vec;
+use crate::fixed::{add, mat_vec, neg, scale, sub};
 use crate::lanes::{field, gather, gather_matrix};
 use crate::inertia::{check_gain, Inertia};
 use crate::lagrange::{tau_from_bar, Lagrangian};
@@ -49,8 +49,8 @@ pub struct Gsmc<T: SimdRealField + Copy> {
 /// law applied to `h q_e`. `ω_e` and `Rᵀ(q_e)` do not change sign.
 #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
 fn signed<T: SimdRealField + Copy>(mut e: TrackingError<T>, h: T) -> TrackingError<T> {
-    e.q_e *= h;
-    e.qdot_e *= h;
+    e.q_e = scale(&e.q_e, h);
+    e.qdot_e = scale(&e.qdot_e, h);
     e
 }
 
@@ -213,7 +213,8 @@ impl<T: SimdRealField + Copy> Gsmc<T> {
     #[must_use]
     #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     pub fn s_of(&self, e: &TrackingError<T>) -> Vector4<T> {
-        e.qdot_e + (e.q_e * e.q_e[0] - identity::<T>()) * self.lambda
+        // q̇_e + (q0,e q_e − 1̄) λ
+        add(&e.qdot_e, &scale(&sub(&scale(&e.q_e, e.q_e[0]), &identity()), self.lambda))
     }
 
     /// eq:CtrlS1 and eq:Tff — the applied torque for an error (already multiplied by `h`),
@@ -238,12 +239,14 @@ impl<T: SimdRealField + Copy> Gsmc<T> {
         let s = self.s_of(e);
         let w_r = e.w_r(self.model.inertia());
         // D(q_e)(q0,e q̇_e + q̇0,e q_e) + C(q_e, q̇_e; w_r)(q0,e q_e − 1̄), matrix-free.
-        let sliding_rate = qd_e * q_e[0] + q_e * qd_e[0];
-        let offset = q_e * q_e[0] - identity::<T>();
+        // q̇_e q0,e + q_e q̇0,e and q_e q0,e − 1̄ (`fixed`'s operators: module doc).
+        let sliding_rate = add(&scale(&qd_e, q_e[0]), &scale(&q_e, qd_e[0]));
+        let offset = sub(&scale(&q_e, q_e[0]), &identity());
         let model_terms = self
             .model
             .d_mul_plus_c_mul(&q_e, &sliding_rate, &qd_e, &w_r, &offset);
-        let tau_bar_c = -model_terms * lam - mat_vec(&self.k_r, &s);
+        // τ̄_c = −(model terms) λ − K_r s
+        let tau_bar_c = sub(&scale(&neg(&model_terms), lam), &mat_vec(&self.k_r, &s));
         let tau_c = tau_from_bar(&q_e, &tau_bar_c);
         (
             e.applied_torque(self.model.inertia(), &tau_c, omega_d_dot),
