@@ -162,10 +162,7 @@ fn engine(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(4))
         .sample_size(20);
     g.throughput(Throughput::Elements(RUNS * STEPS as u64));
-    for isa in [Isa::Baseline, Isa::Avx2]
-        .into_iter()
-        .filter(|i| i.available())
-    {
+    for isa in Isa::ALL.into_iter().filter(|i| i.available()) {
         for &w in [1].iter().chain(f64::widths(isa)) {
             if w == 1 && isa != Isa::Baseline {
                 continue;

@@ -69,8 +69,14 @@ fn main() {
             .expect("the grid");
     }
     let study = Study::new(m, controller, spread, profile, options, 0);
-    // The scalar path and every width built (one per instruction set, `lane_table!`).
-    let configs = [(1, Isa::Baseline), (2, Isa::Baseline), (4, Isa::Avx2)];
+    // The scalar path and every width built (one per instruction set, `lane_table!`; f32 on
+    // AVX-512 is its AVX2 copy).
+    let configs = [
+        (1, Isa::Baseline),
+        (2, Isa::Baseline),
+        (4, Isa::Avx2),
+        (8, Isa::Avx512),
+    ];
     for (w, isa) in configs {
         if only.is_some_and(|o| o != w) || f32_only {
             continue;

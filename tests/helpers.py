@@ -365,11 +365,12 @@ def python_loop(
 
 def available_isas() -> list[str]:
     """The batch engine's instruction sets this CPU runs (``isa=``): the baseline, and AVX2
-    where the CPU has it (asking for one it lacks is a ValueError)."""
+    and AVX-512 where the CPU has them (asking for one it lacks is a ValueError)."""
     out = ["baseline"]
-    try:
-        geosmc.simulate_batch(q0=np.eye(4)[:1], t_final=0.01, isa="avx2")
-        out.append("avx2")
-    except ValueError:
-        pass
+    for isa in ("avx2", "avx512"):
+        try:
+            geosmc.simulate_batch(q0=np.eye(4)[:1], t_final=0.01, isa=isa)
+            out.append(isa)
+        except ValueError:
+            pass
     return out

@@ -15,8 +15,15 @@ from geosmc.simulation import CONTROLLERS
 STUDY = dict(t_final=2.0, inertia_spread=0.3, omega0_max=0.2, progress=False, seed=5)
 
 # The widths built (rust/batch/src/lib.rs, `lane_table!`): one per precision and instruction set,
-# the one `lanes="auto"` picks.
-WIDTHS = {("f64", "baseline"): 2, ("f64", "avx2"): 4, ("f32", "baseline"): 4, ("f32", "avx2"): 8}
+# the one `lanes="auto"` picks (f32 on AVX-512 is its AVX2 copy).
+WIDTHS = {
+    ("f64", "baseline"): 2,
+    ("f64", "avx2"): 4,
+    ("f64", "avx512"): 8,
+    ("f32", "baseline"): 4,
+    ("f32", "avx2"): 8,
+    ("f32", "avx512"): 8,
+}
 
 
 def configs(precision):

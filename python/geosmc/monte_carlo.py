@@ -296,14 +296,16 @@ def monte_carlo(
             study) or ``"ignore"``. Its metrics are NaN and ``failed_step`` says when;
             :attr:`MonteCarloResult.failed` counts them.
         lanes: how many runs advance side by side in SIMD lanes (the batch engine):
-            ``"auto"`` (one register per value: float64 4 with AVX2, else 2; float32 8 with
-            AVX2, else 4), 1 (one run at a time, the scalar path), or the width ``"auto"``
-            picks, given explicitly (only that width is built per precision and instruction
-            set; another is a ``ValueError`` that names the built ones).
+            ``"auto"`` (one register per value: float64 8 with AVX-512, 4 with AVX2, else 2;
+            float32 8 with AVX2 or AVX-512, else 4), 1 (one run at a time, the scalar path),
+            or the width ``"auto"`` picks, given explicitly (only that width is built per
+            precision and instruction set; another is a ``ValueError`` that names the built
+            ones).
             Every run's metrics are the same bits at any width and instruction set.
-        isa: the instruction set of the lanes: ``"auto"`` (AVX2 + FMA if the CPU has them,
-            else the build's baseline), ``"baseline"`` (SSE2 on x86-64) or ``"avx2"``; one the
-            CPU lacks is a ``ValueError``. Results do not depend on it.
+        isa: the instruction set of the lanes: ``"auto"`` (the widest the CPU has: AVX-512,
+            then AVX2 + FMA, then the build's baseline), ``"baseline"`` (SSE2 on x86-64),
+            ``"avx2"`` or ``"avx512"`` (F, DQ and VL; float32 runs its AVX2 copy there, which
+            was faster); one the CPU lacks is a ``ValueError``. Results do not depend on it.
         precision: ``"f64"`` (the default) or ``"f32"``: the whole study (the body, the
             controller's gains and model, the draws, the reference, ``dt``) with every number
             rounded to float32, integrated in float32; the metrics are reported as float64

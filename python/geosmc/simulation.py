@@ -755,7 +755,8 @@ def simulate_batch(
         seed: the noise seeds: one int, for seeds ``seed, seed + 1, …, seed + N − 1``, or
             N ints.
         threads: worker threads (None: all cores); the result does not depend on it.
-        isa: the lanes' instruction set, ``"auto"``, ``"baseline"`` or ``"avx2"``.
+        isa: the lanes' instruction set, ``"auto"``, ``"baseline"``, ``"avx2"`` or
+            ``"avx512"`` (which runs the AVX2 copy of this loop, 4 lanes).
         actuator: as for :func:`simulate`: every run flies the same wheels (their initial
             speeds and failures); ``wheel_speed`` and ``wheel_torque`` gain the run axis.
         sensors, estimator: as for :func:`simulate`: every run has the same sensors and

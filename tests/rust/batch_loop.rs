@@ -140,10 +140,7 @@ fn lanes_equal_scalar<T: Lanes>(runs: u64) {
                 sides[0] > 0 && sides[1] > 0,
                 "lanes on both sides of q0,e = 0"
             );
-            for isa in [Isa::Baseline, Isa::Avx2]
-                .into_iter()
-                .filter(|i| i.available())
-            {
+            for isa in Isa::ALL.into_iter().filter(|i| i.available()) {
                 for &width in T::widths(isa) {
                     let engine = Engine::new::<T>(width, isa).unwrap();
                     let out = engine.run(&study, 0..runs, &|| false);
@@ -236,10 +233,7 @@ fn simulate_equals_scalar_runs() {
     for (name, c) in controllers::<f64>() {
         for (which, options) in option_sets::<f64>() {
             let starts = starts(&options);
-            for isa in [Isa::Baseline, Isa::Avx2]
-                .into_iter()
-                .filter(|i| i.available())
-            {
+            for isa in Isa::ALL.into_iter().filter(|i| i.available()) {
                 let mut traces = vec![Trace::default(); starts.len()];
                 let batch = Batch {
                     body: m(),
@@ -355,10 +349,7 @@ fn wheel_lanes_equal_scalar<T: Lanes>(runs: u64) {
             let study64 = study(c, options).with_wheels(drive).unwrap();
             let study = study64.cast::<T>();
             let scalar: Vec<_> = (0..runs).map(|i| study.run(i)).collect();
-            for isa in [Isa::Baseline, Isa::Avx2]
-                .into_iter()
-                .filter(|i| i.available())
-            {
+            for isa in Isa::ALL.into_iter().filter(|i| i.available()) {
                 for &width in T::widths(isa) {
                     let engine = Engine::new::<T>(width, isa).unwrap();
                     let out = engine.run(&study, 0..runs, &|| false);
@@ -452,10 +443,7 @@ fn simulate_on_wheels_equals_scalar_runs() {
             .unwrap()
             .with_record_every(5)
             .unwrap();
-        for isa in [Isa::Baseline, Isa::Avx2]
-            .into_iter()
-            .filter(|i| i.available())
-        {
+        for isa in Isa::ALL.into_iter().filter(|i| i.available()) {
             let mut traces = vec![Wheeled::default(); starts.len()];
             let batch = Batch {
                 body: m(),

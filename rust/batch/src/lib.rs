@@ -40,7 +40,7 @@
 pub mod parallel;
 
 use nalgebra::{RealField, SimdRealField, Vector3, Vector4};
-use simba::simd::{AutoF32x4, AutoF32x8, AutoF64x2, AutoF64x4};
+use simba::simd::{AutoF32x4, AutoF32x8, AutoF64x2, AutoF64x4, AutoF64x8};
 
 use geosmc::actuators::drive::WheelDrive;
 use geosmc::actuators::wheels::MAX_WHEELS;
@@ -68,6 +68,10 @@ pub enum Isa {
     Baseline,
     /// AVX2 with FMA (x86-64, when the CPU has them).
     Avx2,
+    /// AVX-512 (F, DQ, VL) with AVX2 and FMA (x86-64, when the CPU has them): `f64` × 8.
+    /// `f32` runs its AVX2 copy there, which was faster than AVX-512's (benches/README.md,
+    /// "The ideal loop by stage").
+    Avx512,
 }
 
 impl Isa {
@@ -76,9 +80,31 @@ impl Isa {
     /// # Examples
     /// ```
     /// use geosmc_batch::Isa;
-    /// assert_eq!(Isa::NAMES, [Isa::Baseline.name(), Isa::Avx2.name()]);
+    /// assert_eq!(Isa::NAMES, Isa::ALL.map(Isa::name));
     /// ```
-    pub const NAMES: &'static [&'static str] = &["baseline", "avx2"];
+    pub const NAMES: &'static [&'static str] = &["baseline", "avx2", "avx512"];
+
+    /// Every instruction set, in the order of [`NAMES`](Self::NAMES).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc_batch::Isa;
+    /// assert!(Isa::ALL.iter().any(|i| i.available()));
+    /// ```
+    pub const ALL: [Self; 3] = [Self::Baseline, Self::Avx2, Self::Avx512];
+
+    /// The instruction set of a name in [`NAMES`](Self::NAMES).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc_batch::Isa;
+    /// assert_eq!(Isa::from_name("avx512"), Some(Isa::Avx512));
+    /// assert_eq!(Isa::from_name("sse9"), None);
+    /// ```
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|i| i.name() == name)
+    }
 
     /// The name.
     ///
@@ -91,6 +117,7 @@ impl Isa {
         match self {
             Self::Baseline => "baseline",
             Self::Avx2 => "avx2",
+            Self::Avx512 => "avx512",
         }
     }
 
@@ -106,13 +133,20 @@ impl Isa {
             Self::Baseline => true,
             #[cfg(target_arch = "x86_64")]
             Self::Avx2 => is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma"),
+            #[cfg(target_arch = "x86_64")]
+            Self::Avx512 => {
+                Self::Avx2.available()
+                    && is_x86_feature_detected!("avx512f")
+                    && is_x86_feature_detected!("avx512dq")
+                    && is_x86_feature_detected!("avx512vl")
+            }
             #[cfg(not(target_arch = "x86_64"))]
             _ => false,
         }
     }
 
-    /// The instruction set the engine uses by default: AVX2 + FMA if the CPU has them, else
-    /// the baseline.
+    /// The instruction set the engine uses by default: the widest the CPU has (AVX-512, then
+    /// AVX2 + FMA, then the baseline).
     ///
     /// # Examples
     /// ```
@@ -120,11 +154,10 @@ impl Isa {
     /// ```
     #[must_use]
     pub fn best() -> Self {
-        if Self::Avx2.available() {
-            Self::Avx2
-        } else {
-            Self::Baseline
-        }
+        [Self::Avx512, Self::Avx2]
+            .into_iter()
+            .find(|i| i.available())
+            .unwrap_or(Self::Baseline)
     }
 }
 
@@ -197,6 +230,9 @@ macro_rules! compiled_for {
 }
 compiled_for!(run_baseline, Outlined);
 compiled_for!(run_avx2, Avx2Wheels, "avx2,fma");
+// The wheel stage of the AVX-512 loop is AVX2's (its calls are out of line, and one more
+// compiled copy of the stage bought nothing measurable).
+compiled_for!(run_avx512, Avx2Wheels, "avx2,fma,avx512f,avx512dq,avx512vl");
 
 /// The wheel stage compiled for AVX2 + FMA, one function per call (as [`Outlined`] is for the
 /// baseline): the loops compiled for AVX2 call it, and only they make one.
@@ -264,7 +300,8 @@ mod avx2_wheels {
 }
 
 // SAFETY (every call below): an `Avx2Wheels` exists only inside the loops compiled for AVX2 +
-// FMA (`run_avx2`, `simulate_avx2`), which are called only where `Isa::Avx2.available()`.
+// FMA (`run_avx2`, `simulate_avx2`) or AVX-512 (`run_avx512`), which are called only where
+// `Isa::Avx2.available()` (which `Isa::Avx512.available()` implies).
 #[cfg(target_arch = "x86_64")]
 impl<W: SimdRealField + Copy> WheelCalls<W> for Avx2Wheels
 where
@@ -310,11 +347,13 @@ where
 /// table that says which copies of the loop exist (each row is one copy, benches/README.md
 /// says why each is kept).
 macro_rules! lane_table {
-    ($T:ty, baseline: [$($bw:literal => $BW:ty),*], avx2: [$($aw:literal => $AW:ty),*]) => {
+    ($T:ty, baseline: [$($bw:literal => $BW:ty),*], avx2: [$($aw:literal => $AW:ty),*],
+     avx512: $run512:ident [$($xw:literal => $XW:ty),*]) => {
         fn widths(isa: Isa) -> &'static [usize] {
             match isa {
                 Isa::Baseline => &[$($bw),*],
                 Isa::Avx2 => &[$($aw),*],
+                Isa::Avx512 => &[$($xw),*],
             }
         }
 
@@ -322,6 +361,7 @@ macro_rules! lane_table {
             match isa {
                 Isa::Baseline => &["auto", "1", $(stringify!($bw)),*],
                 Isa::Avx2 => &["auto", "1", $(stringify!($aw)),*],
+                Isa::Avx512 => &["auto", "1", $(stringify!($xw)),*],
             }
         }
 
@@ -342,6 +382,11 @@ macro_rules! lane_table {
                     // SAFETY: `available()` has just found the features it is compiled for.
                     #[cfg(target_arch = "x86_64")]
                     (Isa::Avx2, $aw) => unsafe { run_avx2::<$AW, $T>(study, indices, halt, out) },
+                )*
+                $(
+                    // SAFETY: as above.
+                    #[cfg(target_arch = "x86_64")]
+                    (Isa::Avx512, $xw) => unsafe { $run512::<$XW, $T>(study, indices, halt, out) },
                 )*
                 _ => false,
             }
@@ -437,13 +482,15 @@ fn simulate_avx2<W: SimdRealField<Element = T> + Copy, T: RealField + Copy, R: R
 }
 
 impl Lanes for f64 {
-    lane_table!(f64, baseline: [2 => AutoF64x2], avx2: [4 => AutoF64x4]);
+    lane_table!(f64, baseline: [2 => AutoF64x2], avx2: [4 => AutoF64x4],
+        avx512: run_avx512 [8 => AutoF64x8]);
 
-    /// 4 lanes on AVX2 (one ymm register per value), 2 on the baseline (one xmm): the wider
-    /// batches were slower (benches/README.md), their values spill to the stack, so they are
-    /// not built.
+    /// 8 lanes on AVX-512 and 4 on AVX2 (one zmm or ymm register per value), 2 on the
+    /// baseline (one xmm): the wider batches were slower on AVX2 and the baseline
+    /// (benches/README.md), their values spill to the stack, so they are not built.
     fn auto_width(isa: Isa) -> usize {
         match isa {
+            Isa::Avx512 => 8,
             Isa::Avx2 => 4,
             Isa::Baseline => 2,
         }
@@ -466,12 +513,21 @@ impl Lanes for f64 {
                 Outlined, run, starts, recorders, results,
             ),
             // SAFETY: `available()` has just found the features it is compiled for.
+            // On AVX-512 too: its own copy of the recording loop is not built (the size).
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx2 => unsafe {
+            Isa::Avx2 | Isa::Avx512 => unsafe {
                 simulate_avx2::<AutoF64x4, f64, R>(run, starts, recorders, results)
             },
             #[cfg(not(target_arch = "x86_64"))]
             _ => false,
+        }
+    }
+
+    /// 4 on AVX2 and AVX-512 (the AVX2 copy), 2 on the baseline.
+    fn simulate_width(isa: Isa) -> usize {
+        match isa {
+            Isa::Avx2 | Isa::Avx512 => 4,
+            Isa::Baseline => 2,
         }
     }
 }
@@ -480,12 +536,16 @@ impl Lanes for f64 {
 /// AVX2 tied × 8 and × 8 and × 16 on the baseline were slower (benches/README.md), so they
 /// are not built.
 impl Lanes for f32 {
-    lane_table!(f32, baseline: [4 => AutoF32x4], avx2: [8 => AutoF32x8]);
+    // On AVX-512, `f32` runs the AVX2 × 8 copy: AVX-512's × 16 and × 8 were slower
+    // (benches/README.md, "The ideal loop by stage").
+    lane_table!(f32, baseline: [4 => AutoF32x4], avx2: [8 => AutoF32x8],
+        avx512: run_avx2 [8 => AutoF32x8]);
 
-    /// 8 lanes on AVX2 (one ymm register per value), 4 on the baseline (one xmm).
+    /// 8 lanes on AVX2 and AVX-512 (one ymm register per value), 4 on the baseline (one
+    /// xmm).
     fn auto_width(isa: Isa) -> usize {
         match isa {
-            Isa::Avx2 => 8,
+            Isa::Avx2 | Isa::Avx512 => 8,
             Isa::Baseline => 4,
         }
     }

@@ -104,10 +104,11 @@ pub fn isa_arg(isa: Option<&Bound<'_, PyAny>>) -> PyResult<Isa> {
             .ok()
             .flatten()
             .unwrap_or_default();
-        let isa = [Isa::Baseline, Isa::Avx2]
-            .into_iter()
-            .find(|i| i.name() == name)
-            .ok_or_else(|| bad("isa", "must be 'auto', 'baseline' or 'avx2'"))?;
+        let isa = Isa::from_name(&name).ok_or_else(|| {
+            let names: Vec<String> = Isa::NAMES.iter().map(|n| format!("'{n}'")).collect();
+            let names = names.join(", ");
+            bad("isa", format!("must be 'auto' or one of {names}"))
+        })?;
         if !isa.available() {
             return Err(bad("isa", format!("'{name}' is not available on this CPU")));
         }
