@@ -214,65 +214,80 @@ pub fn cross<T: SimdRealField + Copy>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3
     )
 }
 
-/// `a + b`, entry by entry.
+/// `a + b`, entry by entry (vectors and matrices). Loops, not closures, as in [`mat_vec`].
 ///
 /// # Examples
 /// ```
 /// use geosmc::fixed::{add, neg, scale, sub};
-/// use nalgebra::Vector3;
+/// use nalgebra::{Matrix3, Vector3};
 /// let (a, b) = (Vector3::new(1.0, 2.0, 3.0), Vector3::new(-0.5, 0.25, 4.0));
 /// assert_eq!(add(&a, &b), a + b);
 /// assert_eq!(sub(&a, &b), a - b);
 /// assert_eq!(scale(&a, 0.3), a * 0.3);
 /// assert_eq!(neg(&a), -a);
+/// let m = Matrix3::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.5);
+/// assert_eq!(sub(&m, &m.transpose()), m - m.transpose());
 /// ```
 #[must_use]
 #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
-pub fn add<T: SimdRealField + Copy, const N: usize>(
-    a: &SVector<T, N>,
-    b: &SVector<T, N>,
-) -> SVector<T, N> {
-    let mut out = [a[0]; N];
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = a[i] + b[i];
+pub fn add<T: SimdRealField + Copy, const R: usize, const C: usize>(
+    a: &SMatrix<T, R, C>,
+    b: &SMatrix<T, R, C>,
+) -> SMatrix<T, R, C> {
+    let mut out = [[T::zero(); R]; C];
+    for (j, column) in out.iter_mut().enumerate() {
+        for (i, o) in column.iter_mut().enumerate() {
+            *o = a[(i, j)] + b[(i, j)];
+        }
     }
-    SVector::from_array_storage(ArrayStorage([out]))
+    SMatrix::from_array_storage(ArrayStorage(out))
 }
 
-/// `a − b`, entry by entry.
+/// `a − b`, entry by entry (vectors and matrices).
 #[must_use]
 #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
-pub fn sub<T: SimdRealField + Copy, const N: usize>(
-    a: &SVector<T, N>,
-    b: &SVector<T, N>,
-) -> SVector<T, N> {
-    let mut out = [a[0]; N];
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = a[i] - b[i];
+pub fn sub<T: SimdRealField + Copy, const R: usize, const C: usize>(
+    a: &SMatrix<T, R, C>,
+    b: &SMatrix<T, R, C>,
+) -> SMatrix<T, R, C> {
+    let mut out = [[T::zero(); R]; C];
+    for (j, column) in out.iter_mut().enumerate() {
+        for (i, o) in column.iter_mut().enumerate() {
+            *o = a[(i, j)] - b[(i, j)];
+        }
     }
-    SVector::from_array_storage(ArrayStorage([out]))
+    SMatrix::from_array_storage(ArrayStorage(out))
 }
 
 /// `a s`: each entry times the scalar `s` (nalgebra's `a * s`).
 #[must_use]
 #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
-pub fn scale<T: SimdRealField + Copy, const N: usize>(a: &SVector<T, N>, s: T) -> SVector<T, N> {
-    let mut out = [a[0]; N];
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = a[i] * s;
+pub fn scale<T: SimdRealField + Copy, const R: usize, const C: usize>(
+    a: &SMatrix<T, R, C>,
+    s: T,
+) -> SMatrix<T, R, C> {
+    let mut out = [[T::zero(); R]; C];
+    for (j, column) in out.iter_mut().enumerate() {
+        for (i, o) in column.iter_mut().enumerate() {
+            *o = a[(i, j)] * s;
+        }
     }
-    SVector::from_array_storage(ArrayStorage([out]))
+    SMatrix::from_array_storage(ArrayStorage(out))
 }
 
 /// `−a`, entry by entry.
 #[must_use]
 #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
-pub fn neg<T: SimdRealField + Copy, const N: usize>(a: &SVector<T, N>) -> SVector<T, N> {
-    let mut out = [a[0]; N];
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = -a[i];
+pub fn neg<T: SimdRealField + Copy, const R: usize, const C: usize>(
+    a: &SMatrix<T, R, C>,
+) -> SMatrix<T, R, C> {
+    let mut out = [[T::zero(); R]; C];
+    for (j, column) in out.iter_mut().enumerate() {
+        for (i, o) in column.iter_mut().enumerate() {
+            *o = -a[(i, j)];
+        }
     }
-    SVector::from_array_storage(ArrayStorage([out]))
+    SMatrix::from_array_storage(ArrayStorage(out))
 }
 
 /// The `N×N` identity, built from an array (nalgebra's `identity()` goes through the generic

@@ -10,7 +10,7 @@
 use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4, convert};
 
 use crate::error::{ParamError, Rule, finite_all};
-use crate::fixed::{mat_mat, transpose};
+use crate::fixed::{mat_mat, scale, sub, transpose};
 
 pub use crate::s3::{hat, rotation};
 
@@ -108,7 +108,14 @@ pub fn from_rotation<T: RealField + Copy>(r: &Matrix3<T>) -> Vector4<T> {
 #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
 pub fn attitude_error<T: SimdRealField + Copy>(r: &Matrix3<T>, r_d: &Matrix3<T>) -> Vector3<T> {
     let half: T = convert(0.5);
-    vee(&(mat_mat(&transpose(r_d), r) - mat_mat(&transpose(r), r_d))) * half
+    // vee(R_dᵀR − RᵀR_d) / 2, with `fixed`'s element-wise operators (its module doc).
+    scale(
+        &vee(&sub(
+            &mat_mat(&transpose(r_d), r),
+            &mat_mat(&transpose(r), r_d),
+        )),
+        half,
+    )
 }
 
 /// `r` if it is a rotation matrix: finite, `‖RᵀR − I‖_max ≤ 1e-9` and `|det R − 1| ≤ 1e-9`.

@@ -149,7 +149,7 @@ impl<T: SimdRealField + Copy> TrackingError<T> {
             select(
                 constant,
                 &gyro,
-                &(gyro + mat_vec(m, &mat_vec(&self.rt, omega_d_dot))),
+                &add(&gyro, &mat_vec(m, &mat_vec(&self.rt, omega_d_dot))),
             )
         }
     }

@@ -15,7 +15,7 @@ use nalgebra::{Matrix4, RealField, SimdRealField, Vector3, Vector4, convert};
 use super::params::{Args, Kind, Param};
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value};
 use crate::error::ParamError;
-use crate::fixed::mat_vec;
+use crate::fixed::{add, mat_vec, scale, sub};
 use crate::lanes::{field, gather_matrix};
 use crate::inertia::{check_gain, Inertia};
 use crate::lagrange::{tau_from_bar, Lagrangian};
@@ -51,10 +51,14 @@ fn rates<T: SimdRealField + Copy>(
     d: &Desired<T>,
 ) -> (Vector4<T>, Vector4<T>, Vector4<T>) {
     let half: T = convert(0.5);
-    let qdot = mat_vec(&jmap(q), omega) * half;
-    let qdot_d = mat_vec(&jmap(&d.q_d), &d.omega_d) * half;
-    let qddot_d =
-        (mat_vec(&jmap(&qdot_d), &d.omega_d) + mat_vec(&jmap(&d.q_d), &d.omega_d_dot)) * half;
+    // `fixed`'s element-wise operators (its module doc says why).
+    let qdot = scale(&mat_vec(&jmap(q), omega), half);
+    let qdot_d = scale(&mat_vec(&jmap(&d.q_d), &d.omega_d), half);
+    // (J(q̇_d) ω_d + J(q_d) ω̇_d) / 2
+    let qddot_d = scale(
+        &add(&mat_vec(&jmap(&qdot_d), &d.omega_d), &mat_vec(&jmap(&d.q_d), &d.omega_d_dot)),
+        half,
+    );
     (qdot, qdot_d, qddot_d)
 }
 
@@ -173,7 +177,8 @@ impl<T: SimdRealField + Copy> EuclideanSmc<T> {
     #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     pub fn s0(&self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Vector4<T> {
         let (qdot, qdot_d, _) = rates(q, omega, d);
-        qdot - qdot_d + mat_vec(&self.lambda, &(q - d.q_d))
+        // q̇ − q̇_d + Λ (q − q_d)
+        add(&sub(&qdot, &qdot_d), &mat_vec(&self.lambda, &sub(q, &d.q_d)))
     }
 }
 
@@ -182,13 +187,15 @@ impl<T: SimdRealField + Copy> Controller<T> for EuclideanSmc<T> {
     #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Command<T> {
         let (qdot, qdot_d, qddot_d) = rates(q, omega, d);
-        let correction = mat_vec(&self.lambda, &(q - d.q_d));
-        let qdot_r = qdot_d - correction;
-        let qddot_r = qddot_d - mat_vec(&self.lambda, &(qdot - qdot_d));
+        let correction = mat_vec(&self.lambda, &sub(q, &d.q_d)); // Λ (q − q_d)
+        let qdot_r = sub(&qdot_d, &correction);
+        let qddot_r = sub(&qddot_d, &mat_vec(&self.lambda, &sub(&qdot, &qdot_d)));
         // s0 = q̇ − q̇_r, written as eq:s0 prints it (the same rounding as `s0()`).
-        let s0 = qdot - qdot_d + correction;
+        let s0 = add(&sub(&qdot, &qdot_d), &correction);
         let h = mat_vec(self.model.inertia().matrix(), omega);
-        let tau_bar = self.model.d_mul_plus_c_mul(q, &qddot_r, &qdot, &h, &qdot_r) - mat_vec(&self.k_s, &s0);
+        // τ̄ = D q̈_r + C q̇_r − K_s s0
+        let model_terms = self.model.d_mul_plus_c_mul(q, &qddot_r, &qdot, &h, &qdot_r);
+        let tau_bar = sub(&model_terms, &mat_vec(&self.k_s, &s0));
         Command {
             tau: tau_from_bar(q, &tau_bar),
             diagnostics: Some(Diagnostics {

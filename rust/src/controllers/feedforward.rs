@@ -15,7 +15,7 @@
 
 use nalgebra::{SimdBool, SimdRealField, Vector3};
 
-use crate::fixed::{cross, mat_vec};
+use crate::fixed::{add, cross, mat_vec, sub};
 use crate::lanes::{all_zero, select};
 
 use crate::inertia::Inertia;
@@ -46,7 +46,11 @@ pub fn feed_forward<T: SimdRealField + Copy>(
     omega_d_dot: &Vector3<T>,
 ) -> Vector3<T> {
     let m = inertia.matrix();
-    let ff = cross(omega, &mat_vec(m, omega)) - mat_vec(m, &cross(omega, &e.v));
+    // ω × M̂ω − M̂ (ω × v), with `fixed`'s element-wise operators (its module doc says why).
+    let ff = sub(
+        &cross(omega, &mat_vec(m, omega)),
+        &mat_vec(m, &cross(omega, &e.v)),
+    );
     // M̂ R_eᵀ ω̇_d is exactly zero for a constant ω_d; skip its two products then (lane by
     // lane, as in `TrackingError::applied_torque`).
     let constant = all_zero(omega_d_dot);
@@ -56,7 +60,7 @@ pub fn feed_forward<T: SimdRealField + Copy>(
         select(
             constant,
             &ff,
-            &(ff + mat_vec(m, &mat_vec(&e.rt, omega_d_dot))),
+            &add(&ff, &mat_vec(m, &mat_vec(&e.rt, omega_d_dot))),
         )
     }
 }

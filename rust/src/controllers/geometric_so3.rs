@@ -15,7 +15,7 @@ use super::feedforward::feed_forward;
 use super::params::{Args, Kind, Param};
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value, matched};
 use crate::error::{ParamError, positive};
-use crate::fixed::{identity_matrix, mat_vec, transpose};
+use crate::fixed::{add, identity_matrix, mat_vec, neg, scale, sub, transpose};
 use crate::lanes::{field, gather, gather_matrix};
 use crate::inertia::{Inertia, check_gain};
 use crate::so3::attitude_error;
@@ -129,8 +129,9 @@ impl<T: SimdRealField + Copy> Controller<T> for GeometricSo3<T> {
     fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Command<T> {
         let e = TrackingError::new(q, omega, &d.q_d, &d.omega_d);
         let e_r = attitude_error(&transpose(&e.rt), &identity_matrix());
-        let tau = -e_r * self.k_r - mat_vec(&self.k_omega, &e.omega_e)
-            + feed_forward(&self.inertia, omega, &e, &d.omega_d_dot);
+        // −k_R e_R − K_Ω e_Ω + FF
+        let feedback = sub(&scale(&neg(&e_r), self.k_r), &mat_vec(&self.k_omega, &e.omega_e));
+        let tau = add(&feedback, &feed_forward(&self.inertia, omega, &e, &d.omega_d_dot));
         Command {
             tau,
             diagnostics: Some(Diagnostics::default()),
