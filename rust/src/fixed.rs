@@ -218,15 +218,10 @@ pub fn cross<T: SimdRealField + Copy>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3
 ///
 /// # Examples
 /// ```
-/// use geosmc::fixed::{add, neg, scale, sub};
-/// use nalgebra::{Matrix3, Vector3};
+/// use geosmc::fixed::add;
+/// use nalgebra::Vector3;
 /// let (a, b) = (Vector3::new(1.0, 2.0, 3.0), Vector3::new(-0.5, 0.25, 4.0));
 /// assert_eq!(add(&a, &b), a + b);
-/// assert_eq!(sub(&a, &b), a - b);
-/// assert_eq!(scale(&a, 0.3), a * 0.3);
-/// assert_eq!(neg(&a), -a);
-/// let m = Matrix3::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.5);
-/// assert_eq!(sub(&m, &m.transpose()), m - m.transpose());
 /// ```
 #[must_use]
 #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
@@ -244,6 +239,13 @@ pub fn add<T: SimdRealField + Copy, const R: usize, const C: usize>(
 }
 
 /// `a − b`, entry by entry (vectors and matrices).
+///
+/// # Examples
+/// ```
+/// use geosmc::fixed::sub;
+/// let m = nalgebra::Matrix3::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.5);
+/// assert_eq!(sub(&m, &m.transpose()), m - m.transpose());
+/// ```
 #[must_use]
 #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
 pub fn sub<T: SimdRealField + Copy, const R: usize, const C: usize>(
@@ -260,6 +262,13 @@ pub fn sub<T: SimdRealField + Copy, const R: usize, const C: usize>(
 }
 
 /// `a s`: each entry times the scalar `s` (nalgebra's `a * s`).
+///
+/// # Examples
+/// ```
+/// use geosmc::fixed::scale;
+/// let v = nalgebra::Vector4::new(1.0, -2.0, 0.5, 3.0);
+/// assert_eq!(scale(&v, 0.3), v * 0.3);
+/// ```
 #[must_use]
 #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
 pub fn scale<T: SimdRealField + Copy, const R: usize, const C: usize>(
@@ -276,6 +285,13 @@ pub fn scale<T: SimdRealField + Copy, const R: usize, const C: usize>(
 }
 
 /// `−a`, entry by entry.
+///
+/// # Examples
+/// ```
+/// use geosmc::fixed::neg;
+/// let v = nalgebra::Vector3::new(1.0, -2.0, 0.0);
+/// assert_eq!(neg(&v), -v);
+/// ```
 #[must_use]
 #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
 pub fn neg<T: SimdRealField + Copy, const R: usize, const C: usize>(

@@ -124,15 +124,20 @@ macro_rules! columns {
 
         impl BatchColumns {
             /// The record of `runs` runs of `rows` samples each (a `MemoryError` if it does
-            /// not fit).
-            pub fn with_capacity(runs: usize, rows: usize) -> PyResult<Self> {
+            /// not fit). The columns named in `absent` are given no memory: no run of the
+            /// batch can report them (the wheels' without wheels, the estimate's without
+            /// sensors), so they are `None`, as a column no run reported is.
+            pub fn with_capacity(runs: usize, rows: usize, absent: &[&str]) -> PyResult<Self> {
                 let no_room = || {
                     PyMemoryError::new_err(format!(
                         "a record of {runs} runs of {rows} samples does not fit in memory; \
                          raise record_every or split the batch"
                     ))
                 };
-                let buffer = |width: usize| -> PyResult<Vec<f64>> {
+                let buffer = |name: &str, width: usize| -> PyResult<Vec<f64>> {
+                    if absent.contains(&name) {
+                        return Ok(Vec::new());
+                    }
                     let len = runs
                         .checked_mul(rows)
                         .and_then(|n| n.checked_mul(usize::max(width, 1)))
@@ -142,14 +147,15 @@ macro_rules! columns {
                     v.resize(len, f64::NAN);
                     Ok(v)
                 };
-                Ok(Self { $( $name: buffer($width)?, )+ runs, rows, present: 0 })
+                Ok(Self { $( $name: buffer(stringify!($name), $width)?, )+ runs, rows, present: 0 })
             }
 
             /// The views of runs `first..first + count` (fewer past the last run).
             pub fn rows(&mut self, first: usize, count: usize) -> Vec<Rows<'_>> {
                 let (rows, end) = (self.rows, (first + count).min(self.runs));
                 $(
-                    let per_run = rows * usize::max($width, 1);
+                    // An absent column (no memory) gives every run an empty view.
+                    let per_run = if self.$name.is_empty() { 0 } else { rows * usize::max($width, 1) };
                     let mut $name = self.$name[first * per_run..end * per_run]
                         .chunks_exact_mut(per_run.max(1));
                 )+
@@ -223,6 +229,23 @@ macro_rules! columns {
         }
     };
 }
+
+/// The columns only a vehicle on wheels reports.
+pub const WHEEL_COLUMNS: &[&str] = &["wheel_speed", "wheel_torque"];
+
+/// The columns only a run with sensors (the flight stage's estimate) reports.
+pub const ESTIMATE_COLUMNS: &[&str] = &[
+    "q_hat",
+    "omega_hat",
+    "omega_gyro",
+    "bias_hat",
+    "bias",
+    "estimation_error",
+    "sigma_attitude",
+    "sigma_bias",
+    "nees",
+    "nis",
+];
 
 columns! {
     t[0] = |x| Some([x.t]),

@@ -13,7 +13,7 @@ use super::convert::{
     Count, Real, Text, bad, inertia, quat, real_opt, value_error, value_error_as, vec3,
 };
 use super::monte_carlo::{MAX_THREADS, interruptible, isa_arg};
-use super::record::{self, BatchColumns, Columns, Rows};
+use super::record::{self, BatchColumns, Columns, ESTIMATE_COLUMNS, Rows, WHEEL_COLUMNS};
 use super::wheels;
 use geosmc::closed_loop::Options;
 use geosmc::closed_loop::{
@@ -376,7 +376,16 @@ fn simulate_batch<'py>(
     for i in 0..runs {
         start_of(i, &rows, &seeds, profile, &options)?;
     }
-    let mut record = BatchColumns::with_capacity(runs, samples)?;
+    // The record's absent columns get no memory: they were 35 of its 72 floats per sample on
+    // ideal torque without sensors (benches/README.md, "The ideal loop by stage").
+    let mut absent: Vec<&str> = Vec::new();
+    if !matches!(body, AnyVehicle::Wheels(_)) {
+        absent.extend_from_slice(WHEEL_COLUMNS);
+    }
+    if options.flight().is_none() {
+        absent.extend_from_slice(ESTIMATE_COLUMNS);
+    }
+    let mut record = BatchColumns::with_capacity(runs, samples, &absent)?;
     for first in (0..runs).step_by(BLOCK) {
         let starts = (first..(first + BLOCK).min(runs))
             .map(|i| start_of(i, &rows, &seeds, profile, &options))
