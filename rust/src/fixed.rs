@@ -305,21 +305,3 @@ pub fn neg<T: SimdRealField + Copy, const R: usize, const C: usize>(
     }
     SMatrix::from_array_storage(ArrayStorage(out))
 }
-
-/// The `N×N` identity, built from an array (nalgebra's `identity()` goes through the generic
-/// constructor the module doc describes: 32 % of Lee's SO(3) law's AVX2 lane-step in `perf`).
-///
-/// # Examples
-/// ```
-/// use geosmc::fixed::identity_matrix;
-/// assert_eq!(identity_matrix::<f64, 3>(), nalgebra::Matrix3::identity());
-/// ```
-#[must_use]
-#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
-pub fn identity_matrix<T: SimdRealField + Copy, const N: usize>() -> SMatrix<T, N, N> {
-    let mut out = [[T::zero(); N]; N];
-    for (i, column) in out.iter_mut().enumerate() {
-        column[i] = T::one();
-    }
-    SMatrix::from_array_storage(ArrayStorage(out))
-}

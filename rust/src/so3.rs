@@ -118,6 +118,24 @@ pub fn attitude_error<T: SimdRealField + Copy>(r: &Matrix3<T>, r_d: &Matrix3<T>)
     )
 }
 
+/// [`attitude_error`] against `R_d = I`: `e_R = ½ (R − Rᵀ)^∨`, without its two products by
+/// the identity (they were 38 % of Lee's law's AVX-512 lane-step in `perf`: benches/README.md,
+/// "The ideal loop by stage"). The numbers are the same, but for the sign of a zero and for a
+/// non-finite `R`.
+///
+/// # Examples
+/// ```
+/// use geosmc::so3::{attitude_error, attitude_error_to_identity, rotation};
+/// use nalgebra::{Matrix3, Vector4};
+/// let r = rotation(&Vector4::new(0.5_f64, 0.5, -0.5, 0.5).normalize());
+/// assert_eq!(attitude_error_to_identity(&r), attitude_error(&r, &Matrix3::identity()));
+/// ```
+#[must_use]
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub fn attitude_error_to_identity<T: SimdRealField + Copy>(r: &Matrix3<T>) -> Vector3<T> {
+    scale(&vee(&sub(r, &transpose(r))), convert(0.5))
+}
+
 /// `r` if it is a rotation matrix: finite, `‖RᵀR − I‖_max ≤ 1e-9` and `|det R − 1| ≤ 1e-9`.
 ///
 /// # Errors

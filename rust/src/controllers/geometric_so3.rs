@@ -15,10 +15,10 @@ use super::feedforward::feed_forward;
 use super::params::{Args, Kind, Param};
 use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value, matched};
 use crate::error::{ParamError, positive};
-use crate::fixed::{add, identity_matrix, mat_vec, neg, scale, sub, transpose};
+use crate::fixed::{add, mat_vec, neg, scale, sub, transpose};
 use crate::lanes::{field, gather, gather_matrix};
 use crate::inertia::{Inertia, check_gain};
-use crate::so3::attitude_error;
+use crate::so3::attitude_error_to_identity;
 use crate::tracking::TrackingError;
 use crate::precision::{Cast, round};
 
@@ -128,7 +128,7 @@ impl<T: SimdRealField + Copy> Controller<T> for GeometricSo3<T> {
     #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Command<T> {
         let e = TrackingError::new(q, omega, &d.q_d, &d.omega_d);
-        let e_r = attitude_error(&transpose(&e.rt), &identity_matrix());
+        let e_r = attitude_error_to_identity(&transpose(&e.rt));
         // −k_R e_R − K_Ω e_Ω + FF
         let feedback = sub(&scale(&neg(&e_r), self.k_r), &mat_vec(&self.k_omega, &e.omega_e));
         let tau = add(&feedback, &feed_forward(&self.inertia, omega, &e, &d.omega_d_dot));
