@@ -5,9 +5,10 @@
 //! A second argument `w` runs only width `w`, on the instruction set it is built for (for
 //! callgrind or `perf record`; `0` for every width), a third (`f64` or `f32`; `all` for both) only that precision, and a fourth,
 //! `flight`, the same study on the benchmark's flight sensors through the MEKF (a 5″/40″
-//! star tracker at 5 Hz, 20 samples late, and a STIM300-grade gyro).
+//! star tracker at 5 Hz, 20 samples late, and a STIM300-grade gyro), or `wheels`, on the
+//! benchmark's four-wheel pyramid.
 //!
-//! `cargo run --profile dist --example mc_probe [law] [w] [f64|f32|all] [flight]` (the
+//! `cargo run --profile dist --example mc_probe [law] [w] [f64|f32|all] [flight|wheels]` (the
 //! wheel's code generation; `--release` is the faster build of `pip install .`).
 
 use std::time::Instant;
@@ -68,7 +69,22 @@ fn main() {
             .with_sensors(sensors, settings, 0)
             .expect("the grid");
     }
-    let study = Study::new(m, controller, spread, profile, options, 0);
+    let mut study = Study::new(m, controller, spread, profile, options, 0);
+    if std::env::args().nth(4).as_deref() == Some("wheels") {
+        use geosmc::actuators::drive::WheelDrive;
+        use geosmc::actuators::wheels::{WheeledBody, Wheels};
+        // The benchmark's pyramid (`geosmc.benchmark.WHEELS`), at rest.
+        let wheels = Wheels::pyramid(
+            0.6154797087,
+            1.2e-3,
+            0.05,
+            6000.0 * std::f64::consts::PI / 30.0,
+        )
+        .expect("a pyramid");
+        let body = WheeledBody::new(m, wheels).expect("the body");
+        let drive = WheelDrive::new(body, &[0.0; 4]).expect("the drive");
+        study = study.with_wheels(drive).expect("wheels");
+    }
     // The scalar path and every width built (one per instruction set, `lane_table!`; f32 on
     // AVX-512 is its AVX2 copy).
     let configs = [

@@ -7,6 +7,7 @@
 //! four stages spilled registers and cost 650 more Thumb-2 instructions per closed-loop step
 //! (1,803 → 2,457, measured with scripts/embedded.sh).
 
+use crate::fixed::{add, scale};
 use nalgebra::{SVector, SimdRealField, convert};
 
 /// An ODE `ẋ = f(t, x)` on `ℝᴺ`, with an optional projection back onto its manifold.
@@ -54,11 +55,15 @@ where
 {
     let half: T = convert(0.5);
     let sixth: T = dt / convert(6.0);
+    let two: T = convert(2.0);
+    // `fixed`'s element-wise operators (nalgebra's order; its module doc says why).
     let k1 = sys.rhs(t, x);
-    let k2 = sys.rhs(t + dt * half, &(x + k1 * (dt * half)));
-    let k3 = sys.rhs(t + dt * half, &(x + k2 * (dt * half)));
-    let k4 = sys.rhs(t + dt, &(x + k3 * dt));
-    x + (k1 + (k2 + k3) * convert::<f64, T>(2.0) + k4) * sixth
+    let k2 = sys.rhs(t + dt * half, &add(x, &scale(&k1, dt * half)));
+    let k3 = sys.rhs(t + dt * half, &add(x, &scale(&k2, dt * half)));
+    let k4 = sys.rhs(t + dt, &add(x, &scale(&k3, dt)));
+    // x + (k1 + (k2 + k3) 2 + k4) dt/6
+    let sum = add(&add(&k1, &scale(&add(&k2, &k3), two)), &k4);
+    add(x, &scale(&sum, sixth))
 }
 
 /// The RK4 integrator, optionally renormalizing the state after each step.

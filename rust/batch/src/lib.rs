@@ -230,118 +230,133 @@ macro_rules! compiled_for {
 }
 compiled_for!(run_baseline, Outlined);
 compiled_for!(run_avx2, Avx2Wheels, "avx2,fma");
-// The wheel stage of the AVX-512 loop is AVX2's (its calls are out of line, and one more
-// compiled copy of the stage bought nothing measurable).
-compiled_for!(run_avx512, Avx2Wheels, "avx2,fma,avx512f,avx512dq,avx512vl");
+compiled_for!(
+    run_avx512,
+    Avx512Wheels,
+    "avx2,fma,avx512f,avx512dq,avx512vl"
+);
 
-/// The wheel stage compiled for AVX2 + FMA, one function per call (as [`Outlined`] is for the
-/// baseline): the loops compiled for AVX2 call it, and only they make one.
-#[cfg(target_arch = "x86_64")]
-#[derive(Clone, Copy)]
-struct Avx2Wheels;
+/// A wheel stage compiled for `$features`, one function per call (as [`Outlined`] is for the
+/// baseline): `$Stage` (a unit struct) is what the loops compiled for the same features pass
+/// as their [`WheelCalls`], `$module` holds its functions. Only those loops make one.
+macro_rules! wheel_stage {
+    ($Stage:ident, $module:ident, $features:literal) => {
+        #[cfg(target_arch = "x86_64")]
+        #[derive(Clone, Copy)]
+        struct $Stage;
 
-#[cfg(target_arch = "x86_64")]
-mod avx2_wheels {
-    use geosmc::actuators::drive::WheelDrive;
-    use geosmc::actuators::wheels::MAX_WHEELS;
-    use geosmc::vehicle::Vehicle;
-    use nalgebra::{RealField, SimdRealField, Vector3, Vector4};
+        #[cfg(target_arch = "x86_64")]
+        mod $module {
+            use geosmc::actuators::drive::WheelDrive;
+            use geosmc::actuators::wheels::MAX_WHEELS;
+            use geosmc::vehicle::Vehicle;
+            use nalgebra::{RealField, SimdRealField, Vector3, Vector4};
 
-    /// [`Vehicle::momentum`] of `d` (the wheels' momentum), compiled for AVX2 + FMA.
-    #[target_feature(enable = "avx2,fma")]
-    #[inline(never)]
-    pub(super) fn momentum<W: SimdRealField + Copy>(
-        d: &WheelDrive<W>,
-        omega: &Vector3<W>,
-        speeds: &[W; MAX_WHEELS],
-    ) -> Option<Vector3<W>>
-    where
-        W::Element: RealField + Copy,
-    {
-        d.momentum(omega, speeds)
-    }
+            /// [`Vehicle::momentum`] of `d` (the wheels' momentum).
+            #[target_feature(enable = $features)]
+            #[inline(never)]
+            pub(super) fn momentum<W: SimdRealField + Copy>(
+                d: &WheelDrive<W>,
+                omega: &Vector3<W>,
+                speeds: &[W; MAX_WHEELS],
+            ) -> Option<Vector3<W>>
+            where
+                W::Element: RealField + Copy,
+            {
+                d.momentum(omega, speeds)
+            }
 
-    /// [`Vehicle::actuate`] of `d` (the allocation with its limits), compiled for AVX2 + FMA.
-    #[target_feature(enable = "avx2,fma")]
-    #[inline(never)]
-    pub(super) fn actuate<W: SimdRealField + Copy>(
-        d: &WheelDrive<W>,
-        tau_c: &Vector3<W>,
-        omega: &Vector3<W>,
-        speeds: &[W; MAX_WHEELS],
-        step: usize,
-    ) -> (Vector3<W>, [W; MAX_WHEELS])
-    where
-        W::Element: RealField + Copy,
-    {
-        d.actuate(tau_c, omega, speeds, step)
-    }
+            /// [`Vehicle::actuate`] of `d` (the allocation with its limits).
+            #[target_feature(enable = $features)]
+            #[inline(never)]
+            pub(super) fn actuate<W: SimdRealField + Copy>(
+                d: &WheelDrive<W>,
+                tau_c: &Vector3<W>,
+                omega: &Vector3<W>,
+                speeds: &[W; MAX_WHEELS],
+                step: usize,
+            ) -> (Vector3<W>, [W; MAX_WHEELS])
+            where
+                W::Element: RealField + Copy,
+            {
+                d.actuate(tau_c, omega, speeds, step)
+            }
 
-    /// [`Vehicle::advance`] of `d` (the step of body and wheels), compiled for AVX2 + FMA.
-    #[target_feature(enable = "avx2,fma")]
-    #[inline(never)]
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn advance<W: SimdRealField + Copy>(
-        d: &WheelDrive<W>,
-        q: &Vector4<W>,
-        omega: &Vector3<W>,
-        speeds: &[W; MAX_WHEELS],
-        tau: &Vector3<W>,
-        u: &[W; MAX_WHEELS],
-        disturbance: &Vector3<W>,
-        dt: W,
-        step: usize,
-    ) -> (Vector4<W>, Vector3<W>, [W; MAX_WHEELS])
-    where
-        W::Element: RealField + Copy,
-    {
-        d.advance(q, omega, speeds, tau, u, disturbance, dt, step)
-    }
+            /// [`Vehicle::advance`] of `d` (the step of body and wheels).
+            #[target_feature(enable = $features)]
+            #[inline(never)]
+            #[allow(clippy::too_many_arguments)]
+            pub(super) fn advance<W: SimdRealField + Copy>(
+                d: &WheelDrive<W>,
+                q: &Vector4<W>,
+                omega: &Vector3<W>,
+                speeds: &[W; MAX_WHEELS],
+                tau: &Vector3<W>,
+                u: &[W; MAX_WHEELS],
+                disturbance: &Vector3<W>,
+                dt: W,
+                step: usize,
+            ) -> (Vector4<W>, Vector3<W>, [W; MAX_WHEELS])
+            where
+                W::Element: RealField + Copy,
+            {
+                d.advance(q, omega, speeds, tau, u, disturbance, dt, step)
+            }
+        }
+
+        // SAFETY (every call below): a `$Stage` exists only inside the loops compiled for
+        // `$features`, which are called only where the CPU was found to have them.
+        #[cfg(target_arch = "x86_64")]
+        impl<W: SimdRealField + Copy> WheelCalls<W> for $Stage
+        where
+            W::Element: RealField + Copy,
+        {
+            #[inline(always)]
+            fn momentum(
+                d: &WheelDrive<W>,
+                omega: &Vector3<W>,
+                speeds: &[W; MAX_WHEELS],
+            ) -> Option<Vector3<W>> {
+                unsafe { $module::momentum(d, omega, speeds) }
+            }
+
+            #[inline(always)]
+            fn actuate(
+                d: &WheelDrive<W>,
+                tau_c: &Vector3<W>,
+                omega: &Vector3<W>,
+                speeds: &[W; MAX_WHEELS],
+                step: usize,
+            ) -> (Vector3<W>, [W; MAX_WHEELS]) {
+                unsafe { $module::actuate(d, tau_c, omega, speeds, step) }
+            }
+
+            #[inline(always)]
+            fn advance(
+                d: &WheelDrive<W>,
+                q: &Vector4<W>,
+                omega: &Vector3<W>,
+                speeds: &[W; MAX_WHEELS],
+                tau: &Vector3<W>,
+                u: &[W; MAX_WHEELS],
+                disturbance: &Vector3<W>,
+                dt: W,
+                step: usize,
+            ) -> (Vector4<W>, Vector3<W>, [W; MAX_WHEELS]) {
+                unsafe { $module::advance(d, q, omega, speeds, tau, u, disturbance, dt, step) }
+            }
+        }
+    };
 }
-
-// SAFETY (every call below): an `Avx2Wheels` exists only inside the loops compiled for AVX2 +
-// FMA (`run_avx2`, `simulate_avx2`) or AVX-512 (`run_avx512`), which are called only where
-// `Isa::Avx2.available()` (which `Isa::Avx512.available()` implies).
-#[cfg(target_arch = "x86_64")]
-impl<W: SimdRealField + Copy> WheelCalls<W> for Avx2Wheels
-where
-    W::Element: RealField + Copy,
-{
-    #[inline(always)]
-    fn momentum(
-        d: &WheelDrive<W>,
-        omega: &Vector3<W>,
-        speeds: &[W; MAX_WHEELS],
-    ) -> Option<Vector3<W>> {
-        unsafe { avx2_wheels::momentum(d, omega, speeds) }
-    }
-
-    #[inline(always)]
-    fn actuate(
-        d: &WheelDrive<W>,
-        tau_c: &Vector3<W>,
-        omega: &Vector3<W>,
-        speeds: &[W; MAX_WHEELS],
-        step: usize,
-    ) -> (Vector3<W>, [W; MAX_WHEELS]) {
-        unsafe { avx2_wheels::actuate(d, tau_c, omega, speeds, step) }
-    }
-
-    #[inline(always)]
-    fn advance(
-        d: &WheelDrive<W>,
-        q: &Vector4<W>,
-        omega: &Vector3<W>,
-        speeds: &[W; MAX_WHEELS],
-        tau: &Vector3<W>,
-        u: &[W; MAX_WHEELS],
-        disturbance: &Vector3<W>,
-        dt: W,
-        step: usize,
-    ) -> (Vector4<W>, Vector3<W>, [W; MAX_WHEELS]) {
-        unsafe { avx2_wheels::advance(d, q, omega, speeds, tau, u, disturbance, dt, step) }
-    }
-}
+// The AVX-512 loop has its own stage: only its f64 × 8 instantiates it, so it replaces AVX2's
+// stage at × 8 rather than adding one (44 against 47–53 ns per wheel lane-step,
+// benches/README.md).
+wheel_stage!(Avx2Wheels, avx2_wheels, "avx2,fma");
+wheel_stage!(
+    Avx512Wheels,
+    avx512_wheels,
+    "avx2,fma,avx512f,avx512dq,avx512vl"
+);
 
 /// The widths built for a precision, per instruction set, and the dispatch to them: the one
 /// table that says which copies of the loop exist (each row is one copy, benches/README.md

@@ -24,6 +24,7 @@ use nalgebra::{RealField, SimdBool, SimdRealField, Vector3, Vector4};
 use super::allocation::Allocation;
 use super::wheels::{MAX_WHEELS, WheeledBody};
 use crate::error::{ParamError, Rule, finite};
+use crate::fixed::{add, scale, sub};
 use crate::lanes::{self, clamp, field, gather};
 use crate::precision::{Cast, kept, round};
 use crate::vehicle::{Vehicle, WheelSample};
@@ -390,10 +391,10 @@ where
     fn momentum(&self, omega: &Vector3<T>, speeds: &[T; MAX_WHEELS]) -> Option<Vector3<T>> {
         let wheels = self.body.wheels();
         let h = wheels.momenta(omega, speeds);
-        let mut total = Vector3::zeros();
+        let mut total = Vector3::from([T::zero(); 3]);
         for (i, hi) in h.iter().enumerate().take(wheels.len()) {
             if let Some(w) = wheels.wheel(i) {
-                total += w.axis * *hi;
+                total = add(&total, &scale(&w.axis, *hi)); // += ĝᵢ h_s,i
             }
         }
         Some(total)
@@ -413,7 +414,7 @@ where
     ) -> (Vector3<T>, [T; MAX_WHEELS]) {
         let healthy = self.healthy(step);
         let mut u = self.allocations[healthy as usize].motor_torques(tau_c);
-        let mut delivered = Vector3::zeros();
+        let mut delivered = Vector3::from([T::zero(); 3]);
         for (i, ui) in u.iter_mut().enumerate() {
             let w = match self.body.wheels().wheel(i) {
                 Some(w) if healthy >> i & 1 == 1 => w,
@@ -426,7 +427,7 @@ where
             let s = speeds[i];
             let full = s.simd_abs().simd_ge(w.max_speed) & (*ui * s).simd_gt(T::zero());
             *ui = T::zero().select(full, *ui);
-            delivered -= w.axis * *ui;
+            delivered = sub(&delivered, &scale(&w.axis, *ui)); // −= ĝᵢ uᵢ
         }
         (delivered, u)
     }

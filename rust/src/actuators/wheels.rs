@@ -656,12 +656,13 @@ where
             torque,
             seized,
         };
-        let mut x = SVector::<T, STATE>::zeros();
-        x.fixed_rows_mut::<4>(0).copy_from(q);
-        x.fixed_rows_mut::<3>(4).copy_from(omega);
-        for (i, &s) in speeds.iter().enumerate() {
-            x[7 + i] = s;
-        }
+        // From an array: nalgebra's `zeros()` and `fixed_rows_mut` are generic code the
+        // compiler can leave out of line in the lanes (`fixed.rs`).
+        let mut a = [T::zero(); STATE];
+        a[..4].copy_from_slice(q.as_slice());
+        a[4..7].copy_from_slice(omega.as_slice());
+        a[7..].copy_from_slice(speeds);
+        let x = SVector::<T, STATE>::from(a);
         let y = self.rk4.step(&system, T::zero(), &x, dt);
         let mut out = [T::zero(); MAX_WHEELS];
         for (i, o) in out.iter_mut().enumerate().take(self.wheels.len()) {
@@ -739,9 +740,13 @@ impl<T: SimdRealField + Copy> System<T, STATE> for Held<'_, T>
 where
     T::Element: RealField + Copy,
 {
+    // Inlined into the wheel stage's step, so that it is compiled for the stage's
+    // instruction set: out of line it ran at the baseline's, 44 % of an AVX2 wheel lane-step
+    // (benches/README.md, "The ideal loop by stage").
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn rhs(&self, _t: T, x: &SVector<T, STATE>) -> SVector<T, STATE> {
-        let q: Vector4<T> = x.fixed_rows::<4>(0).into();
-        let omega: Vector3<T> = x.fixed_rows::<3>(4).into();
+        let q = Vector4::new(x[0], x[1], x[2], x[3]);
+        let omega = Vector3::new(x[4], x[5], x[6]);
         let mut speeds = [T::zero(); MAX_WHEELS];
         for (i, s) in speeds.iter_mut().enumerate() {
             *s = x[7 + i];
@@ -749,15 +754,14 @@ where
         let (omega_dot, speed_dot) =
             self.body
                 .rates_seized(&omega, &speeds, self.u, self.torque, self.seized);
-        let mut dx = SVector::<T, STATE>::zeros();
-        dx.fixed_rows_mut::<4>(0).copy_from(&kinematics(&q, &omega));
-        dx.fixed_rows_mut::<3>(4).copy_from(&omega_dot);
-        for (i, d) in speed_dot.iter().enumerate() {
-            dx[7 + i] = *d;
-        }
-        dx
+        let mut a = [T::zero(); STATE];
+        a[..4].copy_from_slice(kinematics(&q, &omega).as_slice());
+        a[4..7].copy_from_slice(omega_dot.as_slice());
+        a[7..].copy_from_slice(&speed_dot);
+        SVector::<T, STATE>::from(a)
     }
 
+    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn renormalize(&self, x: &mut SVector<T, STATE>) {
         renormalize_q(x);
     }
