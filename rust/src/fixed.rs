@@ -42,14 +42,18 @@ pub fn mat_vec<T: SimdRealField + Copy, const R: usize, const C: usize>(
     v: &SVector<T, C>,
 ) -> SVector<T, R> {
     // Loops, not closures: a closure is not covered by `inline(always)`, and at 16 lanes the
-    // compiler left one out of line. Constant bounds unroll completely.
+    // compiler left one out of line. Constant bounds unroll completely. A column at a time
+    // (each entry's sum in the same order): the vectorizer then groups the lanes of one entry,
+    // where a row at a time it gathered across entries in the f32 × 8 loop (7 % fewer
+    // instructions there, benches/README.md).
     let mut out = [T::zero(); R];
     for (i, o) in out.iter_mut().enumerate() {
-        let mut acc = m[(i, 0)] * v[0];
-        for j in 1..C {
-            acc += m[(i, j)] * v[j];
+        *o = m[(i, 0)] * v[0];
+    }
+    for j in 1..C {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o += m[(i, j)] * v[j];
         }
-        *o = acc;
     }
     SVector::from(out)
 }
