@@ -3,10 +3,10 @@
 //! the law named by the first argument (default `gsmc`), at each width and instruction set.
 //! Then the same study with every number rounded to f32 (`Cast`), at f32's widths.
 //! A second argument `w` runs only width `w`, on the instruction set it is built for (for
-//! callgrind or `perf record`; `0` for every width), a third (`f64` or `f32`; `all` for both) only that precision, and a fourth,
-//! `flight`, the same study on the benchmark's flight sensors through the MEKF (a 5″/40″
-//! star tracker at 5 Hz, 20 samples late, and a STIM300-grade gyro), or `wheels`, on the
-//! benchmark's four-wheel pyramid.
+//! callgrind or `perf record`; `0` for every width), a third (`f64` or `f32`; `all` for
+//! both) only that precision, and a fourth, `flight`, the same study on the benchmark's
+//! flight sensors through the MEKF (a 5″/40″ star tracker at 5 Hz, 20 samples late, and a
+//! STIM300-grade gyro), or `wheels`, on the benchmark's four-wheel pyramid.
 //!
 //! `cargo run --profile dist --example mc_probe [law] [w] [f64|f32|all] [flight|wheels]` (the
 //! wheel's code generation; `--release` is the faster build of `pip install .`).
