@@ -756,7 +756,7 @@ def simulate_batch(
             N ints.
         threads: worker threads (None: all cores); the result does not depend on it.
         isa: the lanes' instruction set, ``"auto"``, ``"baseline"``, ``"avx2"`` or
-            ``"avx512"`` (which runs the AVX2 copy of this loop, 4 lanes).
+            ``"avx512"`` (8 lanes).
         actuator: as for :func:`simulate`: every run flies the same wheels (their initial
             speeds and failures); ``wheel_speed`` and ``wheel_torque`` gain the run axis.
         sensors, estimator: as for :func:`simulate`: every run has the same sensors and

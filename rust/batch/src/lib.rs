@@ -496,6 +496,20 @@ fn simulate_avx2<W: SimdRealField<Element = T> + Copy, T: RealField + Copy, R: R
     simulate_in::<W, T, R, Avx2Wheels>(Avx2Wheels, run, starts, recorders, results)
 }
 
+/// [`simulate_in`] compiled for AVX-512, to be called only where the CPU has it: one more copy
+/// of the recording loop (+0.13 MB, +6 s of a release build), which took 1000 Table 1 runs
+/// from 1.69 to 1.28–1.30 s (benches/README.md).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512dq,avx512vl")]
+fn simulate_avx512<W: SimdRealField<Element = T> + Copy, T: RealField + Copy, R: Recorder<T>>(
+    run: &Batch<'_, T>,
+    starts: &[Start<T>],
+    recorders: &mut [R],
+    results: &mut [RunResult<T>],
+) -> bool {
+    simulate_in::<W, T, R, Avx512Wheels>(Avx512Wheels, run, starts, recorders, results)
+}
+
 impl Lanes for f64 {
     lane_table!(f64, baseline: [2 => AutoF64x2], avx2: [4 => AutoF64x4],
         avx512: run_avx512 [8 => AutoF64x8]);
@@ -527,21 +541,25 @@ impl Lanes for f64 {
             Isa::Baseline => simulate_in::<AutoF64x2, f64, R, Outlined>(
                 Outlined, run, starts, recorders, results,
             ),
-            // SAFETY: `available()` has just found the features it is compiled for.
-            // On AVX-512 too: its own copy of the recording loop is not built (the size).
+            // SAFETY (both): `available()` has just found the features it is compiled for.
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx2 | Isa::Avx512 => unsafe {
+            Isa::Avx2 => unsafe {
                 simulate_avx2::<AutoF64x4, f64, R>(run, starts, recorders, results)
+            },
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx512 => unsafe {
+                simulate_avx512::<AutoF64x8, f64, R>(run, starts, recorders, results)
             },
             #[cfg(not(target_arch = "x86_64"))]
             _ => false,
         }
     }
 
-    /// 4 on AVX2 and AVX-512 (the AVX2 copy), 2 on the baseline.
+    /// 8 on AVX-512, 4 on AVX2, 2 on the baseline.
     fn simulate_width(isa: Isa) -> usize {
         match isa {
-            Isa::Avx2 | Isa::Avx512 => 4,
+            Isa::Avx512 => 8,
+            Isa::Avx2 => 4,
             Isa::Baseline => 2,
         }
     }

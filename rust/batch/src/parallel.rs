@@ -9,6 +9,12 @@ use geosmc::closed_loop::{Recorder, RunResult};
 use geosmc::error::ParamError;
 use geosmc::monte_carlo::{Outcome, Study};
 
+/// The workers' stack. The loops are whole functions of inlined equations: optimized, the
+/// AVX-512 copies' frames are 119 kB, but an unoptimized build (a doctest, a debug build of
+/// a user's crate) needs more than rayon's default 2 MiB for the AVX-512 × 8 recording loop.
+/// 16 MiB is reserved, not committed: only the pages a frame touches are.
+const WORKER_STACK: usize = 16 << 20;
+
 /// Runs `study` for the indices `start..stop` on `threads` threads (`None`: all cores), in
 /// batches of `engine`'s lanes. Once `halt()` says so, the runs in flight stop within 1024
 /// steps ([`Failure::Stopped`](geosmc::closed_loop::Failure::Stopped)) and the batches not yet
@@ -44,7 +50,7 @@ pub fn run_batch<T>(
 where
     T: Lanes + Send + Sync,
 {
-    let mut builder = rayon::ThreadPoolBuilder::new();
+    let mut builder = rayon::ThreadPoolBuilder::new().stack_size(WORKER_STACK);
     if let Some(n) = threads {
         builder = builder.num_threads(n);
     }
@@ -108,7 +114,7 @@ where
     T: Lanes + Send + Sync,
     R: Recorder<T> + Send,
 {
-    let mut builder = rayon::ThreadPoolBuilder::new();
+    let mut builder = rayon::ThreadPoolBuilder::new().stack_size(WORKER_STACK);
     if let Some(n) = threads {
         builder = builder.num_threads(n);
     }
