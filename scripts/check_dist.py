@@ -36,10 +36,11 @@ PACKAGE = (
 )
 #: The most bytes the stripped extension may take. It catches a build that is not stripped or
 #: not optimized (several times larger), or copies of the batched loop that multiply again: the
-#: engine has one per lane width, instruction set and precision (four for Monte Carlo, two for
-#: ``simulate_batch``), and the extension is 1.6 MB with them (4.73 MB when there was one per
-#: law as well; benches/README.md, "Build and CI times").
-MAX_EXTENSION_BYTES = 2_500_000
+#: engine has one per lane width, instruction set and precision (five for Monte Carlo, three
+#: for ``simulate_batch``, since the AVX-512 ones), and the extension is 2.51 MB with them and
+#: the wheels and the MEKF (1.6 MB with four and two, before those; 4.73 MB when there was one
+#: per law as well; benches/README.md, "Build and CI times" and "The ideal loop by stage").
+MAX_EXTENSION_BYTES = 3_000_000
 SDIST = (
     "Cargo.toml",
     "Cargo.lock",
