@@ -328,8 +328,8 @@ def python_loop(
     tau_max: float | None = None,
     disturbance: Any = None,
 ) -> dict[str, Any]:
-    """The sampled-data loop of NOTES written in Python around ``RigidBody.step`` and the
-    controller's ``torque``: measure, compute τ once, saturate, hold it (plus the
+    """The sampled-data loop of docs/decisions.md written in Python around ``RigidBody.step``
+    and the controller's ``torque``: measure, compute τ once, saturate, hold it (plus the
     disturbance) over the step, advance the plant. ``reference(k)`` gives (q_d, ω_d, ω̇_d)
     at t = k dt. The energy sums ‖τ‖² in the core's order (τ0² + τ1² + τ2², Python floats),
     so that a bitwise comparison is meaningful."""

@@ -157,14 +157,27 @@ def test_concurrent_calls_on_one_object_are_serialized(case):
     q, w = SlowArray([0.6, 0.0, 0.8, 0.0]), SlowArray([0.1, -0.2, 0.3])
     q_d, w_d = SlowArray(IDENTITY_Q), SlowArray([0.0, 0.0, 0.1])
 
+    # One call first: a law that switches takes its sign from this start, and keeps it.
+    c.torque(q, w, q_d, w_d)
+    tau, diag = c.torque(q, w, q_d, w_d), c.diagnostics(q, w, q_d, w_d)
+    state, params = c.state, c.params
+    seen = []
+
     def work():
         for _ in range(200):
-            c.torque(q, w, q_d, w_d)
-            c.diagnostics(q, w, q_d, w_d)
-            _ = c.state, c.params, c.inertia
+            seen.append((c.torque(q, w, q_d, w_d), c.diagnostics(q, w, q_d, w_d)))
+            assert same_state(c.state, state) and c.params.keys() == params.keys()
+            np.testing.assert_array_equal(c.inertia, PAPER_M)
 
     errors = errors_in_threads(work)
     assert not errors, errors[:3]
+    # Serialized calls give every thread the answers of one thread, to the bit.
+    assert len(seen) == 8 * 200
+    for t, d in seen:
+        np.testing.assert_array_equal(t, tau)
+        assert d.keys() == diag.keys()
+        for key in d:
+            np.testing.assert_array_equal(d[key], diag[key])
 
 
 #: Integral action slows the transient: the MRP law with Ki = 0.01 is at ~1e-3 after 200 s

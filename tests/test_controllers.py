@@ -1,6 +1,7 @@
 """The controllers geosmc.GSMC (eq:s1, eq:CtrlS1, eq:Tff) and geosmc.EuclideanSMC (eq:s0, the
-Slotine–Li reconstruction of NOTES): their torque against the formulas recomputed in numpy,
-the sign modes of Remark 1 (corrected, NOTES), and the validation of every argument.
+Slotine–Li reconstruction of docs/decisions.md): their torque against the formulas recomputed
+in numpy, the sign modes of Remark 1 (corrected, docs/decisions.md), and the validation of
+every argument.
 
 The numpy references below are assembled from the primitives of geosmc.lie and
 geosmc.dynamics (J, R, tracking_error, inertia_matrix, coriolis_matrix), which
@@ -74,7 +75,7 @@ def gsmc_reference(
     h: float = 1.0,
 ) -> tuple[np.ndarray, np.ndarray]:
     """eq:s1, eq:CtrlS1 and eq:Tff solved for τ, applied to h·q_e (Remark 1, corrected in
-    NOTES): returns (τ, s)."""
+    docs/decisions.md): returns (τ, s)."""
     e = dy.tracking_error(q, omega, q_d, omega_d, m_hat)
     q_e, qdot_e = h * e.q_e, h * e.qdot_e  # ω_e, Rᵀ(q_e) and so w_r do not change sign
     s = qdot_e + lam * (q_e[0] * q_e - IDENTITY_Q)
@@ -101,7 +102,7 @@ def baseline_reference(
     lam: np.ndarray,
     k_s: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """The baseline of NOTES ("Baseline controller"): returns (τ, s0)."""
+    """The baseline of docs/decisions.md: returns (τ, s0)."""
     qdot = 0.5 * lie.J(q) @ omega
     qdot_d = 0.5 * lie.J(q_d) @ omega_d
     qddot_d = 0.5 * lie.J(qdot_d) @ omega_d + 0.5 * lie.J(q_d) @ omega_d_dot
@@ -281,7 +282,7 @@ def test_memoryless_tie_at_q0e_zero_selects_plus_one():
 
 
 def test_memoryless_with_h_minus_one_is_tangent_and_mirrors_the_law():
-    """Remark 1 corrected (NOTES): with h = −1 the law is applied to −q_e (and −q̇_e), so
+    """Remark 1 corrected (docs/decisions.md): with h = −1 the law is applied to −q_e (and −q̇_e), so
     s = −q̇_e + λ(q0,e q_e − 1̄), tangent to S³ at q_e. The printed form q̇_e + λ(q0,e q_e + 1̄) is not
     (q_eᵀ(q0,e q_e + 1̄) = 2 q0,e), and the package does not compute it."""
     lam = 0.7
@@ -459,7 +460,7 @@ def test_baseline_on_the_reference_s0_is_zero_and_torque_is_the_feed_forward(
     q_d, omega_d, omega_d_dot, mm
 ):
     """At q = q_d, ω = ω_d, s0 = 0 and τ̄ = D q̈_d + C q̇_d, which the Lagrangian model maps
-    exactly (NOTES) to Euler's torque for ω̇ = ω̇_d: M ω̇_d − (M ω_d) × ω_d."""
+    exactly (docs/conventions.md) to Euler's torque for ω̇ = ω̇_d: M ω̇_d − (M ω_d) × ω_d."""
     m_hat, m0 = mm
     c = EuclideanSMC(m_hat, m0=m0)
     s0 = _s(c, q_d, omega_d, q_d, omega_d)

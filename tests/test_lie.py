@@ -353,8 +353,8 @@ def test_sliding_variable_definition(g, lam):
 
 @given(quaternions_and_tangents(), quaternions_and_tangents(), lambdas())
 def test_sliding_variable_of_product(g1, g2, lam):
-    # NOTES: s(g1·g2) = q1 ⊗ s(g2) + s(g1) ⊗ q2, i.e. Q(q1) s2 + W(q2) s1 (s is not a unit
-    # quaternion, so the products are taken with the matrices, not with qmul).
+    # docs/conventions.md: s(g1·g2) = q1 ⊗ s(g2) + s(g1) ⊗ q2, i.e. Q(q1) s2 + W(q2) s1 (s is
+    # not a unit quaternion, so the products are taken with the matrices, not with qmul).
     s12 = lie.sliding_variable(lie.tangent_mul(g1, g2, lam), lam)
     s1, s2 = lie.sliding_variable(g1, lam), lie.sliding_variable(g2, lam)
     expected = Q(g1[0]) @ s2 + W(g2[0]) @ s1

@@ -106,7 +106,7 @@ def test_summary_md_mentions_every_claim_and_its_verdict(full_run):
     for sc in SCENARIOS:
         for c in CONTROLLERS:
             assert f"| {sc} | {c} |" in md
-    assert "reconstruction" in md  # the baseline is labelled as such (NOTES)
+    assert "reconstruction" in md  # the baseline is labelled as such (docs/decisions.md)
 
 
 def _check_cli_output(stdout: str, out: Path) -> None:

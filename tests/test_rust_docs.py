@@ -28,9 +28,15 @@ def public_items() -> list[tuple[str, int, str, str, list[str]]]:
                 continue
             doc: list[str] = []
             j = i - 1
-            while j >= 0 and lines[j].strip().startswith(("///", "#[")):
-                if lines[j].strip().startswith("///"):
-                    doc.insert(0, lines[j].strip()[3:])
+            while j >= 0:
+                s = lines[j].strip()
+                if s == ")]":  # the end of an attribute over several lines (`#[law(…)]`)
+                    while j >= 0 and not lines[j].strip().startswith("#["):
+                        j -= 1
+                elif s.startswith("///"):
+                    doc.insert(0, s[3:])
+                elif not s.startswith("#["):
+                    break
                 j -= 1
             out.append((str(path.relative_to(RUST)), i + 1, m.group(1), m.group(2), doc))
     return out

@@ -113,9 +113,9 @@ def test_python_loop_reproduces_simulate_with_a_time_varying_reference(controlle
 
 @pytest.mark.parametrize("controller", CONTROLLERS)
 def test_lagrange_plant_equals_euler_plant(controller):
-    """Both plants integrate the same ODE (NOTES: the Lagrangian q̈ is Euler's q̈ exactly)
-    with RK4 at dt = 1 ms, in two coordinates; they differ by the RK4 truncation, O(dt⁴) per
-    unit time (≲ 1e-11 over 20 s), well below 1e-9."""
+    """Both plants integrate the same ODE (docs/conventions.md: the Lagrangian q̈ is Euler's q̈
+    exactly) with RK4 at dt = 1 ms, in two coordinates; they differ by the RK4 truncation,
+    O(dt⁴) per unit time (≲ 1e-11 over 20 s), well below 1e-9."""
     a = simulate(controller, "ideal", t_final=20.0)
     b = simulate(controller, "ideal", t_final=20.0, plant="lagrange")
     for name in ("q", "omega", "tau"):

@@ -270,9 +270,30 @@ def _bad_cases():
     return cases
 
 
+def _same_result(a, b) -> bool:
+    """Two results are equal value by value (NaN equal to NaN: absent columns)."""
+    if isinstance(a, dict):
+        return (
+            isinstance(b, dict)
+            and a.keys() == b.keys()
+            and all(_same_result(a[k], b[k]) for k in a)
+        )
+    if isinstance(a, (tuple, list)):
+        return len(a) == len(b) and all(_same_result(x, y) for x, y in zip(a, b, strict=True))
+    if isinstance(a, (np.ndarray, float, np.floating)):
+        return np.array_equal(np.asarray(a), np.asarray(b), equal_nan=True)
+    if type(a).__eq__ is object.__eq__:  # an object without ==: its public values
+        names = [n for n in dir(a) if not n.startswith("_") and not callable(getattr(a, n))]
+        return type(a) is type(b) and all(_same_result(getattr(a, n), getattr(b, n)) for n in names)
+    return a == b
+
+
 @pytest.mark.parametrize("api", APIS, ids=[a.name for a in APIS])
 def test_baseline_is_valid(api):
-    api.call()
+    """The valid call every bad-input case starts from returns, and returns the same value
+    again: the cases below refuse one argument of a call that works."""
+    first = api.call()
+    assert _same_result(api.call(), first)
 
 
 @pytest.mark.filterwarnings("error")  # a silent ComplexWarning cast would hide a bad input

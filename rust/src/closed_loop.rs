@@ -1,4 +1,4 @@
-//! The sampled-data closed loop (NOTES, "Sampled-data loop"). Each step of length `dt`:
+//! The sampled-data closed loop (`docs/decisions.md`, "Sampled-data loop"). Each step of length `dt`:
 //! measure (with noise if enabled), compute `τ` once, saturate it if a limit is set, hold it
 //! over the step (zero-order hold) with the disturbance added, advance the plant with RK4,
 //! renormalize `q`. The energy integral is then exact: `E(t_k) = (Σ_{j<k} τ_jᵀ τ_j dt)^½`.
@@ -776,7 +776,7 @@ pub struct Lanes<'a, T: RealField + Copy, R> {
 /// let mut recorders = [MetricsRecorder::default(), MetricsRecorder::default()];
 /// let lanes = Lanes { references: &mut [r, r], noise: &mut [], recorders: &mut recorders[..], results: &mut results };
 /// let body = RigidBody::new(Inertia::<AutoF64x2>::from_lanes(&[m, m]).unwrap());
-/// let mut c = Gsmc::<AutoF64x2>::from_lanes(&[g, g]).unwrap();
+/// let mut c = Gsmc::<f64>::lanes::<AutoF64x2>(&[g, g]).unwrap();
 /// run_lanes(&body, &mut c, &q0, &Vector3::zeros(), &options, lanes)?;
 /// // ... are the runs one by one, to the bit.
 /// let mut one = MetricsRecorder::default();

@@ -364,11 +364,11 @@ impl<T: RealField + Copy> Inertia<T> {
 /// ```
 /// use geosmc::inertia::check_gain;
 /// use nalgebra::Matrix4;
-/// assert!(check_gain(&(Matrix4::<f64>::identity() * 3.0), "k_r").is_ok());
-/// assert_eq!(check_gain(&Matrix4::<f64>::zeros(), "k_r").unwrap_err().param, "k_r");
+/// assert!(check_gain((Matrix4::<f64>::identity() * 3.0), "k_r").is_ok());
+/// assert_eq!(check_gain(Matrix4::<f64>::zeros(), "k_r").unwrap_err().param, "k_r");
 /// ```
 pub fn check_gain<T: RealField + Copy, const N: usize>(
-    k: &SMatrix<T, N, N>,
+    k: SMatrix<T, N, N>,
     param: &'static str,
 ) -> Result<SMatrix<T, N, N>, ParamError> {
     if k.iter().any(|v| !v.is_finite()) {
@@ -379,9 +379,20 @@ pub fn check_gain<T: RealField + Copy, const N: usize>(
     if (k - k.transpose()).iter().any(|v| v.abs() > tol) {
         return Err(ParamError::new(param, Rule::NotSymmetric));
     }
-    let k = symmetrized(k);
+    let k = symmetrized(&k);
     if big == T::zero() || k.cholesky().is_none() {
         return Err(ParamError::new(param, Rule::NotPositiveDefinite));
     }
     Ok(k)
+}
+
+impl<W: SimdRealField + Copy> crate::lanes::Packed for Inertia<W>
+where
+    W::Element: Scalar + Copy,
+{
+    type Lane = Inertia<W::Element>;
+
+    fn from_lanes(lanes: &[Inertia<W::Element>]) -> Option<Self> {
+        Inertia::from_lanes(lanes)
+    }
 }

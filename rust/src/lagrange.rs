@@ -366,3 +366,42 @@ impl<T: RealField + Copy> Cast for Lagrangian<T> {
         }
     }
 }
+
+impl<W: SimdRealField + Copy> crate::lanes::Packed for Lagrangian<W>
+where
+    W::Element: RealField + Copy,
+{
+    type Lane = Lagrangian<W::Element>;
+
+    fn from_lanes(lanes: &[Lagrangian<W::Element>]) -> Option<Self> {
+        Lagrangian::from_lanes(lanes)
+    }
+}
+
+/// A law's model: `M̂` and `m0`, rebuilt with another `M̂` by [`Lagrangian::with_inertia`].
+impl<T: RealField + Copy> crate::controllers::params::Model<T> for Lagrangian<T> {
+    fn inertia(&self) -> &Inertia<T> {
+        &self.inertia
+    }
+
+    fn with_inertia(&self, inertia: Inertia<T>) -> Self {
+        Lagrangian::with_inertia(self, inertia)
+    }
+}
+
+/// A law's model as its parameter `m0`: given, it is checked against the model's `M̂`
+/// ([`Lagrangian::new`], lem2).
+impl<T: RealField + Copy> crate::controllers::params::Field<T> for Lagrangian<T> {
+    const KIND: crate::controllers::params::Kind = crate::controllers::params::Kind::Real;
+
+    fn value(&self) -> Option<crate::Value<T>> {
+        Some(crate::Value::Scalar(self.m0))
+    }
+
+    fn with_value(&self, value: crate::Value<T>, name: &'static str) -> Result<Self, ParamError> {
+        match value {
+            crate::Value::Scalar(m0) => Lagrangian::new(self.inertia, m0),
+            _ => Err(ParamError::new(name, crate::error::Rule::WrongKind)),
+        }
+    }
+}

@@ -205,6 +205,37 @@ pub fn finite_scalar<T: SimdRealField + Copy>(x: T) -> T::SimdBool {
 /// `f(lanes[i])` for every lane, for a packer that takes a slice (`Inertia::from_lanes`, …):
 /// fixed-size storage, no allocation. `None` unless there is exactly one entry per lane of
 /// `T` (at most [`MAX_LANES`]), so the packers that call it never index past the end.
+/// A value of `W::LANES` runs side by side, packed from one value per lane: what a law's
+/// derived `from_lanes` asks of each of its fields that is neither a scalar nor shared.
+///
+/// # Examples
+/// ```
+/// use geosmc::lanes::Packed;
+/// use nalgebra::{Matrix3, SimdValue};
+/// use simba::simd::AutoF64x2;
+/// let m = Matrix3::<AutoF64x2>::from_lanes(&[Matrix3::identity(), Matrix3::identity() * 2.0]).unwrap();
+/// assert_eq!(m[(1, 1)].extract(1), 2.0);
+/// assert!(Matrix3::<AutoF64x2>::from_lanes(&[Matrix3::identity()]).is_none()); // one per lane
+/// ```
+pub trait Packed: Sized {
+    /// The value of one lane.
+    type Lane;
+    /// Lane `i` holding `lanes[i]`; `None` unless there is one per lane and the lanes agree
+    /// on what is shared.
+    fn from_lanes(lanes: &[Self::Lane]) -> Option<Self>;
+}
+
+impl<W: SimdRealField + Copy, const R: usize, const C: usize> Packed for SMatrix<W, R, C>
+where
+    W::Element: Scalar + Copy,
+{
+    type Lane = SMatrix<W::Element, R, C>;
+
+    fn from_lanes(lanes: &[Self::Lane]) -> Option<Self> {
+        (lanes.len() == W::LANES).then(|| gather_matrix(|i| lanes[i]))
+    }
+}
+
 pub(crate) fn field<T: SimdValue, L, X: Copy>(
     lanes: &[L],
     f: impl Fn(&L) -> X,

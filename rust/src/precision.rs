@@ -6,7 +6,7 @@
 //! derived from the values (an inverse, an eigenvalue) is rounded too, not recomputed, so a
 //! cast value is the nearest representable version of the original, not a rebuild of it.
 
-use nalgebra::RealField;
+use nalgebra::{RealField, SMatrix};
 
 use crate::error::{ParamError, Rule};
 
@@ -37,6 +37,15 @@ pub trait Cast {
     /// [`Rule::Rounds`], naming the first such parameter.
     fn check<U: RealField + Copy>(&self) -> Result<(), ParamError> {
         Ok(())
+    }
+}
+
+/// A vector or matrix, each entry rounded.
+impl<T: RealField + Copy, const R: usize, const C: usize> Cast for SMatrix<T, R, C> {
+    type In<U: RealField + Copy> = SMatrix<U, R, C>;
+
+    fn cast<U: RealField + Copy>(&self) -> SMatrix<U, R, C> {
+        self.map(round)
     }
 }
 

@@ -3,7 +3,7 @@
 //! controller (Lee, "Geometric tracking control of the attitude dynamics of a rigid body on
 //! SO(3)", ACC 2011).
 //!
-//! `R(q)` maps body to inertial coordinates (NOTES). `q` and `−q` give the same `R`: S³ covers
+//! `R(q)` maps body to inertial coordinates (`docs/conventions.md`). `q` and `−q` give the same `R`: S³ covers
 //! SO(3) twice, which is why a law on SO(3) does not unwind but has an undesired equilibrium
 //! at every 180° error instead.
 

@@ -3,7 +3,7 @@
 //! A group element is `g = (q, p)` with `q ∈ S³` and `p ∈ T_qS³` (`qᵀp = 0`). The group law
 //! eq:GPct depends on the scalar `λ > 0`, so `λ` is a parameter of the group: [`Ts3`].
 //!
-//! A useful identity (NOTES): `s(g1·g2) = q1 ⊗ s(g2) + s(g1) ⊗ q2`, so in the coordinates
+//! A useful identity (`docs/conventions.md`): `s(g1·g2) = q1 ⊗ s(g2) + s(g1) ⊗ q2`, so in the coordinates
 //! `(q, s)` TS³ is the ordinary tangent group of S³, and H = {s = 0} is the copy of S³ in it.
 
 use nalgebra::{RealField, Vector4};

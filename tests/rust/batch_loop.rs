@@ -19,8 +19,8 @@ use geosmc::monte_carlo::{Draw, Spread, Study};
 use geosmc::precision::Cast;
 use geosmc::vehicle::AnyVehicle;
 use geosmc::{
-    AnyController, ControlLaw, Gsmc, Inertia, NoiseLevel, Options, Profile, Recorder, Reference,
-    RigidBody, Sample, SignMode,
+    AnyController, Gsmc, Inertia, NoiseLevel, Options, Profile, Recorder, Reference, RigidBody,
+    Sample, SignMode,
 };
 use geosmc_batch::{Batch, Engine, Isa, Lanes, Start, simulate};
 use nalgebra::{Matrix3, RealField, Vector3, Vector4, convert};

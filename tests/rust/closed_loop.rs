@@ -52,7 +52,7 @@ fn options(dt: f64, t_final: f64) -> Options<f64> {
     Options::from_duration(t_final, dt).unwrap()
 }
 
-/// Runs the sampled-data loop (NOTES) of Table 1 from `(q0, ω0)` with `q_d(0) = 1̄`.
+/// Runs the sampled-data loop (`docs/decisions.md`) of Table 1 from `(q0, ω0)` with `q_d(0) = 1̄`.
 fn sampled<C: Controller<f64> + ?Sized, P: Vehicle<f64>>(
     plant: &P,
     c: &mut C,
@@ -293,7 +293,7 @@ fn remark1_memoryless_sign_is_tangent_and_stabilises_minus_identity() {
 }
 
 /// The closed loop with the Lagrangian plant equals the closed loop with the Euler plant:
-/// both integrate the same ODE (NOTES: the Lagrangian q̈ is Euler's q̈ exactly) with RK4, so
+/// both integrate the same ODE (`docs/conventions.md`: the Lagrangian q̈ is Euler's q̈ exactly) with RK4, so
 /// they differ by the RK4 truncation of two equivalent coordinates, O(dt⁴) per unit time.
 #[test]
 fn closed_loop_lagrange_plant_equals_euler_plant() {

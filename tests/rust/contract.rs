@@ -65,7 +65,20 @@ proptest! {
             let diag = law.diagnostics(&q, &w, &d);
             prop_assert_eq!(law, before, "{}: diagnostics changed the state", name);
             prop_assert_eq!(law.diagnostics(&q, &w, &d), diag, "{}: diagnostics not repeatable", name);
-            let mut twin = law;
+            // The law rebuilt from what it reports (its parameters, then its state) is the
+            // same law: a parameter or a state variable left out of the reports fails here.
+            let mut given = Vec::new();
+            law.visit_params(&mut |n, v| given.push((n, Some(v))));
+            let args = geosmc::controllers::params::Args::new(&given);
+            let mut twin = AnyController::from_params(law.name(), *law.inertia(), &args)
+                .expect("a registry name")
+                .expect("the reported parameters are valid");
+            let mut state = Vec::new();
+            law.visit_state(&mut |n, v| state.push((n, v)));
+            for (n, v) in state {
+                twin.set_state(n, v).expect("the reported state is valid");
+            }
+            prop_assert_eq!(format!("{twin:?}"), format!("{law:?}"), "{}: rebuilt from its reports", name);
             prop_assert_eq!(law.command(&q, &w, &d), twin.command(&q, &w, &d), "{}", name);
             law.reset();
             prop_assert_eq!(law, fresh, "{}: reset did not restore the initial state", name);

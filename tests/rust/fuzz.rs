@@ -62,7 +62,7 @@ proptest! {
                 }
             }
         }
-        let _ = inertia::check_gain(&k, "k");
+        let _ = inertia::check_gain(k, "k");
         let _ = Options::from_duration(m0, lam);
         let _ = Ts3::new(lam);
     }

@@ -384,7 +384,7 @@ fn mrp_integral_limit_and_reset() {
         "the limit was reached"
     );
     law.reset();
-    assert_eq!(law.integral(), Vector3::zeros());
+    assert_eq!(*law.integral(), Vector3::zeros());
 }
 
 /// The matched linearization (`controllers::matched`): from a small error (3°) with ω_d = 0,
@@ -497,7 +497,7 @@ proptest! {
             let dk = Desired { t: f64::from(k) * 0.1, ..d };
             c.command(&q, &w, &dk);
         }
-        prop_assert_eq!(c.integral(), Vector3::zeros());
+        prop_assert_eq!(*c.integral(), Vector3::zeros());
         let e = TrackingError::new(&q, &w, &d.q_d, &d.omega_d);
         let z = m.matrix() * e.omega_e * ki;
         let expected = tau(plain) - plain.p() * z + z.cross(&(m.matrix() * w));

@@ -102,7 +102,7 @@ proptest! {
         );
     }
 
-    /// The basis of eq:w (NOTES): `Mᵀ(a × b) + (M a) × b + a × (M b) = tr(M) (a × b)` for
+    /// The basis of eq:w (`docs/conventions.md`): `Mᵀ(a × b) + (M a) × b + a × (M b) = tr(M) (a × b)` for
     /// symmetric M. Each side is a few 3-term products of magnitude ≤ λmax |a||b|.
     #[test]
     fn trace_identity_behind_w_r((m, _) in any_inertia_and_m0(), a in vec3(2.0), b in vec3(2.0)) {

@@ -79,7 +79,7 @@ proptest! {
         prop_assert!(max_abs(&s) <= 64.0 * EPS * (1.0 + l), "s(h⁻¹) = {s:?}");
     }
 
-    /// NOTES — `s(g1·g2) = q1 ⊗ s(g2) + s(g1) ⊗ q2`: in the coordinates (q, s), TS³ is the
+    /// `docs/conventions.md` — `s(g1·g2) = q1 ⊗ s(g2) + s(g1) ⊗ q2`: in the coordinates (q, s), TS³ is the
     /// ordinary tangent group of S³.
     #[test]
     fn sliding_variable_of_product(l in lambda(), g1 in element(), g2 in element()) {

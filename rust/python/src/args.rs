@@ -110,7 +110,7 @@ pub fn options(
 }
 
 /// The plant named `plant` with the body's inertia `m`. The Lagrangian form uses Table 1's
-/// `m0 = 6` clamped into `[λmin(M), λmax(M)]`: its q̈ on S³ does not depend on m0 (NOTES,
+/// `m0 = 6` clamped into `[λmin(M), λmax(M)]`: its q̈ on S³ does not depend on m0 (`docs/conventions.md`,
 /// checked), so any value in the range is the same plant.
 pub fn plant(name: &str, m: Inertia<f64>) -> PyResult<AnyVehicle<f64>> {
     match name {

@@ -2,7 +2,7 @@
 //!
 //! The paper compares against "controller (37)" of Espindola & Tang's earlier four-DOF
 //! Lagrangian paper, whose text is not available here. This is the Slotine–Li form that
-//! matches eq:s0, as fixed in NOTES:
+//! matches eq:s0 (`docs/decisions.md`):
 //! `q̇_r = q̇_d − Λ(q − q_d)`, `s0 = q̇ − q̇_r`,
 //! `τ̄ = D(q) q̈_r + C(q, q̇) q̇_r − K_s s0`, `τ = 2 Jᵀ(q) τ̄`,
 //! with `q̇_d = ½ J(q_d) ω_d` and `q̈_d = ½ J(q̇_d) ω_d + ½ J(q_d) ω̇_d`.
@@ -10,17 +10,15 @@
 //! The API spells `Λ` as `lam`, like the GSMC's `λ`: it is the matrix form of the same gain
 //! (a scalar `lam` means `lam I4`).
 
+use geosmc_derive::Law;
 use nalgebra::{Matrix4, RealField, SimdRealField, Vector3, Vector4, convert};
 
-use super::params::{Args, Kind, Param};
-use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value};
+use super::{Command, Controller, Desired, Diagnostics};
 use crate::error::ParamError;
 use crate::fixed::{add, mat_vec, scale, sub};
-use crate::lanes::{field, gather_matrix};
-use crate::inertia::{check_gain, Inertia};
-use crate::lagrange::{tau_from_bar, Lagrangian};
+use crate::inertia::{Inertia, check_gain};
+use crate::lagrange::{Lagrangian, tau_from_bar};
 use crate::s3::jmap;
-use crate::precision::{Cast, round};
 
 /// The Euclidean sliding-mode controller (reconstruction) with its model (`M̂`, `m0`), `Λ`
 /// and `K_s`.
@@ -36,14 +34,28 @@ use crate::precision::{Cast, round};
 /// assert_eq!(c.command(&q, &Vector3::zeros(), &d).tau, Vector3::zeros());
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Law)]
+#[law(
+    name = "euclidean_smc",
+    class = "EuclideanSMC",
+    label = "Euclidean SMC (eq:s0, reconstruction)",
+    summary = "The Euclidean sliding-mode baseline, a RECONSTRUCTION of \
+        \"controller (37)\" of Espindola & Tang's four-DOF paper (not available): \
+        s0 = q̇ − q̇_d + Λ(q − q_d) (eq:s0), τ̄ = D q̈_r + C q̇_r − K_s s0, τ = 2 Jᵀ(q) τ̄."
+)]
 pub struct EuclideanSmc<T: SimdRealField + Copy> {
+    /// the model's m0, in [λmin(M̂), λmax(M̂)] (lem2); default Table 1's 6, clamped into the
+    /// range
+    #[law(model, param = "m0")]
     model: Lagrangian<T>,
+    /// Λ, symmetric positive definite (a scalar k is k·I4); default Table 1's 0.1·I4
+    #[law(param = "lam", rule = check_gain)]
     lambda: Matrix4<T>,
+    /// K_s, symmetric positive definite (a scalar k is k·I4); default Table 1's 3·I4
+    #[law(param, rule = check_gain)]
     k_s: Matrix4<T>,
 }
 
-/// `(q̇, q̇_d, q̈_d)` from the measurement and the reference (eq:KinQ and its derivative).
 #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
 fn rates<T: SimdRealField + Copy>(
     q: &Vector4<T>,
@@ -85,87 +97,38 @@ impl<T: RealField + Copy> EuclideanSmc<T> {
     ) -> Result<Self, ParamError> {
         Ok(Self {
             model,
-            lambda: check_gain(&lambda, "lam")?,
-            k_s: check_gain(&k_s, "k_s")?,
+            lambda: check_gain(lambda, "lam")?,
+            k_s: check_gain(k_s, "k_s")?,
         })
     }
 
+    /// Table 1: `m0 = 6` (clamped into `[λmin(M̂), λmax(M̂)]`), `Λ = 0.1 I4`, `K_s = 3 I4`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{EuclideanSmc, Inertia};
+    /// use nalgebra::Matrix4;
+    /// let c = EuclideanSmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity() * 6.0)?);
+    /// assert_eq!((c.model().m0(), *c.lambda()), (6.0, Matrix4::identity() * 0.1));
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn table1(inertia: Inertia<T>) -> Self {
+        Self {
+            model: Lagrangian::clamped(inertia, convert(6.0)),
+            lambda: Matrix4::identity() * convert::<f64, T>(0.1),
+            k_s: Matrix4::identity() * convert::<f64, T>(3.0),
+        }
+    }
 }
 
 /// The law at any width: at `L` lanes, lane `i` is the controller of run `i`.
 impl<T: SimdRealField + Copy> EuclideanSmc<T> {
-    /// `L` controllers side by side, lane `i` holding `lanes[i]` (`M̂`, `m0`, `Λ`, `K_s` per lane). `None`
-    /// unless there is one per lane.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::controllers::EuclideanSmc;
-    /// use geosmc::{ControlLaw, Inertia};
-    /// use simba::simd::AutoF64x2;
-    /// let c = EuclideanSmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity() * 6.0)?);
-    /// assert!(EuclideanSmc::<AutoF64x2>::from_lanes(&[c, c]).is_some());
-    /// assert!(EuclideanSmc::<AutoF64x2>::from_lanes(&[c]).is_none());
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn from_lanes(lanes: &[EuclideanSmc<T::Element>]) -> Option<Self>
-    where
-        T::Element: RealField + Copy,
-    {
-        Some(Self {
-            model: Lagrangian::from_lanes(&field::<T, _, _>(lanes, |l| l.model)?)?,
-            lambda: gather_matrix(|i| lanes[i].lambda),
-            k_s: gather_matrix(|i| lanes[i].k_s),
-        })
-    }
-
-    /// The controller's Lagrangian model (`M̂` and `m0`).
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::{ControlLaw, EuclideanSmc, Inertia};
-    /// let c = EuclideanSmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity() * 6.0)?);
-    /// assert_eq!(c.model().m0(), 6.0);
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn model(&self) -> &Lagrangian<T> {
-        &self.model
-    }
-
-    /// `Λ` of eq:s0.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::{ControlLaw, EuclideanSmc, Inertia};
-    /// let c = EuclideanSmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
-    /// assert_eq!(*c.lambda(), nalgebra::Matrix4::identity() * 0.1);
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn lambda(&self) -> &Matrix4<T> {
-        &self.lambda
-    }
-
-    /// `K_s`.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::{ControlLaw, EuclideanSmc, Inertia};
-    /// let c = EuclideanSmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
-    /// assert_eq!(*c.k_s(), nalgebra::Matrix4::identity() * 3.0);
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn k_s(&self) -> &Matrix4<T> {
-        &self.k_s
-    }
-
     /// eq:s0 — `s0 = q̇ − q̇_d + Λ(q − q_d)`.
     ///
     /// # Examples
     /// ```
-    /// use geosmc::{ControlLaw, Desired, EuclideanSmc, Inertia};
+    /// use geosmc::{Desired, EuclideanSmc, Inertia};
     /// use nalgebra::{Vector3, Vector4};
     /// let c = EuclideanSmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
     /// let q = Vector4::new(1.0, 0.0, 0.0, 0.0);
@@ -217,88 +180,4 @@ impl<T: SimdRealField + Copy> Controller<T> for EuclideanSmc<T> {
 
     /// The baseline has no internal state.
     fn reset(&mut self) {}
-}
-
-impl<T: RealField + Copy> ControlLaw<T> for EuclideanSmc<T> {
-    const NAME: &'static str = "euclidean_smc";
-    const LABEL: &'static str = "Euclidean SMC (eq:s0, reconstruction)";
-    const CLASS: &'static str = "EuclideanSMC";
-    const SUMMARY: &'static str = "The Euclidean sliding-mode baseline, a RECONSTRUCTION of \
-        \"controller (37)\" of Espindola & Tang's four-DOF paper (not available): \
-        s0 = q̇ − q̇_d + Λ(q − q_d) (eq:s0), τ̄ = D q̈_r + C q̇_r − K_s s0, τ = 2 Jᵀ(q) τ̄.";
-    const PARAMS: &'static [Param] = &[
-        Param {
-            name: "m0",
-            kind: Kind::Real,
-            default: "None",
-            doc: "the model's m0, in [λmin(M̂), λmax(M̂)] (lem2); default Table 1's 6, clamped \
-                  into the range",
-        },
-        Param {
-            name: "lam",
-            kind: Kind::Gain4,
-            default: "None",
-            doc: "Λ, symmetric positive definite (a scalar k is k·I4); default Table 1's 0.1·I4",
-        },
-        Param {
-            name: "k_s",
-            kind: Kind::Gain4,
-            default: "None",
-            doc: "K_s, symmetric positive definite (a scalar k is k·I4); default Table 1's 3·I4",
-        },
-    ];
-
-    fn from_params(inertia: Inertia<T>, args: &Args<'_, T>) -> Result<Self, ParamError> {
-        let d = Self::table1(inertia);
-        let model = match args.real("m0")? {
-            Some(m0) => Lagrangian::new(inertia, m0)?,
-            None => d.model,
-        };
-        let (lam, k_s) = (args.matrix4("lam")?, args.matrix4("k_s")?);
-        Self::new(model, lam.unwrap_or(d.lambda), k_s.unwrap_or(d.k_s))
-    }
-
-    /// Table 1: `m0 = 6` (clamped into `[λmin(M̂), λmax(M̂)]`), `Λ = 0.1 I4`, `K_s = 3 I4`.
-    fn table1(inertia: Inertia<T>) -> Self {
-        Self {
-            model: Lagrangian::clamped(inertia, convert(6.0)),
-            lambda: Matrix4::identity() * convert::<f64, T>(0.1),
-            k_s: Matrix4::identity() * convert::<f64, T>(3.0),
-        }
-    }
-
-    fn inertia(&self) -> &Inertia<T> {
-        self.model.inertia()
-    }
-
-    fn with_inertia(&self, inertia: Inertia<T>) -> Self {
-        Self {
-            model: self.model.with_inertia(inertia),
-            ..*self
-        }
-    }
-
-    type Lanes<W: SimdRealField<Element = T> + Copy> = EuclideanSmc<W>;
-
-    fn lanes<W: SimdRealField<Element = T> + Copy>(lanes: &[Self]) -> Option<EuclideanSmc<W>> {
-        EuclideanSmc::from_lanes(lanes)
-    }
-
-    fn visit_params(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
-        visit("m0", Value::Scalar(self.model.m0()));
-        visit("lam", Value::Matrix4(self.lambda));
-        visit("k_s", Value::Matrix4(self.k_s));
-    }
-}
-
-impl<T: RealField + Copy> Cast for EuclideanSmc<T> {
-    type In<U: RealField + Copy> = EuclideanSmc<U>;
-
-    fn cast<U: RealField + Copy>(&self) -> EuclideanSmc<U> {
-        EuclideanSmc {
-            model: self.model.cast(),
-            lambda: self.lambda.map(round),
-            k_s: self.k_s.map(round),
-        }
-    }
 }

@@ -7,21 +7,19 @@
 //! `τ = τ_c − (M̂ v) × v + M̂ Rᵀ(q_e) ω̇_d`, `v = Rᵀ(q_e) ω_d`.
 //!
 //! With a [`SignMode`] other than `None` the law is applied to `h q_e` (Remark 1, corrected
-//! in NOTES; see [`sign`](super::sign)).
+//! in `docs/decisions.md`; see [`sign`](super::sign)).
 
+use geosmc_derive::Law;
 use nalgebra::{Matrix4, RealField, SimdRealField, Vector3, Vector4, convert};
 
-use super::sign::{Sign, SignMode};
-use super::params::{Args, Kind, Param};
-use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value};
-use crate::error::{ParamError, positive};
+use super::sign::{self, SignMode};
+use super::{Command, Controller, Desired, Diagnostics};
+use crate::error::{ParamError, in_open_unit_interval, positive};
 use crate::fixed::{add, mat_vec, neg, scale, sub};
-use crate::lanes::{field, gather, gather_matrix};
-use crate::inertia::{check_gain, Inertia};
-use crate::lagrange::{tau_from_bar, Lagrangian};
+use crate::inertia::{Inertia, check_gain};
+use crate::lagrange::{Lagrangian, tau_from_bar};
 use crate::s3::identity;
 use crate::tracking::TrackingError;
-use crate::precision::{Cast, round};
 
 /// The GSMC with its model (`M̂`, `m0`), `λ`, `K_r` and the sign state `h`.
 ///
@@ -37,12 +35,35 @@ use crate::precision::{Cast, round};
 /// assert!(cmd.tau[0] < 0.0); // it turns back about x
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Law)]
+#[law(
+    name = "gsmc",
+    class = "GSMC",
+    label = "GSMC (eq:CtrlS1)",
+    summary = "The geometric sliding-mode controller (GSMC), eq:s1 and \
+        eq:CtrlS1, with eq:Tff for the applied torque."
+)]
 pub struct Gsmc<T: SimdRealField + Copy> {
+    /// the model's m0, in [λmin(M̂), λmax(M̂)] (lem2); default Table 1's 6, clamped into the
+    /// range
+    #[law(model, param = "m0")]
     model: Lagrangian<T>,
+    /// λ > 0 (Table 1's 0.1)
+    #[law(param = "lam", default = "0.1", rule = positive)]
     lambda: T,
+    /// K_r, symmetric positive definite (a scalar k is k·I4); default Table 1's 3·I4
+    #[law(param, rule = check_gain)]
     k_r: Matrix4<T>,
-    sign: Sign<T>,
+    /// 'none' (the paper's law, target +1̄), 'memoryless' (Remark 1 corrected: h = sign(q0,e))
+    /// or 'hysteresis' (h flips only when h·q0,e < −hysteresis)
+    #[law(param, default = "'none'")]
+    sign_mode: SignMode,
+    /// the hysteresis width δ, in (0, 1)
+    #[law(param, default = "0.1", rule = in_open_unit_interval)]
+    hysteresis: T,
+    /// The current sign `h`, `±1` (always `+1` in the paper's mode).
+    #[law(state, rule = Self::check_h)]
+    h: T,
 }
 
 /// The error with `q_e` (and so `q̇_e`) multiplied by `h` (Remark 1, corrected): the paper's
@@ -75,8 +96,8 @@ impl<T: RealField + Copy> Gsmc<T> {
         Ok(Self {
             model,
             lambda: positive(lambda, "lam")?,
-            k_r: check_gain(&k_r, "k_r")?,
-            sign: Sign::paper(),
+            k_r: check_gain(k_r, "k_r")?,
+            ..Self::table1(*model.inertia())
         })
     }
 
@@ -96,108 +117,45 @@ impl<T: RealField + Copy> Gsmc<T> {
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     pub fn with_sign_mode(mut self, mode: SignMode, delta: T) -> Result<Self, ParamError> {
-        self.sign = Sign::new(mode, delta)?;
+        self.hysteresis = in_open_unit_interval(delta, "hysteresis")?;
+        self.sign_mode = mode;
+        self.h = T::one();
         Ok(self)
+    }
+
+    /// Table 1: `m0 = 6` (clamped into `[λmin(M̂), λmax(M̂)]`), `λ = 0.1`, `K_r = 3 I4`, the
+    /// paper's sign (`None`) with δ = 0.1.
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::{Gsmc, Inertia, SignMode};
+    /// use nalgebra::Matrix4;
+    /// let g = Gsmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity() * 6.0)?);
+    /// assert_eq!((g.model().m0(), g.lambda(), *g.k_r()), (6.0, 0.1, Matrix4::identity() * 3.0));
+    /// assert_eq!((g.sign_mode(), g.hysteresis(), g.h()), (SignMode::None, 0.1, 1.0));
+    /// # Ok::<(), geosmc::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn table1(inertia: Inertia<T>) -> Self {
+        Self {
+            model: Lagrangian::clamped(inertia, convert(6.0)),
+            lambda: convert(0.1),
+            k_r: Matrix4::identity() * convert::<f64, T>(3.0),
+            sign_mode: SignMode::None,
+            hysteresis: convert(0.1),
+            h: T::one(),
+        }
+    }
+
+    /// `h` as a restored state: `+1`, or `−1` in a mode that switches.
+    fn check_h(&self, h: T, name: &'static str) -> Result<T, ParamError> {
+        sign::check_h(self.sign_mode, h, name)
     }
 }
 
 /// The law at any width: at `L` lanes, lane `i` is the controller of run `i` (its own `M̂`,
 /// `m0`, gains and `h`; one sign mode for all).
 impl<T: SimdRealField + Copy> Gsmc<T> {
-    /// `L` controllers side by side, lane `i` holding `lanes[i]`. `None` unless there is one
-    /// per lane and all share one sign mode.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::{ControlLaw, Gsmc, Inertia};
-    /// use nalgebra::{Matrix3, SimdValue};
-    /// use simba::simd::AutoF64x2;
-    /// let g = Gsmc::<f64>::table1(Inertia::new(Matrix3::identity() * 6.0)?);
-    /// assert_eq!(Gsmc::<AutoF64x2>::from_lanes(&[g, g]).unwrap().lambda().extract(1), 0.1);
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn from_lanes(lanes: &[Gsmc<T::Element>]) -> Option<Self>
-    where
-        T::Element: RealField + Copy,
-    {
-        Some(Self {
-            model: Lagrangian::from_lanes(&field::<T, _, _>(lanes, |l| l.model)?)?,
-            lambda: gather(|i| lanes[i].lambda),
-            k_r: gather_matrix(|i| lanes[i].k_r),
-            sign: Sign::from_lanes(&field::<T, _, _>(lanes, |l| l.sign)?)?,
-        })
-    }
-
-    /// The controller's Lagrangian model (`M̂` and `m0`).
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::{ControlLaw, Gsmc, Inertia};
-    /// let g = Gsmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity() * 6.0)?);
-    /// assert_eq!(g.model().m0(), 6.0);
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn model(&self) -> &Lagrangian<T> {
-        &self.model
-    }
-
-    /// `λ` of eq:s1.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::{ControlLaw, Gsmc, Inertia};
-    /// assert_eq!(Gsmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?).lambda(), 0.1);
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn lambda(&self) -> T {
-        self.lambda
-    }
-
-    /// `K_r` of eq:CtrlS1.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::{ControlLaw, Gsmc, Inertia};
-    /// use nalgebra::Matrix4;
-    /// let g = Gsmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
-    /// assert_eq!(*g.k_r(), Matrix4::identity() * 3.0);
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn k_r(&self) -> &Matrix4<T> {
-        &self.k_r
-    }
-
-    /// The sign rule.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::{ControlLaw, Gsmc, Inertia, SignMode};
-    /// let g = Gsmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
-    /// assert_eq!(g.sign_mode(), SignMode::None);
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn sign_mode(&self) -> SignMode {
-        self.sign.mode()
-    }
-
-    /// The current sign `h`.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::{ControlLaw, Gsmc, Inertia};
-    /// assert_eq!(Gsmc::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?).h(), 1.0);
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn h(&self) -> T {
-        self.sign.h()
-    }
-
     /// eq:s1 — `s = q̇_e + λ(q0,e q_e − 1̄)` of an error (already multiplied by `h`).
     ///
     /// # Examples
@@ -260,7 +218,8 @@ impl<T: SimdRealField + Copy> Controller<T> for Gsmc<T> {
     #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, desired: &Desired<T>) -> Command<T> {
         let e = TrackingError::new(q, omega, &desired.q_d, &desired.omega_d);
-        let h = self.sign.update(e.q_e[0]);
+        let h = sign::next(self.sign_mode, self.hysteresis, self.h, e.q_e[0]);
+        self.h = h;
         let (tau, s) = self.law(&signed(e, h), &desired.omega_d_dot);
         Command {
             tau,
@@ -280,7 +239,7 @@ impl<T: SimdRealField + Copy> Controller<T> for Gsmc<T> {
         desired: &Desired<T>,
     ) -> Diagnostics<T> {
         let e = TrackingError::new(q, omega, &desired.q_d, &desired.omega_d);
-        let h = self.sign.h();
+        let h = self.h;
         Diagnostics {
             s: Some(self.s_of(&signed(e, h))),
             h: Some(h),
@@ -288,120 +247,6 @@ impl<T: SimdRealField + Copy> Controller<T> for Gsmc<T> {
     }
 
     fn reset(&mut self) {
-        self.sign.reset();
-    }
-}
-
-impl<T: RealField + Copy> ControlLaw<T> for Gsmc<T> {
-    const NAME: &'static str = "gsmc";
-    const LABEL: &'static str = "GSMC (eq:CtrlS1)";
-    const CLASS: &'static str = "GSMC";
-    const SUMMARY: &'static str = "The geometric sliding-mode controller (GSMC), eq:s1 and \
-        eq:CtrlS1, with eq:Tff for the applied torque.";
-    const PARAMS: &'static [Param] = &[
-        Param {
-            name: "m0",
-            kind: Kind::Real,
-            default: "None",
-            doc: "the model's m0, in [λmin(M̂), λmax(M̂)] (lem2); default Table 1's 6, clamped \
-                  into the range",
-        },
-        Param {
-            name: "lam",
-            kind: Kind::Real,
-            default: "0.1",
-            doc: "λ > 0 (Table 1's 0.1)",
-        },
-        Param {
-            name: "k_r",
-            kind: Kind::Gain4,
-            default: "None",
-            doc: "K_r, symmetric positive definite (a scalar k is k·I4); default Table 1's 3·I4",
-        },
-        Param {
-            name: "sign_mode",
-            kind: Kind::Choice(SignMode::NAMES),
-            default: "'none'",
-            doc: "'none' (the paper's law, target +1̄), 'memoryless' (Remark 1 corrected: \
-                  h = sign(q0,e)) or 'hysteresis' (h flips only when h·q0,e < −hysteresis)",
-        },
-        Param {
-            name: "hysteresis",
-            kind: Kind::Real,
-            default: "0.1",
-            doc: "the hysteresis width δ, in (0, 1)",
-        },
-    ];
-
-    fn from_params(inertia: Inertia<T>, args: &Args<'_, T>) -> Result<Self, ParamError> {
-        let d = Self::table1(inertia);
-        let model = match args.real("m0")? {
-            Some(m0) => Lagrangian::new(inertia, m0)?,
-            None => d.model,
-        };
-        let mode = match args.text("sign_mode")? {
-            Some(name) => SignMode::from_name(name)?,
-            None => d.sign.mode(),
-        };
-        let (lam, k_r) = (args.real("lam")?, args.matrix4("k_r")?);
-        Self::new(model, lam.unwrap_or(d.lambda), k_r.unwrap_or(d.k_r))?
-            .with_sign_mode(mode, args.real("hysteresis")?.unwrap_or(d.sign.delta()))
-    }
-
-    /// Table 1: `m0 = 6` (clamped into `[λmin(M̂), λmax(M̂)]`), `λ = 0.1`, `K_r = 3 I4`, the
-    /// paper's sign (`None`) with δ = 0.1.
-    fn table1(inertia: Inertia<T>) -> Self {
-        Self {
-            model: Lagrangian::clamped(inertia, convert(6.0)),
-            lambda: convert(0.1),
-            k_r: Matrix4::identity() * convert::<f64, T>(3.0),
-            sign: Sign::paper(),
-        }
-    }
-
-    fn inertia(&self) -> &Inertia<T> {
-        self.model.inertia()
-    }
-
-    fn with_inertia(&self, inertia: Inertia<T>) -> Self {
-        Self {
-            model: self.model.with_inertia(inertia),
-            ..*self
-        }
-    }
-
-    type Lanes<W: SimdRealField<Element = T> + Copy> = Gsmc<W>;
-
-    fn lanes<W: SimdRealField<Element = T> + Copy>(lanes: &[Self]) -> Option<Gsmc<W>> {
-        Gsmc::from_lanes(lanes)
-    }
-
-    fn visit_params(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
-        visit("m0", Value::Scalar(self.model.m0()));
-        visit("lam", Value::Scalar(self.lambda));
-        visit("k_r", Value::Matrix4(self.k_r));
-        visit("sign_mode", Value::Text(self.sign.mode().name()));
-        visit("hysteresis", Value::Scalar(self.sign.delta()));
-    }
-
-    fn visit_state(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
-        self.sign.visit_state(visit);
-    }
-
-    fn set_state(&mut self, name: &str, value: Value<T>) -> Result<(), ParamError> {
-        self.sign.set_state(name, value)
-    }
-}
-
-impl<T: RealField + Copy> Cast for Gsmc<T> {
-    type In<U: RealField + Copy> = Gsmc<U>;
-
-    fn cast<U: RealField + Copy>(&self) -> Gsmc<U> {
-        Gsmc {
-            model: self.model.cast(),
-            lambda: round(self.lambda),
-            k_r: self.k_r.map(round),
-            sign: self.sign.cast(),
-        }
+        self.h = T::one();
     }
 }

@@ -8,24 +8,22 @@
 //! to whichever of `±1̄` is nearer (no unwinding) and, unlike a memoryless switch, it does not
 //! chatter under measurement noise smaller than δ.
 
+use geosmc_derive::Law;
 use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4};
 
 use super::feedforward::feed_forward;
-use super::quaternion_pd::QuaternionPd;
-use super::sign::{Sign, SignMode};
-use super::params::{Args, Kind, Param};
-use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value};
-use crate::error::ParamError;
-use crate::inertia::Inertia;
-use crate::lanes::field;
+use super::quaternion_pd::{self, QuaternionPd};
+use super::sign::{self, SignMode};
+use super::{Command, Controller, Desired, Diagnostics};
+use crate::error::{ParamError, in_open_unit_interval, positive};
+use crate::inertia::{Inertia, check_gain};
 use crate::tracking::TrackingError;
-use crate::precision::Cast;
 
 /// The hybrid law: the PD feedback on `h q_e` with a hysteretic sign.
 ///
 /// # Examples
 /// ```
-/// use geosmc::{controllers::HybridQuaternion, ControlLaw, Controller, Desired, Inertia};
+/// use geosmc::{controllers::HybridQuaternion, Controller, Desired, Inertia};
 /// use nalgebra::{Matrix3, Vector3, Vector4};
 /// let mut c = HybridQuaternion::<f64>::table1(Inertia::new(Matrix3::identity() * 6.0)?);
 /// let d = Desired::new(Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::zeros(), Vector3::zeros(), 0.0);
@@ -35,10 +33,33 @@ use crate::precision::Cast;
 /// assert!(tau[0] > 0.0); // the short way, towards −1̄
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Law)]
+#[law(
+    name = "hybrid_quaternion",
+    class = "HybridQuaternion",
+    label = "Hybrid quaternion (Mayhew, Sanfelice & Teel 2011)",
+    summary = "Hysteretic hybrid quaternion feedback (Mayhew, Sanfelice & \
+        Teel, IEEE TAC 56(11), 2011): τ = −k_p h q⃗_e − k_d ω_e + FF, with h starting at +1 \
+        and flipping when h q0,e < −delta (the GSMC's hysteresis rule). No unwinding, no \
+        chattering under noise smaller than delta."
+)]
 pub struct HybridQuaternion<T: SimdRealField + Copy> {
-    pd: QuaternionPd<T>,
-    sign: Sign<T>,
+    /// The controller's model `M̂`.
+    #[law(model)]
+    inertia: Inertia<T>,
+    /// k_p > 0; default matched to Table 1's GSMC, 2λK = 0.6
+    #[law(param, rule = positive)]
+    k_p: T,
+    /// k_d, symmetric positive definite (a scalar k is k·I3); default matched to Table 1's
+    /// GSMC, K I3 + λ M̂
+    #[law(param, rule = check_gain)]
+    k_d: Matrix3<T>,
+    /// the hysteresis width δ, in (0, 1)
+    #[law(param, default = "0.1", rule = in_open_unit_interval)]
+    delta: T,
+    /// The current sign `h`, `±1`.
+    #[law(state, rule = Self::check_h)]
+    h: T,
 }
 
 impl<T: RealField + Copy> HybridQuaternion<T> {
@@ -57,64 +78,41 @@ impl<T: RealField + Copy> HybridQuaternion<T> {
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     pub fn new(inertia: Inertia<T>, k_p: T, k_d: Matrix3<T>, delta: T) -> Result<Self, ParamError> {
+        let pd = QuaternionPd::new(inertia, k_p, k_d)?;
         Ok(Self {
-            pd: QuaternionPd::new(inertia, k_p, k_d)?,
-            sign: Sign::new(SignMode::Hysteresis, delta).map_err(|e| e.named("delta"))?,
+            inertia,
+            k_p: pd.k_p(),
+            k_d: *pd.k_d(),
+            delta: in_open_unit_interval(delta, "delta")?,
+            h: T::one(),
         })
     }
 
-}
-
-/// The law at any width: at `L` lanes, lane `i` is the controller of run `i`.
-impl<T: SimdRealField + Copy> HybridQuaternion<T> {
-    /// `L` controllers side by side, lane `i` holding `lanes[i]` (the PD gains, `M̂`, δ and `h` per lane). `None`
-    /// unless there is one per lane, all with one sign mode.
+    /// The PD law's matched gains ([`matched`](super::matched)) and δ = 0.1, the GSMC's
+    /// default hysteresis.
     ///
     /// # Examples
     /// ```
-    /// use geosmc::controllers::HybridQuaternion;
-    /// use geosmc::{ControlLaw, Inertia};
-    /// use simba::simd::AutoF64x2;
-    /// let c = HybridQuaternion::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity() * 6.0)?);
-    /// assert!(HybridQuaternion::<AutoF64x2>::from_lanes(&[c, c]).is_some());
-    /// assert!(HybridQuaternion::<AutoF64x2>::from_lanes(&[c]).is_none());
+    /// use geosmc::{controllers::HybridQuaternion, Inertia};
+    /// let c = HybridQuaternion::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
+    /// assert_eq!((c.delta(), c.h()), (0.1, 1.0));
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     #[must_use]
-    pub fn from_lanes(lanes: &[HybridQuaternion<T::Element>]) -> Option<Self>
-    where
-        T::Element: RealField + Copy,
-    {
-        Some(Self {
-            pd: QuaternionPd::from_lanes(&field::<T, _, _>(lanes, |l| l.pd)?)?,
-            sign: Sign::from_lanes(&field::<T, _, _>(lanes, |l| l.sign)?)?,
-        })
+    pub fn table1(inertia: Inertia<T>) -> Self {
+        let pd = QuaternionPd::table1(inertia);
+        Self {
+            inertia,
+            k_p: pd.k_p(),
+            k_d: *pd.k_d(),
+            delta: nalgebra::convert(0.1),
+            h: T::one(),
+        }
     }
 
-    /// The current sign `h`.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::{controllers::HybridQuaternion, ControlLaw, Inertia};
-    /// assert_eq!(HybridQuaternion::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?).h(), 1.0);
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn h(&self) -> T {
-        self.sign.h()
-    }
-
-    /// The hysteresis width δ.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::{controllers::HybridQuaternion, ControlLaw, Inertia};
-    /// assert_eq!(HybridQuaternion::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?).delta(), 0.1);
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn delta(&self) -> T {
-        self.sign.delta()
+    /// `h` as a restored state: `±1`.
+    fn check_h(&self, h: T, name: &'static str) -> Result<T, ParamError> {
+        sign::check_h(SignMode::Hysteresis, h, name)
     }
 }
 
@@ -123,11 +121,15 @@ impl<T: SimdRealField + Copy> Controller<T> for HybridQuaternion<T> {
     #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Command<T> {
         let e = TrackingError::new(q, omega, &d.q_d, &d.omega_d);
-        let h = self.sign.update(e.q_e[0]);
-        let tau = self.pd.feedback(&e, h) + feed_forward(&self.pd.inertia, omega, &e, &d.omega_d_dot);
+        self.h = sign::next(SignMode::Hysteresis, self.delta, self.h, e.q_e[0]);
+        let tau = quaternion_pd::feedback(self.k_p, &self.k_d, &e, self.h)
+            + feed_forward(&self.inertia, omega, &e, &d.omega_d_dot);
         Command {
             tau,
-            diagnostics: Some(Diagnostics { s: None, h: Some(h) }),
+            diagnostics: Some(Diagnostics {
+                s: None,
+                h: Some(self.h),
+            }),
             error: Some(e),
         }
     }
@@ -137,99 +139,11 @@ impl<T: SimdRealField + Copy> Controller<T> for HybridQuaternion<T> {
     fn diagnostics(&self, _q: &Vector4<T>, _omega: &Vector3<T>, _d: &Desired<T>) -> Diagnostics<T> {
         Diagnostics {
             s: None,
-            h: Some(self.sign.h()),
+            h: Some(self.h),
         }
     }
 
     fn reset(&mut self) {
-        self.sign.reset();
-    }
-}
-
-impl<T: RealField + Copy> ControlLaw<T> for HybridQuaternion<T> {
-    const NAME: &'static str = "hybrid_quaternion";
-    const LABEL: &'static str = "Hybrid quaternion (Mayhew, Sanfelice & Teel 2011)";
-    const CLASS: &'static str = "HybridQuaternion";
-    const SUMMARY: &'static str = "Hysteretic hybrid quaternion feedback (Mayhew, Sanfelice & \
-        Teel, IEEE TAC 56(11), 2011): τ = −k_p h q⃗_e − k_d ω_e + FF, with h starting at +1 \
-        and flipping when h q0,e < −delta (the GSMC's hysteresis rule). No unwinding, no \
-        chattering under noise smaller than delta.";
-    const PARAMS: &'static [Param] = &[
-        Param {
-            name: "k_p",
-            kind: Kind::Real,
-            default: "None",
-            doc: "k_p > 0; default matched to Table 1's GSMC, 2λK = 0.6",
-        },
-        Param {
-            name: "k_d",
-            kind: Kind::Gain3,
-            default: "None",
-            doc: "k_d, symmetric positive definite (a scalar k is k·I3); default matched to \
-                  Table 1's GSMC, K I3 + λ M̂",
-        },
-        Param {
-            name: "delta",
-            kind: Kind::Real,
-            default: "0.1",
-            doc: "the hysteresis width δ, in (0, 1)",
-        },
-    ];
-
-    fn from_params(inertia: Inertia<T>, args: &Args<'_, T>) -> Result<Self, ParamError> {
-        let d = Self::table1(inertia);
-        let (k_p, k_d) = (args.real("k_p")?, args.matrix3("k_d")?);
-        let delta = args.real("delta")?.unwrap_or(d.sign.delta());
-        Self::new(inertia, k_p.unwrap_or(d.pd.k_p()), k_d.unwrap_or(*d.pd.k_d()), delta)
-    }
-
-    /// The PD law's matched gains ([`matched`](super::matched)) and δ = 0.1, the GSMC's
-    /// default hysteresis.
-    fn table1(inertia: Inertia<T>) -> Self {
-        Self {
-            pd: QuaternionPd::table1(inertia),
-            sign: Sign::paper().with_mode(SignMode::Hysteresis),
-        }
-    }
-
-    fn inertia(&self) -> &Inertia<T> {
-        self.pd.inertia()
-    }
-
-    fn with_inertia(&self, inertia: Inertia<T>) -> Self {
-        Self {
-            pd: self.pd.with_inertia(inertia),
-            sign: self.sign,
-        }
-    }
-
-    type Lanes<W: SimdRealField<Element = T> + Copy> = HybridQuaternion<W>;
-
-    fn lanes<W: SimdRealField<Element = T> + Copy>(lanes: &[Self]) -> Option<HybridQuaternion<W>> {
-        HybridQuaternion::from_lanes(lanes)
-    }
-
-    fn visit_params(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
-        self.pd.visit_params(visit);
-        visit("delta", Value::Scalar(self.sign.delta()));
-    }
-
-    fn visit_state(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
-        self.sign.visit_state(visit);
-    }
-
-    fn set_state(&mut self, name: &str, value: Value<T>) -> Result<(), ParamError> {
-        self.sign.set_state(name, value)
-    }
-}
-
-impl<T: RealField + Copy> Cast for HybridQuaternion<T> {
-    type In<U: RealField + Copy> = HybridQuaternion<U>;
-
-    fn cast<U: RealField + Copy>(&self) -> HybridQuaternion<U> {
-        HybridQuaternion {
-            pd: self.pd.cast(),
-            sign: self.sign.cast(),
-        }
+        self.h = T::one();
     }
 }

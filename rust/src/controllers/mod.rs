@@ -6,15 +6,18 @@
 //! out; a call never allocates and never panics.
 //!
 //! # Adding a controller
-//! 1. Its file `rust/src/controllers/<name>.rs`: a type that implements [`Controller`] and
-//!    [`ControlLaw`], with the equations and the paper cited in its doc comments.
-//!    Its equations are written over `SimdRealField` (branches as lane masks, see
-//!    [`lanes`](crate::lanes)) and it packs `L` scalar controllers into one
-//!    (`ControlLaw::lanes`), so the batch engine runs it in SIMD lanes. Its
-//!    [`Cast`] rounds each of its numbers to another precision (the `f32` Monte Carlo).
-//!    Its [`ControlLaw::PARAMS`] and [`ControlLaw::from_params`] are its parameters, written
-//!    once (names, kinds, defaults, checks, docs): the Python class and the C constructors
-//!    are generated from them (`python scripts/generate_laws.py`, then
+//! 1. Its file `rust/src/controllers/<name>.rs`: a struct with `#[derive(Law)]`
+//!    ([`geosmc_derive::Law`]) whose fields say what they are, once: `#[law(model)]` for
+//!    `M̂`, `#[law(param, rule = …)]` for each constructor parameter (its doc comment is the
+//!    parameter's documentation in every API), `#[law(state)]` for internal state; and on
+//!    the struct its name, class, label and summary. The derive writes the law at another
+//!    SIMD width (the batch engine's lanes), in another precision (`Cast`, the `f32` Monte
+//!    Carlo), an accessor per field, and [`ControlLaw`] (its `PARAMS`, `from_params`,
+//!    `visit_params`, `visit_state`, `set_state`, `inertia`, `with_inertia`). The file
+//!    keeps the math: [`Controller`] (the equations, cited, written over `SimdRealField`
+//!    with branches as lane masks, see [`lanes`](crate::lanes)), an inherent `table1` (the
+//!    default gains) and the rules. The Python class and the C constructors are generated
+//!    from its parameters (`python scripts/generate_laws.py`, then
 //!    `scripts/embedded.sh --header`; tests fail while either is stale).
 //! 2. One line `<name>::<Type>,` in the `registry!` below. That line declares the module
 //!    and adds the law to [`AnyController`], which the closed loop, Monte Carlo, the Python
@@ -38,6 +41,7 @@ use params::{Args, LawInfo, Param};
 mod registry;
 pub mod feedforward;
 pub mod matched;
+#[macro_use]
 pub mod params;
 pub mod sign;
 

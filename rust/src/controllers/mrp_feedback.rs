@@ -27,19 +27,19 @@
 //! [`Desired::t`]); the first command after a reset only records `t` (Basilisk's `dt = 0` on
 //! its first update).
 
+use geosmc_derive::Law;
 use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4};
 
 use super::feedforward::feed_forward;
-use super::sign::{Sign, SignMode};
-use super::params::{Args, Kind, Param};
-use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value, matched};
-use crate::error::{ParamError, Rule, finite, finite_all, non_negative, positive};
+use super::params::Choice;
+use super::sign::{self, SignMode};
+use super::{Command, Controller, Desired, Diagnostics, matched};
+use crate::error::{ParamError, Rule, finite_all, non_negative, positive};
 use crate::fixed::{cross, mat_vec};
-use crate::lanes::{field, clamp, gather, gather_matrix};
 use crate::inertia::{Inertia, check_gain};
+use crate::lanes::clamp;
 use crate::s3::vec_part;
 use crate::tracking::TrackingError;
-use crate::precision::{Cast, round};
 
 /// Which rate multiplies the angular momentum in the law's gyroscopic term (Basilisk's
 /// `controlLawType`).
@@ -98,6 +98,20 @@ impl Gyroscopic {
     }
 }
 
+impl Choice for Gyroscopic {
+    const NAMES: &'static [&'static str] = Self::NAMES;
+
+    fn name(self) -> &'static str {
+        Gyroscopic::name(self)
+    }
+
+    fn from_name(name: &str) -> Option<Self> {
+        Gyroscopic::from_name(name)
+    }
+}
+
+choice_field!(Gyroscopic);
+
 /// The MRP feedback law with its model `M̂`, `K > 0`, `P` (3×3 SPD), an optional integral gain
 /// `K_i > 0` with an optional limit, the gyroscopic option, a known external torque, the
 /// shadow-set sign and the integral state.
@@ -114,21 +128,59 @@ impl Gyroscopic {
 /// assert!((tau[0] + 1.2 * (2f64.sqrt() - 1.0)).abs() < 1e-15);
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Law)]
+#[law(
+    name = "mrp_feedback",
+    class = "MRPFeedback",
+    label = "MRP feedback (Schaub & Junkins; Basilisk mrpFeedback)",
+    summary = "MRP feedback (Schaub & Junkins, Analytical Mechanics of \
+        Space Systems, AIAA, 4th ed. 2018, ch. 8; the law of Basilisk's mrpFeedback, without \
+        reaction wheels): σ = q⃗_e/(1 + q0,e) after the shadow switch, \
+        τ = −Kσ − P(ω_e + Ki z) + (v + Ki z) × (M̂ω) − M̂(ω × v − R_eᵀ ω̇_d), with \
+        z = K∫σ dt + M̂ ω_e when integral action is on. The integral advances by the time \
+        between calls (the torque call's t; simulate passes the sample time).",
+    check = Self::with_integral_checked
+)]
 pub struct MrpFeedback<T: SimdRealField + Copy> {
+    /// The controller's model `M̂`.
+    #[law(model)]
     inertia: Inertia<T>,
+    /// K > 0; default matched to Table 1's GSMC, 4λK = 1.2
+    #[law(param = "K", rule = positive)]
     k: T,
+    /// P, symmetric positive definite (a scalar k is k·I3); default matched to Table 1's
+    /// GSMC, K I3 + λ M̂
+    #[law(param = "P", rule = check_gain)]
     p: Matrix3<T>,
+    /// Ki > 0 turns integral action on; 0 or absent, none (Basilisk's Ki <= 0)
+    #[law(param = "Ki")]
     ki: Option<T>,
+    /// the limit of K∫σ dt per axis, >= 0, with Ki only; 0 holds the integral at zero
+    /// (Basilisk's integralLimit = 0); absent or infinity, no limit
+    #[law(param, kind = Limit)]
     integral_limit: Option<T>,
+    /// the rate of the gyroscopic term: 'reference', (v + Ki z) × (M̂ω + [G_s]h_s),
+    /// Basilisk's controlLawType 0; 'body', ω × (M̂ω + [G_s]h_s), its controlLawType 1
+    #[law(param, default = "'reference'")]
     gyroscopic: Gyroscopic,
-    /// A known external torque the law cancels (N m).
+    /// a known external torque L the law cancels (N m, body frame; Basilisk's
+    /// knownTorquePntB_B); default 0
+    #[law(param, rule = finite_vector)]
     known_torque: Vector3<T>,
-    sign: Sign<T>,
+    /// The MRP set in use, `h = ±1` (`−1`: the shadow set).
+    #[law(state, rule = Self::check_h)]
+    h: T,
     /// `K ∫σ dt`, limited entrywise.
+    #[law(state, rule = Self::check_integral)]
     integral: Vector3<T>,
-    /// The time of the previous command, if any since the last reset.
+    /// The time of the previous command, if any since the last reset (NaN in the state: none).
+    #[law(state)]
     t_prev: Option<T>,
+}
+
+/// `v` if every entry is finite.
+fn finite_vector<T: RealField + Copy>(v: Vector3<T>, name: &'static str) -> Result<Vector3<T>, ParamError> {
+    finite_all(&v, name)
 }
 
 impl<T: RealField + Copy> MrpFeedback<T> {
@@ -149,14 +201,8 @@ impl<T: RealField + Copy> MrpFeedback<T> {
         Ok(Self {
             inertia,
             k: positive(k, "K")?,
-            p: check_gain(&p, "P")?,
-            ki: None,
-            integral_limit: None,
-            gyroscopic: Gyroscopic::Reference,
-            known_torque: Vector3::zeros(),
-            sign: Sign::paper().with_mode(SignMode::Memoryless),
-            integral: Vector3::zeros(),
-            t_prev: None,
+            p: check_gain(p, "P")?,
+            ..Self::table1(inertia)
         })
     }
 
@@ -182,7 +228,16 @@ impl<T: RealField + Copy> MrpFeedback<T> {
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     pub fn with_integral(mut self, ki: T, limit: Option<T>) -> Result<Self, ParamError> {
-        let ki = non_negative(ki, "Ki")?;
+        self.ki = Some(ki);
+        self.integral_limit = limit;
+        self.with_integral_checked()
+    }
+
+    /// Integral action as the parameters `Ki` and `integral_limit` ask for it (the checks of
+    /// [`MrpFeedback::with_integral`]; `integral_limit` without `Ki` is `Ki = 0`).
+    fn with_integral_checked(mut self) -> Result<Self, ParamError> {
+        let (ki, limit) = (self.ki, self.integral_limit);
+        let ki = non_negative(ki.or(limit.map(|_| T::zero())).unwrap_or(T::zero()), "Ki")?;
         let limit = match limit {
             Some(l) if l > T::zero() && !l.is_finite() => None,
             Some(l) => Some(non_negative(l, "integral_limit")?),
@@ -227,7 +282,7 @@ impl<T: RealField + Copy> MrpFeedback<T> {
     /// use geosmc::{ControlLaw, Inertia};
     /// use nalgebra::Vector3;
     /// let c = MrpFeedback::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
-    /// assert_eq!(c.with_known_torque(Vector3::x())?.known_torque(), Vector3::x());
+    /// assert_eq!(*c.with_known_torque(Vector3::x())?.known_torque(), Vector3::x());
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     pub fn with_known_torque(mut self, torque: Vector3<T>) -> Result<Self, ParamError> {
@@ -235,156 +290,46 @@ impl<T: RealField + Copy> MrpFeedback<T> {
         Ok(self)
     }
 
-    /// The limit of `K ∫σ dt` per axis, if any (only with integral action).
+    /// Matched to Table 1's GSMC ([`matched`]): `K = 4λK = 1.2`, `P = K I3 + λ M̂`, no
+    /// integral action.
     ///
     /// # Examples
     /// ```
-    /// use geosmc::{controllers::MrpFeedback, ControlLaw, Inertia};
+    /// use geosmc::{controllers::MrpFeedback, Inertia};
     /// let c = MrpFeedback::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
-    /// assert_eq!(c.integral_limit(), None);
+    /// assert!((c.k() - 1.2).abs() < 1e-15 && c.ki().is_none()); // 4 λ K
+    /// assert_eq!(*c.integral(), nalgebra::Vector3::zeros());
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     #[must_use]
-    pub fn integral_limit(&self) -> Option<T> {
-        self.integral_limit
+    pub fn table1(inertia: Inertia<T>) -> Self {
+        Self {
+            inertia,
+            k: matched::attitude_gain(4.0),
+            p: matched::rate_gain(&inertia),
+            ki: None,
+            integral_limit: None,
+            gyroscopic: Gyroscopic::Reference,
+            known_torque: Vector3::zeros(),
+            h: T::one(),
+            integral: Vector3::zeros(),
+            t_prev: None,
+        }
     }
 
-    /// The known external torque the law cancels (N m).
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::controllers::MrpFeedback;
-    /// use geosmc::{ControlLaw, Inertia};
-    /// let c = MrpFeedback::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
-    /// assert_eq!(c.known_torque(), nalgebra::Vector3::zeros());
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn known_torque(&self) -> Vector3<T> {
-        self.known_torque
+    /// `h` as a restored state: `±1`.
+    fn check_h(&self, h: T, name: &'static str) -> Result<T, ParamError> {
+        sign::check_h(SignMode::Memoryless, h, name)
     }
 
-    /// The gyroscopic option.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::controllers::{mrp_feedback::Gyroscopic, MrpFeedback};
-    /// use geosmc::{ControlLaw, Inertia};
-    /// let c = MrpFeedback::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
-    /// assert_eq!(c.gyroscopic(), Gyroscopic::Reference);
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn gyroscopic(&self) -> Gyroscopic {
-        self.gyroscopic
+    /// The integral as a restored state: finite.
+    fn check_integral(&self, v: Vector3<T>, name: &'static str) -> Result<Vector3<T>, ParamError> {
+        finite_vector(v, name)
     }
-
 }
 
 /// The law at any width: at `L` lanes, lane `i` is the controller of run `i`.
 impl<T: SimdRealField + Copy> MrpFeedback<T> {
-    /// `L` controllers side by side, lane `i` holding `lanes[i]` (`M̂`, the gains, the known torque, `h`, the integral and `t_prev` per lane; whether `K_i`, its limit and `t_prev` are set, and the gyroscopic option, are shared by all lanes, and the lanes of one batch always agree on them). `None`
-    /// unless there is one per lane, all with one sign mode.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::controllers::MrpFeedback;
-    /// use geosmc::{ControlLaw, Inertia};
-    /// use simba::simd::AutoF64x2;
-    /// let c = MrpFeedback::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity() * 6.0)?);
-    /// assert!(MrpFeedback::<AutoF64x2>::from_lanes(&[c, c]).is_some());
-    /// assert!(MrpFeedback::<AutoF64x2>::from_lanes(&[c]).is_none());
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn from_lanes(lanes: &[MrpFeedback<T::Element>]) -> Option<Self>
-    where
-        T::Element: RealField + Copy,
-    {
-        let first = lanes.first().filter(|_| lanes.len() == T::LANES)?;
-        let same = |l: &MrpFeedback<T::Element>| {
-            l.ki.is_some() == first.ki.is_some()
-                && l.integral_limit.is_some() == first.integral_limit.is_some()
-                && l.gyroscopic == first.gyroscopic
-                && l.t_prev.is_some() == first.t_prev.is_some()
-        };
-        if !lanes.iter().all(same) {
-            return None;
-        }
-        let zero = nalgebra::zero::<T::Element>();
-        Some(Self {
-            inertia: Inertia::from_lanes(&field::<T, _, _>(lanes, |l| l.inertia)?)?,
-            k: gather(|i| lanes[i].k),
-            p: gather_matrix(|i| lanes[i].p),
-            ki: first.ki.map(|_| gather(|i| lanes[i].ki.unwrap_or(zero))),
-            integral_limit: first
-                .integral_limit
-                .map(|_| gather(|i| lanes[i].integral_limit.unwrap_or(zero))),
-            gyroscopic: first.gyroscopic,
-            known_torque: gather_matrix(|i| lanes[i].known_torque),
-            sign: Sign::from_lanes(&field::<T, _, _>(lanes, |l| l.sign)?)?,
-            integral: gather_matrix(|i| lanes[i].integral),
-            t_prev: first.t_prev.map(|_| gather(|i| lanes[i].t_prev.unwrap_or(zero))),
-        })
-    }
-
-    /// `K`.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::{controllers::MrpFeedback, ControlLaw, Inertia};
-    /// let c = MrpFeedback::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
-    /// assert!((c.k() - 1.2).abs() < 1e-15); // 4 λ K, matched to Table 1's GSMC
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn k(&self) -> T {
-        self.k
-    }
-
-    /// `P`.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::{controllers::MrpFeedback, ControlLaw, Inertia};
-    /// use nalgebra::Matrix3;
-    /// let c = MrpFeedback::<f64>::table1(Inertia::new(Matrix3::identity() * 10.0)?);
-    /// assert_eq!(*c.p(), Matrix3::identity() * 4.0);
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn p(&self) -> &Matrix3<T> {
-        &self.p
-    }
-
-    /// `K_i`, if the law has integral action.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::{controllers::MrpFeedback, ControlLaw, Inertia};
-    /// let c = MrpFeedback::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
-    /// assert_eq!(c.ki(), None);
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn ki(&self) -> Option<T> {
-        self.ki
-    }
-
-    /// The integral `K ∫σ dt` so far.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::{controllers::MrpFeedback, ControlLaw, Inertia};
-    /// let c = MrpFeedback::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
-    /// assert_eq!(c.integral(), nalgebra::Vector3::zeros());
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn integral(&self) -> Vector3<T> {
-        self.integral
-    }
-
     /// σ of an error for the sign `h` (the shadow set for `h = −1`): `‖σ‖ ≤ 1` when
     /// `h q0,e ≥ 0`.
     ///
@@ -430,13 +375,13 @@ impl<T: SimdRealField + Copy> Controller<T> for MrpFeedback<T> {
     fn diagnostics(&self, _q: &Vector4<T>, _omega: &Vector3<T>, _d: &Desired<T>) -> Diagnostics<T> {
         Diagnostics {
             s: None,
-            h: Some(self.sign.h()),
+            h: Some(self.h),
         }
     }
 
     /// Back to the primary set, a zero integral and no previous sample.
     fn reset(&mut self) {
-        self.sign.reset();
+        self.h = T::one();
         self.integral = Vector3::zeros();
         self.t_prev = None;
     }
@@ -453,7 +398,8 @@ impl<T: SimdRealField + Copy> MrpFeedback<T> {
         d: &Desired<T>,
     ) -> Command<T> {
         let e = TrackingError::new(q, omega, &d.q_d, &d.omega_d);
-        let h = self.sign.update(e.q_e[0]);
+        let h = sign::next(SignMode::Memoryless, T::one(), self.h, e.q_e[0]);
+        self.h = h;
         let sigma = Self::sigma(&e, h);
         let m = self.inertia.matrix();
         let m_omega = mat_vec(m, omega);
@@ -490,171 +436,6 @@ impl<T: SimdRealField + Copy> MrpFeedback<T> {
             tau,
             diagnostics: Some(Diagnostics { s: None, h: Some(h) }),
             error: Some(e),
-        }
-    }
-}
-
-impl<T: RealField + Copy> ControlLaw<T> for MrpFeedback<T> {
-    const NAME: &'static str = "mrp_feedback";
-    const LABEL: &'static str = "MRP feedback (Schaub & Junkins; Basilisk mrpFeedback)";
-    const CLASS: &'static str = "MRPFeedback";
-    const SUMMARY: &'static str = "MRP feedback (Schaub & Junkins, Analytical Mechanics of \
-        Space Systems, AIAA, 4th ed. 2018, ch. 8; the law of Basilisk's mrpFeedback, without \
-        reaction wheels): σ = q⃗_e/(1 + q0,e) after the shadow switch, \
-        τ = −Kσ − P(ω_e + Ki z) + (v + Ki z) × (M̂ω) − M̂(ω × v − R_eᵀ ω̇_d), with \
-        z = K∫σ dt + M̂ ω_e when integral action is on. The integral advances by the time \
-        between calls (the torque call's t; simulate passes the sample time).";
-    const PARAMS: &'static [Param] = &[
-        Param {
-            name: "K",
-            kind: Kind::Real,
-            default: "None",
-            doc: "K > 0; default matched to Table 1's GSMC, 4λK = 1.2",
-        },
-        Param {
-            name: "P",
-            kind: Kind::Gain3,
-            default: "None",
-            doc: "P, symmetric positive definite (a scalar k is k·I3); default matched to \
-                  Table 1's GSMC, K I3 + λ M̂",
-        },
-        Param {
-            name: "Ki",
-            kind: Kind::Optional,
-            default: "None",
-            doc: "Ki > 0 turns integral action on; 0 or absent, none (Basilisk's Ki <= 0)",
-        },
-        Param {
-            name: "integral_limit",
-            kind: Kind::Limit,
-            default: "None",
-            doc: "the limit of K∫σ dt per axis, >= 0, with Ki only; 0 holds the integral at \
-                  zero (Basilisk's integralLimit = 0); absent or infinity, no limit",
-        },
-        Param {
-            name: "gyroscopic",
-            kind: Kind::Choice(Gyroscopic::NAMES),
-            default: "'reference'",
-            doc: "the rate of the gyroscopic term: 'reference', (v + Ki z) × (M̂ω + [G_s]h_s), \
-                  Basilisk's controlLawType 0; 'body', ω × (M̂ω + [G_s]h_s), its \
-                  controlLawType 1",
-        },
-        Param {
-            name: "known_torque",
-            kind: Kind::Vector3,
-            default: "None",
-            doc: "a known external torque L the law cancels (N m, body frame; Basilisk's \
-                  knownTorquePntB_B); default 0",
-        },
-    ];
-
-    fn from_params(inertia: Inertia<T>, args: &Args<'_, T>) -> Result<Self, ParamError> {
-        let d = Self::table1(inertia);
-        let (k, p) = (args.real("K")?, args.matrix3("P")?);
-        let mut law = Self::new(inertia, k.unwrap_or(d.k), p.unwrap_or(d.p))?;
-        let limit = args.real("integral_limit")?;
-        if let Some(ki) = args.real("Ki")?.or(limit.map(|_| T::zero())) {
-            law = law.with_integral(ki, limit)?;
-        }
-        if let Some(name) = args.text("gyroscopic")? {
-            let rule = Rule::NotOneOf(Gyroscopic::NAMES);
-            let g = Gyroscopic::from_name(name).ok_or(ParamError::new("gyroscopic", rule))?;
-            law = law.with_gyroscopic(g);
-        }
-        match args.vector3("known_torque")? {
-            Some(l) => law.with_known_torque(l),
-            None => Ok(law),
-        }
-    }
-
-    /// Matched to Table 1's GSMC ([`matched`]): `K = 4λK = 1.2`, `P = K I3 + λ M̂`, no
-    /// integral action.
-    fn table1(inertia: Inertia<T>) -> Self {
-        Self {
-            inertia,
-            k: matched::attitude_gain(4.0),
-            p: matched::rate_gain(&inertia),
-            ki: None,
-            integral_limit: None,
-            gyroscopic: Gyroscopic::Reference,
-            known_torque: Vector3::zeros(),
-            sign: Sign::paper().with_mode(SignMode::Memoryless),
-            integral: Vector3::zeros(),
-            t_prev: None,
-        }
-    }
-
-    fn inertia(&self) -> &Inertia<T> {
-        &self.inertia
-    }
-
-    fn with_inertia(&self, inertia: Inertia<T>) -> Self {
-        Self { inertia, ..*self }
-    }
-
-    type Lanes<W: SimdRealField<Element = T> + Copy> = MrpFeedback<W>;
-
-    fn lanes<W: SimdRealField<Element = T> + Copy>(lanes: &[Self]) -> Option<MrpFeedback<W>> {
-        MrpFeedback::from_lanes(lanes)
-    }
-
-    fn visit_params(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
-        visit("K", Value::Scalar(self.k));
-        visit("P", Value::Matrix3(self.p));
-        if let Some(ki) = self.ki {
-            visit("Ki", Value::Scalar(ki));
-        }
-        if let Some(limit) = self.integral_limit {
-            visit("integral_limit", Value::Scalar(limit));
-        }
-        visit("gyroscopic", Value::Text(self.gyroscopic.name()));
-        visit("known_torque", Value::Vector3(self.known_torque));
-    }
-
-    /// `h`, the integral `K ∫σ dt` and the time of the previous command (NaN: none).
-    fn visit_state(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
-        self.sign.visit_state(visit);
-        visit("integral", Value::Vector3(self.integral));
-        visit(
-            "t_prev",
-            Value::Scalar(self.t_prev.unwrap_or(T::zero() / T::zero())),
-        );
-    }
-
-    fn set_state(&mut self, name: &str, value: Value<T>) -> Result<(), ParamError> {
-        match (name, value) {
-            ("integral", Value::Vector3(v)) => {
-                self.integral = finite_all(&v, "integral")?;
-                Ok(())
-            }
-            ("t_prev", Value::Scalar(t)) => {
-                // NaN (`t != t`) is "no previous sample".
-                #[allow(clippy::eq_op)]
-                let none = t != t;
-                self.t_prev = if none { None } else { Some(finite(t, "t_prev")?) };
-                Ok(())
-            }
-            ("integral" | "t_prev", _) => Err(ParamError::new("state", Rule::WrongKind)),
-            _ => self.sign.set_state(name, value),
-        }
-    }
-}
-
-impl<T: RealField + Copy> Cast for MrpFeedback<T> {
-    type In<U: RealField + Copy> = MrpFeedback<U>;
-
-    fn cast<U: RealField + Copy>(&self) -> MrpFeedback<U> {
-        MrpFeedback {
-            inertia: self.inertia.cast(),
-            k: round(self.k),
-            p: self.p.map(round),
-            ki: self.ki.map(round),
-            integral_limit: self.integral_limit.map(round),
-            gyroscopic: self.gyroscopic,
-            known_torque: self.known_torque.map(round),
-            sign: self.sign.cast(),
-            integral: self.integral.map(round),
-            t_prev: self.t_prev.map(round),
         }
     }
 }

@@ -1,9 +1,11 @@
-//! A law's constructor parameters, written once in the law's file: their names, kinds,
-//! defaults and documentation ([`Param`], the law's [`ControlLaw::PARAMS`]), and the one
-//! constructor every API calls ([`ControlLaw::from_params`], which applies the defaults and
-//! the checks). The Python classes (`python/geosmc/_laws.py`) and the C constructors
-//! (`embedded/capi/src/laws.rs`) are generated from this description
-//! (`scripts/generate_laws.py`), so a new law writes its parameters nowhere else.
+//! A law's constructor parameters, declared once on the law's fields (`#[derive(Law)]`):
+//! their names, kinds, defaults and documentation ([`Param`], the law's
+//! [`ControlLaw::PARAMS`]), what each field type is in the API ([`Field`], [`Choice`]), what
+//! holds the model ([`Model`]), and the one constructor every API calls
+//! ([`ControlLaw::from_params`], which applies the defaults and the rules). The Python classes
+//! (`python/geosmc/_laws.py`) and the C constructors (`embedded/capi/src/laws.rs`) are
+//! generated from this description (`scripts/generate_laws.py`), so a new law writes its
+//! parameters nowhere else.
 //!
 //! [`ControlLaw::PARAMS`]: super::ControlLaw::PARAMS
 //! [`ControlLaw::from_params`]: super::ControlLaw::from_params
@@ -11,7 +13,8 @@
 use nalgebra::{Matrix3, Matrix4, RealField, Vector3};
 
 use super::Value;
-use crate::error::{ParamError, Rule};
+use crate::error::{ParamError, Rule, finite};
+use crate::inertia::Inertia;
 
 /// What kind of value a parameter takes, and so how each API passes it.
 ///
@@ -233,6 +236,21 @@ impl<'a, T: RealField + Copy> Args<'a, T> {
         Ok(())
     }
 
+    /// The value `name`, if given, whatever its kind ([`Field::with_value`] checks it).
+    ///
+    /// # Examples
+    /// ```
+    /// use geosmc::controllers::params::Args;
+    /// use geosmc::Value;
+    /// let given = [("k_p", Some(Value::Scalar(2.0))), ("k_d", None)];
+    /// assert_eq!(Args::new(&given).value("k_p"), Some(Value::Scalar(2.0)));
+    /// assert_eq!(Args::new(&given).value("k_d"), None); // absent: the default
+    /// ```
+    #[must_use]
+    pub fn value(&self, name: &str) -> Option<Value<T>> {
+        self.get(name).map(|(_, v)| v)
+    }
+
     fn get(&self, name: &str) -> Option<(&'static str, Value<T>)> {
         self.given
             .iter()
@@ -343,5 +361,241 @@ impl<'a, T: RealField + Copy> Args<'a, T> {
             Some((_, Value::Text(s))) => Ok(Some(s)),
             Some((n, _)) => Err(ParamError::new(n, Rule::WrongKind)),
         }
+    }
+}
+
+/// What a law's parameter or state field is in the API: the [`Kind`] its type implies, its
+/// [`Value`], and the field with a given value. `#[derive(Law)]` reads and reports every
+/// declared field through this, so a law writes no argument reading of its own.
+///
+/// # Examples
+/// ```
+/// use geosmc::controllers::params::{Field, Kind};
+/// use geosmc::Value;
+/// use nalgebra::Matrix3;
+/// assert_eq!(<Matrix3<f64> as Field<f64>>::KIND, Kind::Gain3);
+/// let k = Matrix3::<f64>::zeros().with_value(Value::Scalar(2.0), "k_d")?;
+/// assert_eq!(k, Matrix3::identity() * 2.0); // a scalar k is k I3
+/// assert!(1.0_f64.with_value(Value::Text("fast"), "k_p").is_err());
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+pub trait Field<T: RealField + Copy>: Sized {
+    /// The kind of value the field takes.
+    const KIND: Kind;
+    /// The field as a value; `None` for an optional field that is absent.
+    fn value(&self) -> Option<Value<T>>;
+    /// The field with the value `value` given for the parameter `name` (`self` is the
+    /// default, which a model keeps its inertia from).
+    ///
+    /// # Errors
+    /// [`Rule::WrongKind`] for a value of another kind; the field's own rule where it has
+    /// one (a model's `m0`, a choice's names).
+    fn with_value(&self, value: Value<T>, name: &'static str) -> Result<Self, ParamError>;
+}
+
+fn wrong<X>(name: &'static str) -> Result<X, ParamError> {
+    Err(ParamError::new(name, Rule::WrongKind))
+}
+
+impl<T: RealField + Copy> Field<T> for T {
+    const KIND: Kind = Kind::Real;
+
+    fn value(&self) -> Option<Value<T>> {
+        Some(Value::Scalar(*self))
+    }
+
+    fn with_value(&self, value: Value<T>, name: &'static str) -> Result<Self, ParamError> {
+        match value {
+            Value::Scalar(x) => Ok(x),
+            _ => wrong(name),
+        }
+    }
+}
+
+impl<T: RealField + Copy> Field<T> for Option<T> {
+    const KIND: Kind = Kind::Optional;
+
+    fn value(&self) -> Option<Value<T>> {
+        self.map(Value::Scalar)
+    }
+
+    fn with_value(&self, value: Value<T>, name: &'static str) -> Result<Self, ParamError> {
+        match value {
+            Value::Scalar(x) => Ok(Some(x)),
+            _ => wrong(name),
+        }
+    }
+}
+
+impl<T: RealField + Copy> Field<T> for Vector3<T> {
+    const KIND: Kind = Kind::Vector3;
+
+    fn value(&self) -> Option<Value<T>> {
+        Some(Value::Vector3(*self))
+    }
+
+    fn with_value(&self, value: Value<T>, name: &'static str) -> Result<Self, ParamError> {
+        match value {
+            Value::Vector3(v) => Ok(v),
+            _ => wrong(name),
+        }
+    }
+}
+
+impl<T: RealField + Copy> Field<T> for Matrix3<T> {
+    const KIND: Kind = Kind::Gain3;
+
+    fn value(&self) -> Option<Value<T>> {
+        Some(Value::Matrix3(*self))
+    }
+
+    fn with_value(&self, value: Value<T>, name: &'static str) -> Result<Self, ParamError> {
+        match value {
+            Value::Scalar(k) => Ok(Matrix3::identity() * k),
+            Value::Matrix3(m) => Ok(m),
+            _ => wrong(name),
+        }
+    }
+}
+
+impl<T: RealField + Copy> Field<T> for Matrix4<T> {
+    const KIND: Kind = Kind::Gain4;
+
+    fn value(&self) -> Option<Value<T>> {
+        Some(Value::Matrix4(*self))
+    }
+
+    fn with_value(&self, value: Value<T>, name: &'static str) -> Result<Self, ParamError> {
+        match value {
+            Value::Scalar(k) => Ok(Matrix4::identity() * k),
+            Value::Matrix4(m) => Ok(m),
+            _ => wrong(name),
+        }
+    }
+}
+
+/// One of a fixed set of names, as a parameter ([`Kind::Choice`]): a mode of a law.
+///
+/// # Examples
+/// ```
+/// use geosmc::controllers::params::{Choice, Field, Kind};
+/// use geosmc::SignMode;
+/// assert_eq!(<SignMode as Choice>::from_name("memoryless"), Some(SignMode::Memoryless));
+/// assert_eq!(<SignMode as Field<f64>>::KIND, Kind::Choice(&["none", "memoryless", "hysteresis"]));
+/// ```
+pub trait Choice: Copy + 'static {
+    /// The names, in the order of the C API's indices.
+    const NAMES: &'static [&'static str];
+    /// The choice's name.
+    fn name(self) -> &'static str;
+    /// The choice called `name`, if there is one.
+    fn from_name(name: &str) -> Option<Self>;
+}
+
+/// [`Field`] for a [`Choice`]: `choice_field!(SignMode)`.
+macro_rules! choice_field {
+    ($choice:ty) => {
+        impl<T: nalgebra::RealField + Copy> $crate::controllers::params::Field<T> for $choice {
+            const KIND: $crate::controllers::params::Kind =
+                $crate::controllers::params::Kind::Choice(
+                    <$choice as $crate::controllers::params::Choice>::NAMES,
+                );
+
+            fn value(&self) -> Option<$crate::controllers::Value<T>> {
+                Some($crate::controllers::Value::Text(
+                    $crate::controllers::params::Choice::name(*self),
+                ))
+            }
+
+            fn with_value(
+                &self,
+                value: $crate::controllers::Value<T>,
+                name: &'static str,
+            ) -> Result<Self, $crate::error::ParamError> {
+                $crate::controllers::params::choice(value, name)
+            }
+        }
+    };
+}
+
+/// The choice a value names ([`Field::with_value`] of a [`Choice`]).
+///
+/// # Errors
+/// [`Rule::NotOneOf`] for a name that is not one of the choices, [`Rule::WrongKind`] for a
+/// value that is not a name.
+///
+/// # Examples
+/// ```
+/// use geosmc::controllers::params::choice;
+/// use geosmc::{SignMode, Value};
+/// assert_eq!(choice::<f64, SignMode>(Value::Text("hysteresis"), "sign_mode"), Ok(SignMode::Hysteresis));
+/// let e = choice::<f64, SignMode>(Value::Text("auto"), "sign_mode").unwrap_err();
+/// assert_eq!(e.to_string(), "sign_mode: must be one of 'none', 'memoryless', 'hysteresis'");
+/// ```
+pub fn choice<T: RealField + Copy, C: Choice>(
+    value: Value<T>,
+    name: &'static str,
+) -> Result<C, ParamError> {
+    match value {
+        Value::Text(s) => C::from_name(s).ok_or(ParamError::new(name, Rule::NotOneOf(C::NAMES))),
+        _ => wrong(name),
+    }
+}
+
+/// The value of a state variable that may be unset (MRP feedback's time of the previous
+/// command): NaN is "unset", anything else must be finite.
+///
+/// # Errors
+/// [`Rule::WrongKind`] for a value that is not a scalar; [`Rule::NotFinite`] for ±∞.
+///
+/// # Examples
+/// ```
+/// use geosmc::controllers::params::optional_state;
+/// use geosmc::Value;
+/// assert_eq!(optional_state(Value::Scalar(f64::NAN), "t_prev"), Ok(None));
+/// assert_eq!(optional_state(Value::Scalar(2.0), "t_prev"), Ok(Some(2.0)));
+/// assert!(optional_state(Value::Scalar(f64::INFINITY), "t_prev").is_err());
+/// ```
+pub fn optional_state<T: RealField + Copy>(
+    value: Value<T>,
+    name: &'static str,
+) -> Result<Option<T>, ParamError> {
+    match value {
+        // NaN (`t != t`) is "unset".
+        #[allow(clippy::eq_op)]
+        Value::Scalar(t) if t != t => Ok(None),
+        Value::Scalar(t) => finite(t, name).map(Some),
+        _ => wrong(name),
+    }
+}
+
+/// What holds a law's model `M̂` (its `#[law(model)]` field): the [`Inertia`] itself, or a
+/// model built on it ([`Lagrangian`](crate::Lagrangian)).
+///
+/// # Examples
+/// ```
+/// use geosmc::controllers::params::Model;
+/// use geosmc::{Inertia, Lagrangian};
+/// let m = Inertia::new(nalgebra::Matrix3::<f64>::identity() * 6.0)?;
+/// let model = Lagrangian::new(m, 6.0)?;
+/// let smaller = Model::with_inertia(&model, m.scaled(0.5)?);
+/// assert_eq!((smaller.inertia().lambda_max(), smaller.m0()), (3.0, 3.0)); // m0 clamped
+/// # Ok::<(), geosmc::ParamError>(())
+/// ```
+pub trait Model<T: RealField + Copy> {
+    /// `M̂`.
+    fn inertia(&self) -> &Inertia<T>;
+    /// The same model on another `M̂`.
+    #[must_use]
+    fn with_inertia(&self, inertia: Inertia<T>) -> Self;
+}
+
+impl<T: RealField + Copy> Model<T> for Inertia<T> {
+    fn inertia(&self) -> &Inertia<T> {
+        self
+    }
+
+    fn with_inertia(&self, inertia: Inertia<T>) -> Self {
+        inertia
     }
 }

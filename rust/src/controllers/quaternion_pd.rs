@@ -8,18 +8,16 @@
 //! from every start except `q_e = −1̄` exactly. From `q0,e < 0` it therefore turns the long
 //! way round (unwinding), like the GSMC's paper law.
 
+use geosmc_derive::Law;
 use nalgebra::{Matrix3, RealField, SimdRealField, Vector3, Vector4};
 
 use super::feedforward::feed_forward;
-use super::params::{Args, Kind, Param};
-use super::{Command, ControlLaw, Controller, Desired, Diagnostics, Value, matched};
+use super::{Command, Controller, Desired, Diagnostics, matched};
 use crate::error::{ParamError, positive};
 use crate::fixed::mat_vec;
-use crate::lanes::{field, gather, gather_matrix};
 use crate::inertia::{Inertia, check_gain};
 use crate::s3::vec_part;
 use crate::tracking::TrackingError;
-use crate::precision::{Cast, round};
 
 /// The quaternion PD law with its model `M̂`, `k_p > 0` and `k_d` (3×3 SPD).
 ///
@@ -34,11 +32,25 @@ use crate::precision::{Cast, round};
 /// assert!((tau - Vector3::new(-0.6, 0.0, 0.0)).norm() < 1e-15); // −k_p q⃗_e
 /// # Ok::<(), geosmc::ParamError>(())
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Law)]
+#[law(
+    name = "quaternion_pd",
+    class = "QuaternionPD",
+    label = "Quaternion PD (Wen & Kreutz-Delgado 1991)",
+    summary = "Quaternion PD with the exact tracking feed-forward (Wen & Kreutz-Delgado, \
+               IEEE TAC 36(10), 1991): τ = −k_p q⃗_e − k_d ω_e + FF, \
+               FF = ω × M̂ω − M̂(ω × v) + M̂ R_eᵀ ω̇_d. It always drives q_e to +1̄, so it unwinds."
+)]
 pub struct QuaternionPd<T: SimdRealField + Copy> {
-    /// `M̂` (read by the hybrid law, which wraps this one).
-    pub(super) inertia: Inertia<T>,
+    /// The controller's model `M̂`.
+    #[law(model)]
+    inertia: Inertia<T>,
+    /// k_p > 0; default matched to Table 1's GSMC, 2λK = 0.6
+    #[law(param, rule = positive)]
     k_p: T,
+    /// k_d, symmetric positive definite (a scalar k is k·I3); default matched to Table 1's
+    /// GSMC, K I3 + λ M̂
+    #[law(param, rule = check_gain)]
     k_d: Matrix3<T>,
 }
 
@@ -60,73 +72,40 @@ impl<T: RealField + Copy> QuaternionPd<T> {
         Ok(Self {
             inertia,
             k_p: positive(k_p, "k_p")?,
-            k_d: check_gain(&k_d, "k_d")?,
+            k_d: check_gain(k_d, "k_d")?,
         })
     }
 
-}
-
-/// The law at any width: at `L` lanes, lane `i` is the controller of run `i`.
-impl<T: SimdRealField + Copy> QuaternionPd<T> {
-    /// `L` controllers side by side, lane `i` holding `lanes[i]` (`M̂`, `k_p`, `K_d` per lane). `None`
-    /// unless there is one per lane.
+    /// Matched to Table 1's GSMC ([`matched`]): `k_p = 2λK = 0.6`, `k_d = K I3 + λ M̂`.
     ///
     /// # Examples
     /// ```
-    /// use geosmc::controllers::QuaternionPd;
-    /// use geosmc::{ControlLaw, Inertia};
-    /// use simba::simd::AutoF64x2;
-    /// let c = QuaternionPd::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity() * 6.0)?);
-    /// assert!(QuaternionPd::<AutoF64x2>::from_lanes(&[c, c]).is_some());
-    /// assert!(QuaternionPd::<AutoF64x2>::from_lanes(&[c]).is_none());
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn from_lanes(lanes: &[QuaternionPd<T::Element>]) -> Option<Self>
-    where
-        T::Element: RealField + Copy,
-    {
-        Some(Self {
-            inertia: Inertia::from_lanes(&field::<T, _, _>(lanes, |l| l.inertia)?)?,
-            k_p: gather(|i| lanes[i].k_p),
-            k_d: gather_matrix(|i| lanes[i].k_d),
-        })
-    }
-
-    /// `k_p`.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::{controllers::QuaternionPd, ControlLaw, Inertia};
-    /// let pd = QuaternionPd::<f64>::table1(Inertia::new(nalgebra::Matrix3::identity())?);
-    /// assert!((pd.k_p() - 0.6).abs() < 1e-15); // 2 λ K, matched to Table 1's GSMC
-    /// # Ok::<(), geosmc::ParamError>(())
-    /// ```
-    #[must_use]
-    pub fn k_p(&self) -> T {
-        self.k_p
-    }
-
-    /// `k_d`.
-    ///
-    /// # Examples
-    /// ```
-    /// use geosmc::{controllers::QuaternionPd, ControlLaw, Inertia};
+    /// use geosmc::{controllers::QuaternionPd, Inertia};
     /// use nalgebra::Matrix3;
     /// let pd = QuaternionPd::<f64>::table1(Inertia::new(Matrix3::identity() * 10.0)?);
+    /// assert!((pd.k_p() - 0.6).abs() < 1e-15); // 2 λ K
     /// assert_eq!(*pd.k_d(), Matrix3::identity() * 4.0); // K + λ M̂
     /// # Ok::<(), geosmc::ParamError>(())
     /// ```
     #[must_use]
-    pub fn k_d(&self) -> &Matrix3<T> {
-        &self.k_d
+    pub fn table1(inertia: Inertia<T>) -> Self {
+        Self {
+            k_p: matched::attitude_gain(2.0),
+            k_d: matched::rate_gain(&inertia),
+            inertia,
+        }
     }
+}
 
-    /// The feedback `−k_p h q⃗_e − k_d ω_e` for the sign `h` (the hybrid law shares it).
-    #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
-    pub(crate) fn feedback(&self, e: &TrackingError<T>, h: T) -> Vector3<T> {
-        -vec_part(&e.q_e) * (self.k_p * h) - mat_vec(&self.k_d, &e.omega_e)
-    }
+/// The PD feedback `−k_p h q⃗_e − k_d ω_e` for the sign `h` (the hybrid law shares it).
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
+pub(crate) fn feedback<T: SimdRealField + Copy>(
+    k_p: T,
+    k_d: &Matrix3<T>,
+    e: &TrackingError<T>,
+    h: T,
+) -> Vector3<T> {
+    -vec_part(&e.q_e) * (k_p * h) - mat_vec(k_d, &e.omega_e)
 }
 
 impl<T: SimdRealField + Copy> Controller<T> for QuaternionPd<T> {
@@ -134,7 +113,8 @@ impl<T: SimdRealField + Copy> Controller<T> for QuaternionPd<T> {
     #[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), inline(always))]
     fn command(&mut self, q: &Vector4<T>, omega: &Vector3<T>, d: &Desired<T>) -> Command<T> {
         let e = TrackingError::new(q, omega, &d.q_d, &d.omega_d);
-        let tau = self.feedback(&e, T::one()) + feed_forward(&self.inertia, omega, &e, &d.omega_d_dot);
+        let tau = feedback(self.k_p, &self.k_d, &e, T::one())
+            + feed_forward(&self.inertia, omega, &e, &d.omega_d_dot);
         Command {
             tau,
             diagnostics: Some(Diagnostics::default()),
@@ -150,74 +130,4 @@ impl<T: SimdRealField + Copy> Controller<T> for QuaternionPd<T> {
 
     /// No internal state.
     fn reset(&mut self) {}
-}
-
-impl<T: RealField + Copy> ControlLaw<T> for QuaternionPd<T> {
-    const NAME: &'static str = "quaternion_pd";
-    const LABEL: &'static str = "Quaternion PD (Wen & Kreutz-Delgado 1991)";
-    const CLASS: &'static str = "QuaternionPD";
-    const SUMMARY: &'static str = "Quaternion PD with the exact tracking feed-forward (Wen & \
-        Kreutz-Delgado, IEEE TAC 36(10), 1991): τ = −k_p q⃗_e − k_d ω_e + FF, \
-        FF = ω × M̂ω − M̂(ω × v) + M̂ R_eᵀ ω̇_d. It always drives q_e to +1̄, so it unwinds.";
-    const PARAMS: &'static [Param] = &[
-        Param {
-            name: "k_p",
-            kind: Kind::Real,
-            default: "None",
-            doc: "k_p > 0; default matched to Table 1's GSMC, 2λK = 0.6",
-        },
-        Param {
-            name: "k_d",
-            kind: Kind::Gain3,
-            default: "None",
-            doc: "k_d, symmetric positive definite (a scalar k is k·I3); default matched to \
-                  Table 1's GSMC, K I3 + λ M̂",
-        },
-    ];
-
-    fn from_params(inertia: Inertia<T>, args: &Args<'_, T>) -> Result<Self, ParamError> {
-        let d = Self::table1(inertia);
-        let (k_p, k_d) = (args.real("k_p")?, args.matrix3("k_d")?);
-        Self::new(inertia, k_p.unwrap_or(d.k_p), k_d.unwrap_or(d.k_d))
-    }
-
-    /// Matched to Table 1's GSMC ([`matched`]): `k_p = 2λK = 0.6`, `k_d = K I3 + λ M̂`.
-    fn table1(inertia: Inertia<T>) -> Self {
-        Self {
-            k_p: matched::attitude_gain(2.0),
-            k_d: matched::rate_gain(&inertia),
-            inertia,
-        }
-    }
-
-    fn inertia(&self) -> &Inertia<T> {
-        &self.inertia
-    }
-
-    fn with_inertia(&self, inertia: Inertia<T>) -> Self {
-        Self { inertia, ..*self }
-    }
-
-    type Lanes<W: SimdRealField<Element = T> + Copy> = QuaternionPd<W>;
-
-    fn lanes<W: SimdRealField<Element = T> + Copy>(lanes: &[Self]) -> Option<QuaternionPd<W>> {
-        QuaternionPd::from_lanes(lanes)
-    }
-
-    fn visit_params(&self, visit: &mut dyn FnMut(&'static str, Value<T>)) {
-        visit("k_p", Value::Scalar(self.k_p));
-        visit("k_d", Value::Matrix3(self.k_d));
-    }
-}
-
-impl<T: RealField + Copy> Cast for QuaternionPd<T> {
-    type In<U: RealField + Copy> = QuaternionPd<U>;
-
-    fn cast<U: RealField + Copy>(&self) -> QuaternionPd<U> {
-        QuaternionPd {
-            inertia: self.inertia.cast(),
-            k_p: round(self.k_p),
-            k_d: self.k_d.map(round),
-        }
-    }
 }

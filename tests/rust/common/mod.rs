@@ -162,7 +162,7 @@ pub fn max_abs<R: nalgebra::Dim, C: nalgebra::Dim, S: nalgebra::RawStorage<f64, 
 pub fn every_law<T: nalgebra::RealField + Copy>(
     inertia: Inertia<T>,
 ) -> Vec<(String, geosmc::AnyController<T>)> {
-    use geosmc::{AnyController, ControlLaw, Gsmc, SignMode};
+    use geosmc::{AnyController, Gsmc, SignMode};
     let mut out: Vec<(String, AnyController<T>)> = AnyController::<T>::NAMES
         .iter()
         .map(|name| {
