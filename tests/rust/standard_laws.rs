@@ -165,7 +165,7 @@ fn quaternion_pd_lyapunov_and_unwinding() {
     };
     let v = sys.trajectory(start(-0.9), 100.0, |t, x| {
         let e = sys.error(t, x);
-        law.k_p() * (e.q_e - identity::<f64>()).norm_squared() + m_quad(&m, &e.omega_e)
+        law.attitude_gain() * (e.q_e - identity::<f64>()).norm_squared() + m_quad(&m, &e.omega_e)
     });
     assert!(
         worst_increase(&v) < 1e-9,
@@ -233,7 +233,7 @@ fn geometric_so3_lyapunov() {
     let v = sys.trajectory(x0, 100.0, |t, x| {
         let e = sys.error(t, x);
         let psi = 0.5 * (3.0 - e.rt.trace());
-        law.k_r() * psi + m_quad(&m, &e.omega_e)
+        law.attitude_gain() * psi + m_quad(&m, &e.omega_e)
     });
     assert!(
         worst_increase(&v) < 1e-9,
@@ -439,7 +439,7 @@ fn matched_gains_follow_the_gsmc_at_small_angles() {
         println!("{name}: max |θ − θ_gsmc| / θ0 = {worst:.2e}");
         assert!(worst < 1e-3, "{name}: {worst:e}");
     }
-    let detuned = QuaternionPd::new(m, 1.2, *QuaternionPd::table1(m).k_d()).unwrap();
+    let detuned = QuaternionPd::new(m, 1.2, *QuaternionPd::table1(m).rate_gain()).unwrap();
     let other = angles(detuned.into());
     let worst = gsmc
         .iter()
@@ -458,9 +458,9 @@ fn matched_gains_are_the_documented_ones() {
     let m = common::paper_inertia();
     let rate = Matrix3::identity() * 3.0 + m.matrix() * 0.1;
     let pd = QuaternionPd::table1(m);
-    assert!((pd.k_p() - 0.6).abs() < 1e-15 && (pd.k_d() - rate).norm() < 1e-15);
+    assert!((pd.attitude_gain() - 0.6).abs() < 1e-15 && (pd.rate_gain() - rate).norm() < 1e-15);
     let so3 = GeometricSo3::table1(m);
-    assert!((so3.k_r() - 0.3).abs() < 1e-15 && (so3.k_omega() - rate).norm() < 1e-15);
+    assert!((so3.attitude_gain() - 0.3).abs() < 1e-15 && (so3.rate_gain() - rate).norm() < 1e-15);
     let mrp = MrpFeedback::table1(m);
     assert!((mrp.k() - 1.2).abs() < 1e-15 && (mrp.p() - rate).norm() < 1e-15);
     assert_eq!(mrp.ki(), None);

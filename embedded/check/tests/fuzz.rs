@@ -66,7 +66,7 @@ proptest! {
 
     #[test]
     fn a_torque_is_finite_or_refused(
-        name in 0usize..6,
+        name in 0usize..geosmc_controller_count(),
         q in arr::<4>(), w in arr::<3>(), q_d in arr::<4>(), w_d in arr::<3>(),
         w_d_dot in arr::<3>(), t in common::any_f64(),
     ) {

@@ -81,8 +81,8 @@ impl<T: RealField + Copy> HybridQuaternion<T> {
         let pd = QuaternionPd::new(inertia, k_p, k_d)?;
         Ok(Self {
             inertia,
-            k_p: pd.k_p(),
-            k_d: *pd.k_d(),
+            k_p: pd.attitude_gain(),
+            k_d: *pd.rate_gain(),
             delta: in_open_unit_interval(delta, "delta")?,
             h: T::one(),
         })
@@ -103,8 +103,8 @@ impl<T: RealField + Copy> HybridQuaternion<T> {
         let pd = QuaternionPd::table1(inertia);
         Self {
             inertia,
-            k_p: pd.k_p(),
-            k_d: *pd.k_d(),
+            k_p: pd.attitude_gain(),
+            k_d: *pd.rate_gain(),
             delta: nalgebra::convert(0.1),
             h: T::one(),
         }

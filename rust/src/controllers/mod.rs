@@ -39,6 +39,7 @@ use params::{Args, LawInfo, Param};
 
 #[macro_use]
 mod registry;
+pub mod feedback;
 pub mod feedforward;
 pub mod matched;
 #[macro_use]
