@@ -8,6 +8,8 @@ Run with the package installed (``pip install '.[test]'`` or ``'.[bench]'``)::
 What is timed (medians over repeats, ``time.perf_counter``):
 
 (a) ``geosmc.simulate("gsmc", "ideal")``: Table 1, 100 s at dt = 1 ms, every step recorded;
+    (a') the same run recording nothing (``record_every=100_000``: its first and last
+    samples), timed in turn with (a): the ratio is what recording every sample costs;
 (b) the same sampled-data loop in plain numpy (GSMC law eq:CtrlS1 + eq:Tff, RK4 with a
     zero-order hold, q renormalized), run for 10 s and scaled ×10;
 (c) ``scipy.integrate.solve_ivp`` (RK45, rtol 1e-8, atol 1e-10; (c') with the default atol
@@ -363,6 +365,21 @@ def main(argv: list[str] | None = None) -> int:
     # (a)
     t_a = median_time(lambda: geosmc.simulate("gsmc", "ideal"), args.repeats)
     rows.append(("(a) geosmc.simulate gsmc/ideal, 100 s", t_a, "1", f"{t_a / 1e5 * 1e9:.0f}"))
+    pair = interleaved(
+        {
+            "every": lambda: geosmc.simulate("gsmc", "ideal"),
+            "none": lambda: geosmc.simulate("gsmc", "ideal", record_every=100_000),
+        },
+        args.repeats,
+    )
+    rows.append(
+        (
+            "(a') the same recording nothing (ratio: (a) / (a'), in turn)",
+            pair["none"],
+            f"{pair['every'] / pair['none']:.2f}",
+            f"{pair['none'] / 1e5 * 1e9:.0f}",
+        )
+    )
 
     # (b)
     t_b10 = median_time(lambda: numpy_closed_loop(check_steps), args.slow_repeats)

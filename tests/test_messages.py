@@ -160,25 +160,6 @@ def test_a_study_item_is_a_run():
 
 
 @pytest.mark.skipif(sys.platform == "win32", reason="resource is POSIX")
-def test_a_batch_record_costs_about_its_size_in_memory():
-    """2·10⁵ runs of 2 samples (a 113 MB record): the peak memory grew 5.1× the record
-    before (measured at 3·10⁵ runs: one buffer per column and run, then stacked); each run
-    now writes its rows in place. The measure is the process's peak RSS, in a fresh
-    interpreter."""
-    code = (
-        "import resource, numpy as np, geosmc\n"
-        "q0 = np.tile([1.0, 0, 0, 0], (200000, 1))\n"
-        "base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
-        "b = geosmc.simulate_batch('gsmc', q0=q0, t_final=0.001)\n"
-        "rec = sum(a.nbytes for a in b.to_dict().values() if isinstance(a, np.ndarray))\n"
-        "print((resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - base) * 1024 / rec)\n"
-    )
-    import subprocess
-
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert float(out.stdout) < 1.5
-
-
 def test_a_gain_of_another_law_names_its_law():
     with pytest.raises(TypeError, match="got the keyword 'Ki', a gain of 'mrp_feedback', not of"):
         geosmc.simulate("gsmc", Ki=0.01, t_final=0.01)

@@ -4,6 +4,9 @@ the definitions of q_err, E(t) and s, record_every, seeds, and save/load/to_dict
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 from helpers import q_e_of
@@ -188,3 +191,41 @@ def test_default_seed_is_zero():
         simulate("gsmc", "noisy", t_final=2.0).tau,
         simulate("gsmc", "noisy", t_final=2.0, seed=0).tau,
     )
+
+
+@pytest.mark.parametrize("controller", ["gsmc", "quaternion_pd", "mrp_feedback"])
+def test_a_record_costs_its_size_in_memory(controller):
+    """A 100 s run recording every sample: the process's peak memory grows by what the record
+    returns, within 10 %. Only the columns of the run's stages get memory (the wheels' and
+    the estimator's without them, the sliding variable and the sign for a law that reports
+    them); before, all 72 floats of a sample were allocated for the 37 (GSMC) or 28 (PD) a
+    run returns. The measure is the process's peak RSS, in a fresh interpreter, after a
+    short run has loaded everything."""
+    code = (
+        "import resource, numpy as np, geosmc\n"
+        f"geosmc.simulate({controller!r}, t_final=1.0)\n"
+        "base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
+        f"r = geosmc.simulate({controller!r}, t_final=100.0)\n"
+        "arrays = [getattr(r, k, None) for k in dir(r)]\n"
+        "rec = sum(a.nbytes for a in arrays if isinstance(a, np.ndarray))\n"
+        "print((resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - base) * 1024 / rec)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert float(out.stdout) < 1.10
+
+
+def test_a_batch_record_costs_about_its_size_in_memory():
+    """2·10⁵ runs of 2 samples (a 113 MB record): the peak memory grew 5.1× the record
+    before (measured at 3·10⁵ runs: one buffer per column and run, then stacked); each run
+    now writes its rows in place. The measure is the process's peak RSS, in a fresh
+    interpreter."""
+    code = (
+        "import resource, numpy as np, geosmc\n"
+        "q0 = np.tile([1.0, 0, 0, 0], (200000, 1))\n"
+        "base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
+        "b = geosmc.simulate_batch('gsmc', q0=q0, t_final=0.001)\n"
+        "rec = sum(a.nbytes for a in b.to_dict().values() if isinstance(a, np.ndarray))\n"
+        "print((resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - base) * 1024 / rec)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert float(out.stdout) < 1.5

@@ -1,7 +1,9 @@
 //! The record of `geosmc.simulate`: one column per quantity of a [`Sample`], written once in
-//! the `columns!` table below (name, width, value). A column is a 1-D array (width 0) or an
-//! `(n, width)` array; an optional column (the sliding variable, the sign) is `None` when the
-//! controller never reported it, and NaN in the rows where it was absent.
+//! the `columns!` table below (name, width, the stage that produces it, value). A column is a
+//! 1-D array (width 0) or an `(n, width)` array. A run allocates and writes only the columns
+//! of the stages it has ([`Stages`]): the others are `None`, and so is an optional column
+//! (the sliding variable, the sign) that the controller never reported, NaN in the rows where
+//! it was absent.
 
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{PyArray1, PyArray2, PyArray3};
@@ -9,7 +11,62 @@ use pyo3::exceptions::{PyMemoryError, PyRuntimeError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use geosmc::closed_loop::{Recorder, Sample};
+use geosmc::closed_loop::{Options, Recorder, Sample};
+use geosmc::controllers::Diagnostics;
+use geosmc::vehicle::AnyVehicle;
+
+/// A stage of the loop that writes columns of the record.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// The body, the reference, the torque and the tracking error: every run.
+    Plant,
+    /// The controller's sliding variable (the GSMC's `s`, the baseline's `s0`).
+    Sliding,
+    /// The controller's sign `h`.
+    Sign,
+    /// The reaction wheels.
+    Wheels,
+    /// The sensors and the estimator.
+    Estimator,
+}
+
+/// The stages a run has, and so the columns it records.
+#[derive(Clone, Copy, Debug)]
+pub struct Stages {
+    sliding: bool,
+    sign: bool,
+    wheels: bool,
+    estimator: bool,
+}
+
+impl Stages {
+    /// The stages of a run on `body` with `options`, of a controller whose diagnostics look
+    /// like `diagnostics` (`None`: a Python controller, which may report a sliding variable
+    /// and a sign in any sample).
+    pub fn of(
+        body: &AnyVehicle<f64>,
+        options: &Options<f64>,
+        diagnostics: Option<Diagnostics<f64>>,
+    ) -> Self {
+        Self {
+            sliding: diagnostics.is_none_or(|d| d.s.is_some()),
+            sign: diagnostics.is_none_or(|d| d.h.is_some()),
+            wheels: matches!(body, AnyVehicle::Wheels(_)),
+            estimator: options.flight().is_some(),
+        }
+    }
+
+    /// Whether the run has `stage`.
+    pub fn has(self, stage: Stage) -> bool {
+        match stage {
+            Stage::Plant => true,
+            Stage::Sliding => self.sliding,
+            Stage::Sign => self.sign,
+            Stage::Wheels => self.wheels,
+            Stage::Estimator => self.estimator,
+        }
+    }
+}
 
 /// One column: its values row by row (NaN where absent) and whether any row had a value.
 struct Column {
@@ -19,12 +76,15 @@ struct Column {
 }
 
 impl Column {
-    /// An empty column for `rows` rows, or `None` if that much memory cannot be had.
-    fn new(width: usize, rows: usize) -> Option<Self> {
+    /// An empty column for `rows` rows (`kept`), or no memory at all for a column the run
+    /// does not record; `None` if that much memory cannot be had.
+    fn new(width: usize, rows: usize, kept: bool) -> Option<Self> {
         let mut values = Vec::new();
-        values
-            .try_reserve_exact(rows.checked_mul(width.max(1))?)
-            .ok()?;
+        if kept {
+            values
+                .try_reserve_exact(rows.checked_mul(width.max(1))?)
+                .ok()?;
+        }
         Some(Self {
             width,
             values,
@@ -32,20 +92,24 @@ impl Column {
         })
     }
 
-    fn push(&mut self, value: Option<&[f64]>) {
-        match value {
-            Some(v) => {
-                self.values.extend_from_slice(v);
-                self.present = true;
-            }
-            None => self
-                .values
-                .extend(core::iter::repeat_n(f64::NAN, self.width.max(1))),
+    /// Appends one row (`N` values: the width, 1 for a 1-D column), NaN if absent. The
+    /// width is known at compile time, so the copy is a few moves, not a `memcpy` call.
+    #[inline(always)]
+    fn push<const N: usize>(&mut self, value: Option<[f64; N]>) {
+        // A column without memory is one the run does not record.
+        if self.values.capacity() == 0 {
+            return;
+        }
+        if let Some(v) = value {
+            self.present = true;
+            self.values.extend_from_slice(&v);
+        } else {
+            self.values.extend_from_slice(&[f64::NAN; N]);
         }
     }
 
     fn into_py(self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        if !self.present && !self.values.is_empty() {
+        if !self.present && (self.values.capacity() == 0 || !self.values.is_empty()) {
             return Ok(py.None());
         }
         if self.width == 0 {
@@ -63,7 +127,7 @@ impl Column {
 }
 
 macro_rules! columns {
-    ($( $name:ident [$width:literal] = |$x:ident| $value:expr ),+ $(,)?) => {
+    ($( $name:ident [$width:literal] @ $stage:ident = |$x:ident| $value:expr ),+ $(,)?) => {
         /// The column buffers, sized before the run so that recording never reallocates.
         pub struct Columns {
             $( $name: Column, )+
@@ -86,14 +150,15 @@ macro_rules! columns {
         };
 
         impl Columns {
-            /// Buffers for `rows` samples (a `MemoryError` if they do not fit).
-            pub fn with_capacity(rows: usize) -> PyResult<Self> {
+            /// Buffers for `rows` samples of the columns of `stages` (a `MemoryError` if they
+            /// do not fit).
+            pub fn with_capacity(rows: usize, stages: Stages) -> PyResult<Self> {
                 let no_room = || {
                     PyMemoryError::new_err(format!(
                         "a record of {rows} samples does not fit in memory; raise record_every"
                     ))
                 };
-                Ok(Self { $( $name: Column::new($width, rows).ok_or_else(no_room)?, )+ })
+                Ok(Self { $( $name: Column::new($width, rows, stages.has(Stage::$stage)).ok_or_else(no_room)?, )+ })
             }
 
             /// The columns as a dict of numpy arrays (or `None`).
@@ -124,18 +189,18 @@ macro_rules! columns {
 
         impl BatchColumns {
             /// The record of `runs` runs of `rows` samples each (a `MemoryError` if it does
-            /// not fit). The columns named in `absent` are given no memory: no run of the
-            /// batch can report them (the wheels' without wheels, the estimate's without
-            /// sensors), so they are `None`, as a column no run reported is.
-            pub fn with_capacity(runs: usize, rows: usize, absent: &[&str]) -> PyResult<Self> {
+            /// not fit). The columns of stages the batch does not have are given no memory:
+            /// no run of the batch can report them, so they are `None`, as a column no run
+            /// reported is.
+            pub fn with_capacity(runs: usize, rows: usize, stages: Stages) -> PyResult<Self> {
                 let no_room = || {
                     PyMemoryError::new_err(format!(
                         "a record of {runs} runs of {rows} samples does not fit in memory; \
                          raise record_every or split the batch"
                     ))
                 };
-                let buffer = |name: &str, width: usize| -> PyResult<Vec<f64>> {
-                    if absent.contains(&name) {
+                let buffer = |stage: Stage, width: usize| -> PyResult<Vec<f64>> {
+                    if !stages.has(stage) {
                         return Ok(Vec::new());
                     }
                     let len = runs
@@ -147,7 +212,7 @@ macro_rules! columns {
                     v.resize(len, f64::NAN);
                     Ok(v)
                 };
-                Ok(Self { $( $name: buffer(stringify!($name), $width)?, )+ runs, rows, present: 0 })
+                Ok(Self { $( $name: buffer(Stage::$stage, $width)?, )+ runs, rows, present: 0 })
             }
 
             /// The views of runs `first..first + count` (fewer past the last run).
@@ -222,56 +287,38 @@ macro_rules! columns {
             fn record(&mut self, sample: &Sample<f64>) {
                 $(
                     let $x = sample;
-                    let value = $value;
-                    self.$name.push(value.as_ref().map(|v| &v[..]));
+                    self.$name.push($value);
                 )+
             }
         }
     };
 }
 
-/// The columns only a vehicle on wheels reports.
-pub const WHEEL_COLUMNS: &[&str] = &["wheel_speed", "wheel_torque"];
-
-/// The columns only a run with sensors (the flight stage's estimate) reports.
-pub const ESTIMATE_COLUMNS: &[&str] = &[
-    "q_hat",
-    "omega_hat",
-    "omega_gyro",
-    "bias_hat",
-    "bias",
-    "estimation_error",
-    "sigma_attitude",
-    "sigma_bias",
-    "nees",
-    "nis",
-];
-
 columns! {
-    t[0] = |x| Some([x.t]),
-    q[4] = |x| Some(<[f64; 4]>::from(x.q)),
-    omega[3] = |x| Some(<[f64; 3]>::from(x.omega)),
-    q_d[4] = |x| Some(<[f64; 4]>::from(x.q_d)),
-    omega_d[3] = |x| Some(<[f64; 3]>::from(x.omega_d)),
-    tau[3] = |x| Some(<[f64; 3]>::from(x.tau)),
-    s[4] = |x| x.diagnostics.s.map(<[f64; 4]>::from),
-    s_measured[4] = |x| x.diagnostics_measured.s.map(<[f64; 4]>::from),
-    h[0] = |x| x.diagnostics.h.map(|h| [h]),
-    q_e[4] = |x| Some(<[f64; 4]>::from(x.q_e)),
-    omega_e[3] = |x| Some(<[f64; 3]>::from(x.omega_e)),
-    q_err[0] = |x| Some([x.q_err]),
-    q_err_measured[0] = |x| Some([x.q_err_measured]),
-    energy[0] = |x| Some([x.energy]),
-    wheel_speed[4] = |x| x.wheels.map(|w| w.speed),
-    wheel_torque[4] = |x| x.wheels.map(|w| w.torque),
-    q_hat[4] = |x| x.estimate.map(|e| <[f64; 4]>::from(e.q_hat)),
-    omega_hat[3] = |x| x.estimate.map(|e| <[f64; 3]>::from(e.omega_hat)),
-    omega_gyro[3] = |x| x.estimate.map(|e| <[f64; 3]>::from(e.omega_gyro)),
-    bias_hat[3] = |x| x.estimate.map(|e| <[f64; 3]>::from(e.bias_hat)),
-    bias[3] = |x| x.estimate.map(|e| <[f64; 3]>::from(e.bias)),
-    estimation_error[3] = |x| x.estimate.map(|e| <[f64; 3]>::from(e.attitude_error)),
-    sigma_attitude[3] = |x| x.estimate.map(|e| <[f64; 3]>::from(e.sigma_attitude)),
-    sigma_bias[3] = |x| x.estimate.map(|e| <[f64; 3]>::from(e.sigma_bias)),
-    nees[0] = |x| x.estimate.map(|e| [e.nees]),
-    nis[0] = |x| x.estimate.map(|e| [e.nis]),
+    t[0] @ Plant = |x| Some([x.t]),
+    q[4] @ Plant = |x| Some(<[f64; 4]>::from(x.q)),
+    omega[3] @ Plant = |x| Some(<[f64; 3]>::from(x.omega)),
+    q_d[4] @ Plant = |x| Some(<[f64; 4]>::from(x.q_d)),
+    omega_d[3] @ Plant = |x| Some(<[f64; 3]>::from(x.omega_d)),
+    tau[3] @ Plant = |x| Some(<[f64; 3]>::from(x.tau)),
+    s[4] @ Sliding = |x| x.diagnostics.s.map(<[f64; 4]>::from),
+    s_measured[4] @ Sliding = |x| x.diagnostics_measured.s.map(<[f64; 4]>::from),
+    h[0] @ Sign = |x| x.diagnostics.h.map(|h| [h]),
+    q_e[4] @ Plant = |x| Some(<[f64; 4]>::from(x.q_e)),
+    omega_e[3] @ Plant = |x| Some(<[f64; 3]>::from(x.omega_e)),
+    q_err[0] @ Plant = |x| Some([x.q_err]),
+    q_err_measured[0] @ Plant = |x| Some([x.q_err_measured]),
+    energy[0] @ Plant = |x| Some([x.energy]),
+    wheel_speed[4] @ Wheels = |x| x.wheels.map(|w| w.speed),
+    wheel_torque[4] @ Wheels = |x| x.wheels.map(|w| w.torque),
+    q_hat[4] @ Estimator = |x| x.estimate.map(|e| <[f64; 4]>::from(e.q_hat)),
+    omega_hat[3] @ Estimator = |x| x.estimate.map(|e| <[f64; 3]>::from(e.omega_hat)),
+    omega_gyro[3] @ Estimator = |x| x.estimate.map(|e| <[f64; 3]>::from(e.omega_gyro)),
+    bias_hat[3] @ Estimator = |x| x.estimate.map(|e| <[f64; 3]>::from(e.bias_hat)),
+    bias[3] @ Estimator = |x| x.estimate.map(|e| <[f64; 3]>::from(e.bias)),
+    estimation_error[3] @ Estimator = |x| x.estimate.map(|e| <[f64; 3]>::from(e.attitude_error)),
+    sigma_attitude[3] @ Estimator = |x| x.estimate.map(|e| <[f64; 3]>::from(e.sigma_attitude)),
+    sigma_bias[3] @ Estimator = |x| x.estimate.map(|e| <[f64; 3]>::from(e.sigma_bias)),
+    nees[0] @ Estimator = |x| x.estimate.map(|e| [e.nees]),
+    nis[0] @ Estimator = |x| x.estimate.map(|e| [e.nis]),
 }

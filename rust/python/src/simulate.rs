@@ -13,7 +13,7 @@ use super::convert::{
     Count, Real, Text, bad, inertia, quat, real_opt, value_error, value_error_as, vec3,
 };
 use super::monte_carlo::{MAX_THREADS, interruptible, isa_arg};
-use super::record::{self, BatchColumns, Columns, ESTIMATE_COLUMNS, Rows, WHEEL_COLUMNS};
+use super::record::{self, BatchColumns, Columns, Rows, Stages};
 use super::wheels;
 use geosmc::closed_loop::Options;
 use geosmc::closed_loop::{
@@ -22,6 +22,7 @@ use geosmc::closed_loop::{
 use geosmc::reference::{Profile, Reference};
 use geosmc::s3::unit;
 use geosmc::vehicle::AnyVehicle;
+use geosmc::{AnyController, Controller, Desired, Diagnostics};
 use geosmc_batch::parallel;
 use geosmc_batch::{Batch, Start};
 use nalgebra::{Vector3, Vector4};
@@ -61,6 +62,13 @@ pub fn simulation_error(e: &CoreError<f64>) -> PyErr {
         ),
     };
     SimulationError::new_err((what, e.step, e.t))
+}
+
+/// What a compiled law reports besides its torque (which diagnostics are present does not
+/// depend on the state, so a look at one state tells).
+fn reports(law: &AnyController<f64>, q: &Vector4<f64>, omega: &Vector3<f64>) -> Diagnostics<f64> {
+    let d = Desired::new(*q, Vector3::zeros(), Vector3::zeros(), 0.0);
+    law.diagnostics(q, omega, &d)
 }
 
 /// Steps between two checks for a signal (Ctrl-C) in a run: about 2 ms of a compiled run.
@@ -152,13 +160,15 @@ fn simulate<'py>(
         sensors,
     )?;
     let body = wheels::vehicle(&plant, m, actuator, &options)?;
-    let mut cols = Columns::with_capacity(options.recorded_samples())?;
+    let law = compiled_law(controller)?;
+    let stages = Stages::of(&body, &options, law.map(|l| reports(&l, &q0, &omega0)));
+    let mut cols = Columns::with_capacity(options.recorded_samples(), stages)?;
     let mut rec = Interruptible {
         cols: &mut cols,
         interrupt: None,
     };
     // One copy of the loop per controller kind, for every vehicle (`AnyVehicle`).
-    let outcome = match compiled_law(controller)? {
+    let outcome = match law {
         Some(mut law) => py.detach(|| {
             closed_loop::run(
                 &body, &mut law, &reference, &q0, &omega0, &options, &mut rec,
@@ -376,16 +386,12 @@ fn simulate_batch<'py>(
     for i in 0..runs {
         start_of(i, &rows, &seeds, profile, &options)?;
     }
-    // The record's absent columns get no memory: they were 35 of its 72 floats per sample on
-    // ideal torque without sensors (benches/README.md, "The ideal loop by stage").
-    let mut absent: Vec<&str> = Vec::new();
-    if !matches!(body, AnyVehicle::Wheels(_)) {
-        absent.extend_from_slice(WHEEL_COLUMNS);
-    }
-    if options.flight().is_none() {
-        absent.extend_from_slice(ESTIMATE_COLUMNS);
-    }
-    let mut record = BatchColumns::with_capacity(runs, samples, &absent)?;
+    // Only the columns of the batch's stages get memory.
+    let probe = law
+        .as_ref()
+        .map(|l| reports(l, &Vector4::new(1.0, 0.0, 0.0, 0.0), &Vector3::zeros()));
+    let mut record =
+        BatchColumns::with_capacity(runs, samples, Stages::of(&body, &options, probe))?;
     for first in (0..runs).step_by(BLOCK) {
         let starts = (first..(first + BLOCK).min(runs))
             .map(|i| start_of(i, &rows, &seeds, profile, &options))
