@@ -36,6 +36,7 @@ extensions = [
     "c_header",
     "rust_api",
     "benchmark_rows",
+    "law_pages",
 ]
 
 myst_enable_extensions = ["dollarmath", "colon_fence", "deflist"]

@@ -24,6 +24,8 @@ import threading
 from pathlib import Path
 from urllib.parse import urldefrag, urlparse
 
+from geosmc.controllers import REGISTRY
+
 #: Pages that must show at least one figure (the figures are drawn when the site is built).
 FIGURES = [
     "index.html",
@@ -32,17 +34,8 @@ FIGURES = [
     "benchmark.html",
     "wheels.html",
     "basilisk.html",
-    *(
-        f"controllers/{law}.html"
-        for law in [
-            "gsmc",
-            "euclidean_smc",
-            "quaternion_pd",
-            "hybrid_quaternion",
-            "geometric_so3",
-            "mrp_feedback",
-        ]
-    ),
+    # Every law's page has its figure: the registry's laws, not a list kept by hand.
+    *(f"controllers/{law}.html" for law in REGISTRY),
     "gallery/plot_monte_carlo.html",
     "gallery/plot_python_controller.html",
     "gallery/plot_reaction_wheels.html",

@@ -5,11 +5,12 @@
 //! (the sliding variable, the sign) that the controller never reported, NaN in the rows where
 //! it was absent.
 
-use numpy::ndarray::{Array1, Array2, Array3};
-use numpy::{PyArray1, PyArray2, PyArray3};
+use numpy::ndarray::{Array2, Array3};
+use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadwriteArray1};
 use pyo3::exceptions::{PyMemoryError, PyRuntimeError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use pyo3::types::PySlice;
 
 use geosmc::closed_loop::{Options, Recorder, Sample};
 use geosmc::controllers::Diagnostics;
@@ -68,69 +69,84 @@ impl Stages {
     }
 }
 
-/// One column: its values row by row (NaN where absent) and whether any row had a value.
-struct Column {
-    width: usize,
-    values: Vec<f64>,
+/// One column of a run's record, written in place into the numpy array it is returned from:
+/// its cells row by row (`width` values a row, 1 for a 1-D column), the next row, and whether
+/// any row had a value. A column the run does not record has no cells.
+///
+/// The array is numpy's own (allocated before the run, zeroed lazily by the kernel), so a
+/// large record gets numpy's huge-page advice and the first touch of its memory costs a
+/// fault per 2 MiB instead of per 4 KiB: with 4 KiB pages the faults were most of what
+/// recording every sample cost (benches/README.md, "What the record costs").
+struct Column<'a> {
+    cells: &'a mut [f64],
+    row: usize,
     present: bool,
 }
 
-impl Column {
-    /// An empty column for `rows` rows (`kept`), or no memory at all for a column the run
-    /// does not record; `None` if that much memory cannot be had.
-    fn new(width: usize, rows: usize, kept: bool) -> Option<Self> {
-        let mut values = Vec::new();
-        if kept {
-            values
-                .try_reserve_exact(rows.checked_mul(width.max(1))?)
-                .ok()?;
-        }
-        Some(Self {
-            width,
-            values,
-            present: false,
-        })
-    }
-
-    /// Appends one row (`N` values: the width, 1 for a 1-D column), NaN if absent. The
+impl Column<'_> {
+    /// Writes one row (`N` values: the width, 1 for a 1-D column), NaN if absent. The
     /// width is known at compile time, so the copy is a few moves, not a `memcpy` call.
     #[inline(always)]
     fn push<const N: usize>(&mut self, value: Option<[f64; N]>) {
-        // A column without memory is one the run does not record.
-        if self.values.capacity() == 0 {
-            return;
-        }
-        if let Some(v) = value {
-            self.present = true;
-            self.values.extend_from_slice(&v);
-        } else {
-            self.values.extend_from_slice(&[f64::NAN; N]);
+        // A column without cells is one the run does not record; past the last row (which
+        // the loop never reaches) nothing is written.
+        let at = self.row * N;
+        if let Some(cells) = self.cells.get_mut(at..at + N) {
+            match value {
+                Some(v) => {
+                    cells.copy_from_slice(&v);
+                    self.present = true;
+                }
+                None => cells.copy_from_slice(&[f64::NAN; N]),
+            }
+            self.row += 1;
         }
     }
+}
 
-    fn into_py(self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        if !self.present && (self.values.capacity() == 0 || !self.values.is_empty()) {
-            return Ok(py.None());
+/// A column of the record as the record returns it: the view `[start, start + rows·width)`
+/// of the record's one array, shaped `(rows,)` or `(rows, width)`, or `None` if no row of the
+/// column had a value (or the run does not record it).
+fn finished<'py>(
+    py: Python<'py>,
+    buffer: &Bound<'py, PyArray1<f64>>,
+    span: Option<(usize, usize)>,
+    rows: usize,
+    width: usize,
+    present: bool,
+) -> PyResult<Py<PyAny>> {
+    match span {
+        Some((start, len)) if present || rows == 0 => {
+            let view =
+                buffer.get_item(PySlice::new(py, start as isize, (start + len) as isize, 1))?;
+            Ok(if width == 0 {
+                view.unbind()
+            } else {
+                view.call_method1("reshape", ((rows, width),))?.unbind()
+            })
         }
-        if self.width == 0 {
-            return Ok(
-                PyArray1::from_owned_array(py, Array1::from_vec(self.values))
-                    .into_any()
-                    .unbind(),
-            );
-        }
-        let rows = self.values.len() / self.width;
-        let arr = Array2::from_shape_vec((rows, self.width), self.values)
-            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-        Ok(PyArray2::from_owned_array(py, arr).into_any().unbind())
+        _ => Ok(py.None()),
     }
 }
 
 macro_rules! columns {
     ($( $name:ident [$width:literal] @ $stage:ident = |$x:ident| $value:expr ),+ $(,)?) => {
-        /// The column buffers, sized before the run so that recording never reallocates.
-        pub struct Columns {
-            $( $name: Column, )+
+        /// A run's record as numpy holds it: one array, allocated before the run at its final
+        /// size, in which each recorded column is a contiguous span (returned as a view).
+        pub struct Arrays<'py> {
+            buffer: Bound<'py, PyArray1<f64>>,
+            $( $name: Option<(usize, usize)>, )+
+            rows: usize,
+        }
+
+        /// The record as the run writes it: one [`Column`] per array, in place.
+        pub struct Columns<'a> {
+            $( $name: Column<'a>, )+
+        }
+
+        /// Whether each column had a value in some row, after the run.
+        pub struct Present {
+            $( $name: bool, )+
         }
 
         /// The names of the record's columns, in order.
@@ -149,23 +165,66 @@ macro_rules! columns {
             n
         };
 
-        impl Columns {
-            /// Buffers for `rows` samples of the columns of `stages` (a `MemoryError` if they
-            /// do not fit).
-            pub fn with_capacity(rows: usize, stages: Stages) -> PyResult<Self> {
+        impl<'py> Arrays<'py> {
+            /// The array for `rows` samples of the columns of `stages` (a `MemoryError` if it
+            /// does not fit). One array, not one per column: a record of more than 4 MiB gets
+            /// numpy's huge-page advice, so the kernel faults its memory in 2 MiB at a time.
+            pub fn new(py: Python<'py>, rows: usize, stages: Stages) -> PyResult<Self> {
                 let no_room = || {
                     PyMemoryError::new_err(format!(
                         "a record of {rows} samples does not fit in memory; raise record_every"
                     ))
                 };
-                Ok(Self { $( $name: Column::new($width, rows, stages.has(Stage::$stage)).ok_or_else(no_room)?, )+ })
+                let mut end = 0usize;
+                let mut span = |kept: bool, width: usize| -> PyResult<Option<(usize, usize)>> {
+                    if !kept {
+                        return Ok(None);
+                    }
+                    let len = rows.checked_mul(usize::max(width, 1)).ok_or_else(no_room)?;
+                    let start = end;
+                    end = end.checked_add(len).ok_or_else(no_room)?;
+                    Ok(Some((start, len)))
+                };
+                $( let $name = span(stages.has(Stage::$stage), $width)?; )+
+                let buffer = PyArray1::zeros(py, end, false);
+                Ok(Self { buffer, $( $name, )+ rows })
+            }
+
+            /// The columns to write, in place, while `guard` (numpy's borrow flag) lives.
+            pub fn guard(&self) -> PyResult<PyReadwriteArray1<'py, f64>> {
+                self.buffer.try_readwrite().map_err(|e| PyRuntimeError::new_err(e.to_string()))
+            }
+
+            /// The columns in the array that `guard` lends.
+            pub fn columns<'g>(&self, guard: &'g mut PyReadwriteArray1<'py, f64>) -> PyResult<Columns<'g>> {
+                let mut rest = guard.as_slice_mut().map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+                $(
+                    let cells = match self.$name {
+                        Some((_, len)) => {
+                            let (cells, tail) = rest.split_at_mut(len);
+                            rest = tail;
+                            cells
+                        }
+                        None => &mut [],
+                    };
+                    let $name = Column { cells, row: 0, present: false };
+                )+
+                let _ = rest;
+                Ok(Columns { $( $name, )+ })
             }
 
             /// The columns as a dict of numpy arrays (or `None`).
-            pub fn into_dict(self, py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+            pub fn into_dict(self, py: Python<'py>, present: &Present) -> PyResult<Bound<'py, PyDict>> {
                 let out = PyDict::new(py);
-                $( out.set_item(stringify!($name), self.$name.into_py(py)?)?; )+
+                $( out.set_item(stringify!($name), finished(py, &self.buffer, self.$name, self.rows, $width, present.$name)?)?; )+
                 Ok(out)
+            }
+        }
+
+        impl Columns<'_> {
+            /// Which columns had a value in some row.
+            pub fn present(&self) -> Present {
+                Present { $( $name: self.$name.present, )+ }
             }
         }
 
@@ -283,7 +342,7 @@ macro_rules! columns {
             }
         }
 
-        impl Recorder<f64> for Columns {
+        impl Recorder<f64> for Columns<'_> {
             fn record(&mut self, sample: &Sample<f64>) {
                 $(
                     let $x = sample;

@@ -13,7 +13,7 @@ use super::convert::{
     Count, Real, Text, bad, inertia, quat, real_opt, value_error, value_error_as, vec3,
 };
 use super::monte_carlo::{MAX_THREADS, interruptible, isa_arg};
-use super::record::{self, BatchColumns, Columns, Rows, Stages};
+use super::record::{self, Arrays, BatchColumns, Rows, Stages};
 use super::wheels;
 use geosmc::closed_loop::Options;
 use geosmc::closed_loop::{
@@ -162,7 +162,9 @@ fn simulate<'py>(
     let body = wheels::vehicle(&plant, m, actuator, &options)?;
     let law = compiled_law(controller)?;
     let stages = Stages::of(&body, &options, law.map(|l| reports(&l, &q0, &omega0)));
-    let mut cols = Columns::with_capacity(options.recorded_samples(), stages)?;
+    let arrays = Arrays::new(py, options.recorded_samples(), stages)?;
+    let mut guard = arrays.guard()?;
+    let mut cols = arrays.columns(&mut guard)?;
     let mut rec = Interruptible {
         cols: &mut cols,
         interrupt: None,
@@ -195,7 +197,9 @@ fn simulate<'py>(
         return Err(e);
     }
     outcome.map_err(|e| simulation_error(&e))?;
-    cols.into_dict(py)
+    let present = cols.present();
+    drop(guard);
+    arrays.into_dict(py, &present)
 }
 
 /// A run's record that stops the run once `halt()` says so (checked every 1024 steps).

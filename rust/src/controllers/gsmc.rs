@@ -7,7 +7,7 @@
 //! `τ = τ_c − (M̂ v) × v + M̂ Rᵀ(q_e) ω̇_d`, `v = Rᵀ(q_e) ω_d`.
 //!
 //! With a [`SignMode`] other than `None` the law is applied to `h q_e` (Remark 1, corrected
-//! in `docs/decisions.md`; see [`sign`](super::sign)).
+//! in `docs/decisions.md`; see [`sign`]).
 
 use geosmc_derive::Law;
 use nalgebra::{Matrix4, RealField, SimdRealField, Vector3, Vector4, convert};

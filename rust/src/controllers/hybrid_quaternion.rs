@@ -4,7 +4,7 @@
 //! `τ = −k_p h q⃗_e − k_d ω_e + FF` ([`feed_forward`]),
 //!
 //! with the sign `h ∈ {+1, −1}` starting at `+1` and flipping only when `h q0,e < −δ` — the
-//! same rule and state as the GSMC's hysteresis mode ([`sign`](super::sign)). It drives `q_e`
+//! same rule and state as the GSMC's hysteresis mode ([`sign`]). It drives `q_e`
 //! to whichever of `±1̄` is nearer (no unwinding) and, unlike a memoryless switch, it does not
 //! chatter under measurement noise smaller than δ.
 
