@@ -31,7 +31,7 @@ PACKAGE = (
     "_keywords.py",
     "_laws.py",
     "py.typed",
-    "benchmark.py",
+    "benchmark/__init__.py",
     "simulation.py",
 )
 #: The most bytes the stripped extension may take. It catches a build that is not stripped or
@@ -48,6 +48,8 @@ SDIST = (
     "README.md",
     "rust/src/lib.rs",
     "rust/batch/Cargo.toml",
+    "rust/derive/Cargo.toml",
+    "rust/derive/src/lib.rs",
     "rust/python/Cargo.toml",
 )
 

@@ -113,7 +113,8 @@ def test_the_scenarios_probe_what_they_say(small):
 
 def test_only_integral_action_rejects_the_disturbance():
     names = ["gsmc", "mrp_feedback", "mrp_feedback_ki"]
-    cells = {c: bm._cell(c, bm.SCENARIOS[4], 0)[0] for c in names}
+    run = importlib.import_module("geosmc.benchmark.run")
+    cells = {c: run._cell(c, bm.SCENARIOS[4], 0)[0] for c in names}
     assert bm.SCENARIOS[4].name == "disturbance"
     # A constant disturbance leaves a proportional law a steady offset of degrees; the MRP
     # law with Ki = 0.01 removes it (measured 0.034° in the last 50 s of 300 s).

@@ -72,7 +72,7 @@ def test_a_float32_dt_is_read_exactly_and_the_error_says_so():
 
 
 def test_benchmark_checks_its_output_folder_first(tmp_path, monkeypatch):
-    bench = sys.modules["geosmc.benchmark"]
+    bench = sys.modules["geosmc.benchmark.run"]
 
     def no_simulation(*args, **kwargs):
         raise AssertionError("simulated before the output folder was checked")

@@ -239,7 +239,7 @@ def _wheel_speeds(
 ) -> Path:
     """``bench_wheels_<scenario>.png``: one panel per controller, its wheel speeds against
     time, with the speed limit (the wheels' ``max_speed``, dotted)."""
-    from geosmc.benchmark import SCENARIOS
+    from geosmc.benchmark.catalogue import SCENARIOS
 
     wheels = next(sc.kwargs["actuator"] for sc in SCENARIOS if sc.name == scenario)
     cols = 2

@@ -68,6 +68,7 @@
 #![warn(clippy::missing_errors_doc)]
 
 pub mod actuators;
+pub mod any_vehicle;
 pub mod closed_loop;
 pub mod controllers;
 pub mod error;

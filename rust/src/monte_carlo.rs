@@ -13,6 +13,7 @@ use rand_chacha::rand_core::SeedableRng;
 use rand_distr::{Distribution, StandardNormal, StandardUniform};
 
 use crate::actuators::drive::WheelDrive;
+use crate::any_vehicle::AnyVehicle;
 use crate::closed_loop::{Failure, Options, Recorder, Sample, SimulationError, run};
 use crate::controllers::AnyController;
 use crate::error::{ParamError, Rule, finite_all, in_unit_interval, non_negative};
@@ -21,7 +22,6 @@ use crate::plant::RigidBody;
 use crate::precision::{Cast, kept, round};
 use crate::reference::{Profile, Reference};
 use crate::s3::{identity, normalize, unit};
-use crate::vehicle::AnyVehicle;
 
 mod lanes;
 

@@ -13,11 +13,11 @@
 use geosmc::actuators::drive::{Fault, WheelDrive};
 use geosmc::actuators::friction::Friction;
 use geosmc::actuators::wheels::{WheeledBody, Wheels};
+use geosmc::any_vehicle::AnyVehicle;
 use geosmc::closed_loop::run;
 use geosmc::controllers::MrpFeedback;
 use geosmc::monte_carlo::{Draw, Spread, Study};
 use geosmc::precision::Cast;
-use geosmc::vehicle::AnyVehicle;
 use geosmc::{
     AnyController, Gsmc, Inertia, NoiseLevel, Options, Profile, Recorder, Reference, RigidBody,
     Sample, SignMode,

@@ -44,6 +44,7 @@ use simba::simd::{AutoF32x4, AutoF32x8, AutoF64x2, AutoF64x4, AutoF64x8};
 
 use geosmc::actuators::drive::WheelDrive;
 use geosmc::actuators::wheels::MAX_WHEELS;
+use geosmc::any_vehicle::{AnyVehicle, Outlined, VehicleLanes, WheelCalls};
 use geosmc::closed_loop::{Lanes as PerLane, Options, Recorder, RunResult, run_lanes};
 use geosmc::controllers::{AnyController, AnyLanes};
 use geosmc::error::{ParamError, Rule};
@@ -53,7 +54,6 @@ use geosmc::monte_carlo::{Outcome, Study};
 use geosmc::noise::Noise;
 use geosmc::plant::RigidBody;
 use geosmc::reference::Reference;
-use geosmc::vehicle::{AnyVehicle, Outlined, VehicleLanes, WheelCalls};
 
 /// The instruction sets the engine can run on.
 ///

@@ -7,6 +7,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use super::convert::{Real, bad, inertia, out_mat, real_opt, value_error, vec3};
+use geosmc::any_vehicle::AnyVehicle;
 use geosmc::closed_loop::Options;
 use geosmc::error::{ParamError, Rule};
 use geosmc::inertia::Inertia;
@@ -14,7 +15,6 @@ use geosmc::lagrange::Lagrangian;
 use geosmc::noise::NoiseLevel;
 use geosmc::plant::{LagrangeBody, RigidBody};
 use geosmc::reference::Profile;
-use geosmc::vehicle::AnyVehicle;
 
 /// The most bytes the record of one call (`simulate`, `simulate_batch`) may take: 2 GiB.
 pub const MAX_RECORD_BYTES: usize = 2 << 30;

@@ -12,9 +12,9 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use pyo3::types::PySlice;
 
+use geosmc::any_vehicle::AnyVehicle;
 use geosmc::closed_loop::{Options, Recorder, Sample};
 use geosmc::controllers::Diagnostics;
-use geosmc::vehicle::AnyVehicle;
 
 /// A stage of the loop that writes columns of the record.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

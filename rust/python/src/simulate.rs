@@ -15,13 +15,13 @@ use super::convert::{
 use super::monte_carlo::{MAX_THREADS, interruptible, isa_arg};
 use super::record::{self, Arrays, BatchColumns, Rows, Stages};
 use super::wheels;
+use geosmc::any_vehicle::AnyVehicle;
 use geosmc::closed_loop::Options;
 use geosmc::closed_loop::{
     self, Failure, Recorder, RunResult, Sample, SimulationError as CoreError,
 };
 use geosmc::reference::{Profile, Reference};
 use geosmc::s3::unit;
-use geosmc::vehicle::AnyVehicle;
 use geosmc::{AnyController, Controller, Desired, Diagnostics};
 use geosmc_batch::parallel;
 use geosmc_batch::{Batch, Start};

@@ -7,6 +7,7 @@ use nalgebra::{RealField, SimdBool, SimdRealField, Vector3, Vector4, convert};
 
 use super::{COS_1_DEG, Metrics, MetricsRecorder, Outcome, Previous, RunSpec, Study};
 use crate::actuators::drive::WheelDrive;
+use crate::any_vehicle::{Outlined, VehicleLanes, WheelCalls};
 use crate::closed_loop::{LaneRecorders, Lanes, Sample, run_lanes};
 use crate::controllers::{AnyController, AnyLanes};
 use crate::fixed::{dot, norm};
@@ -16,7 +17,6 @@ use crate::noise::Noise;
 use crate::plant::RigidBody;
 use crate::reference::Reference;
 use crate::s3::identity;
-use crate::vehicle::{Outlined, VehicleLanes, WheelCalls};
 
 /// [`MetricsRecorder`] at the batch's width: lane `i` keeps the running metrics of run `i`,
 /// with the same arithmetic as the scalar recorder and its branches as lane masks, so
@@ -197,7 +197,7 @@ impl<T: RealField + Copy> Study<T> {
     /// ```
     /// use geosmc::actuators::{drive::WheelDrive, wheels::{WheeledBody, Wheels}};
     /// use geosmc::monte_carlo::{Draw, Spread, Study};
-    /// use geosmc::vehicle::Outlined;
+    /// use geosmc::any_vehicle::Outlined;
     /// use geosmc::{AnyController, Inertia, Options, Profile};
     /// use nalgebra::{Matrix3, Vector3};
     /// use simba::simd::AutoF64x2;

@@ -12,12 +12,12 @@
 
 use geosmc::actuators::drive::WheelDrive;
 use geosmc::actuators::wheels::{Wheel, WheeledBody, Wheels};
+use geosmc::any_vehicle::AnyVehicle;
 use geosmc::closed_loop::run;
 use geosmc::controllers::{Command, Controller, Desired, Diagnostics};
 use geosmc::estimation::Mekf;
 use geosmc::s3::unit;
 use geosmc::sensors::star_tracker::covariance;
-use geosmc::vehicle::AnyVehicle;
 use geosmc::{AnyController, Inertia, Options, Profile, Recorder, Reference, RigidBody, Sample};
 use nalgebra::{Matrix3, RealField, Vector3, Vector4, convert};
 
