@@ -33,12 +33,14 @@ def _generator():
 
 
 @pytest.mark.skipif(
-    not SCRIPT.exists(), reason="needs the repository (not the installed wheel's test run)"
+    not SCRIPT.exists() or shutil.which("cargo") is None,
+    reason="needs the repository and Rust (not the installed wheel's test run)",
 )
 def test_generated_files_are_fresh():
     """Regenerate with ``python scripts/generate_laws.py`` (then ``scripts/embedded.sh
     --header``) after changing a law's parameters or the registry. The generator formats
-    with rustfmt: where it is missing this fails, saying so, rather than skipping."""
+    with rustfmt: where Rust is installed without it this fails, saying so, rather than
+    skipping."""
     assert shutil.which("rustfmt"), "rustfmt is needed (rustup component add rustfmt)"
     for path, text in _generator().outputs().items():
         assert path.read_text() == text, f"{path} is stale: run python scripts/generate_laws.py"
