@@ -35,8 +35,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 
-LAW = '''//! {class_name}: a control law of your own (`scripts/new_law.py` wrote this starting point, a
-//! PD law on the attitude error without the feed-forward):
+LAW = """//! {class_name}: a control law of your own (`scripts/new_law.py` wrote this starting
+//! point, a PD law on the attitude error without the feed-forward):
 //!
 //! `τ = −k_p q⃗_e − k_d ω_e`.
 //!
@@ -123,17 +123,23 @@ impl<T: SimdRealField + Copy> Controller<T> for {type_name}<T> {{
     }}
 
     /// No sliding variable, no sign.
-    fn diagnostics(&self, _q: &Vector4<T>, _omega: &Vector3<T>, _d: &Desired<T>) -> Diagnostics<T> {{
+    fn diagnostics(
+        &self,
+        _q: &Vector4<T>,
+        _omega: &Vector3<T>,
+        _d: &Desired<T>,
+    ) -> Diagnostics<T> {{
         Diagnostics::default()
     }}
 
     /// No internal state.
     fn reset(&mut self) {{}}
 }}
-'''
+"""
 
-TEST = '''"""{class_name} ({name}): it flies from Python, alone and in the batch engine's lanes, and its
-parameters are checked (written by scripts/new_law.py; replace with the law's own claims)."""
+TEST = '''"""{class_name} ({name}): it flies from Python, alone and in the batch engine's
+lanes, and its parameters are checked (written by scripts/new_law.py; replace with the
+law's own claims)."""
 
 from __future__ import annotations
 
@@ -161,7 +167,7 @@ def test_a_bad_gain_is_refused_by_name():
         geosmc.{class_name}(geosmc.PAPER_INERTIA, k_p=-1.0)
 '''
 
-PAGE = '''# {class_name}
+PAGE = """# {class_name}
 
 `geosmc.{class_name}`, registry name `{name}`, in `rust/src/controllers/{name}.rs`.
 
@@ -181,7 +187,8 @@ From the registry (the declarations on the law's fields):
 
 | claim | test |
 |---|---|
-| it turns the body towards the reference; each lane of a batch is its run alone | `tests/test_law_{name}.py` |
+| it turns the body towards the reference; each lane of a batch is its run alone \
+| `tests/test_law_{name}.py` |
 
 ## How it flies
 
@@ -194,7 +201,7 @@ fig, ax = plt.subplots(figsize=(8, 3.5))
 ax.semilogy(r.t, r.q_err)
 ax.set(xlabel="t (s)", ylabel="‖q_e − 1̄‖", title="{class_name} on Table 1's ideal run")
 ```
-'''
+"""
 
 
 def camel(name: str) -> str:
@@ -236,7 +243,10 @@ def main(argv: list[str] | None = None) -> int:
     line = f"    /// {class_name} (scripts/new_law.py).\n    {name}::{type_name},\n"
     registry.write_text(text[: block.end(1)] + line + text[block.end(1) :])
     print(f"added {name}::{type_name} to the registry in {registry}")
-    print("next: pip install -e '.[test]' && python scripts/generate_laws.py && scripts/embedded.sh --header")
+    print(
+        "next: pip install -e '.[test]' && python scripts/generate_laws.py"
+        " && scripts/embedded.sh --header"
+    )
     return 0
 
 

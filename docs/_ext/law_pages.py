@@ -28,7 +28,10 @@ def laws() -> list[dict]:
 
 def signature(law: dict) -> str:
     """``GSMC(inertia, *, m0, lam=0.1, …)``: the class as it is called."""
-    args = [p["name"] if p["default"] == "None" else f"{p['name']}={p['default']}" for p in law["params"]]
+    args = [
+        p["name"] if p["default"] == "None" else f"{p['name']}={p['default']}"
+        for p in law["params"]
+    ]
     return f"{law['class']}(inertia, *, {', '.join(args)})"
 
 
@@ -38,7 +41,8 @@ def cell(text: str) -> str:
 
 def index_table() -> str:
     rows = [
-        f"| [`{law['name']}`]({law['name']}.md) | `{cell(signature(law))}` | {cell(law['summary'])} |"
+        f"| [`{law['name']}`]({law['name']}.md) | `{cell(signature(law))}` "
+        f"| {cell(law['summary'])} |"
         for law in laws()
     ]
     return "| name | class | the law and its source |\n|---|---|---|\n" + "\n".join(rows) + "\n"
